@@ -1,0 +1,1 @@
+//! ftofc design core (in progress).

@@ -1,0 +1,1 @@
+//! BLAS/LAPACK shim on faer (placeholder).

@@ -1,0 +1,1 @@
+//! ftofc-design CLI library.

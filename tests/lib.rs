@@ -1,0 +1,1 @@
+//! Cross-crate tests of ftofc live in this package's `tests/` folder.
