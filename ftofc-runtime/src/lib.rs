@@ -3,3 +3,6 @@
 #![forbid(unsafe_code)]
 
 pub use ftofc_macros::ftofc;
+
+#[cfg(feature = "std")]
+pub mod sim;

@@ -1,1 +1,3 @@
 //! ftofc design core (in progress).
+
+pub mod certificate;

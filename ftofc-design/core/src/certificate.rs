@@ -1,0 +1,1 @@
+//! Lyapunov certificates (placeholder, owned by the certificates work).

@@ -1,0 +1,1 @@
+//! Simulation (placeholder, owned by the simulation work).
