@@ -1,0 +1,116 @@
+//! The time-varying gain `mu(t, T) = (1 + e^{t/T}) / 2`, its rate `rho = mu'/mu`, and the
+//! printed and exact bounds that follow from it (SPEC section 2).
+//!
+//! The paper prints `0 <= rho < 1/(2T)`; for the implemented `mu` the exact range on `[0, T)` is
+//! `[1/(2T), e/((1+e) T))`, and `rho = 0` after saturation. The toolkit decides on the exact
+//! bounds and reports the printed ones beside them.
+
+use crate::rational::{e_over_one_plus_e, q_frac, q_int, Enclosure, Q};
+use std::f64::consts::E;
+
+/// `mu(t, T)` before saturation.
+pub fn mu(t: f64, big_t: f64) -> f64 {
+    0.5 * (1.0 + (t / big_t).exp())
+}
+
+/// `mu(t, T)` with the saturation of eq. (48): `w mu(T, T)` for `t >= T`.
+pub fn mu_saturated(t: f64, big_t: f64, w: f64) -> f64 {
+    if t < big_t {
+        mu(t, big_t)
+    } else {
+        w * mu(big_t, big_t)
+    }
+}
+
+/// `rho(t) = mu'/mu = (1/T)(1 - 1/(2 mu))` before `T`, 0 after.
+pub fn rho(t: f64, big_t: f64) -> f64 {
+    if t < big_t {
+        (1.0 - 0.5 / mu(t, big_t)) / big_t
+    } else {
+        0.0
+    }
+}
+
+/// Printed `rho_max = 1/(2T)` (Corollary 1 as printed).
+pub fn rho_max_printed(big_t: f64) -> f64 {
+    0.5 / big_t
+}
+
+/// Exact `sup rho = e/((1+e) T)`.
+pub fn rho_max_exact(big_t: f64) -> f64 {
+    E / ((1.0 + E) * big_t)
+}
+
+/// Rigorous enclosure of the exact `rho_max` for a rational `T`.
+pub fn rho_max_exact_enclosure(big_t: &Q) -> Enclosure {
+    e_over_one_plus_e().scale(&(Q::from_integer(1.into()) / big_t))
+}
+
+/// Observer exponent `k = p + m + 1` (`mu_o = mu_1^k`).
+pub fn observer_exponent(p: usize, m: usize) -> usize {
+    p + m + 1
+}
+
+/// Printed Remark 4 bound `beta_o = k/(2 T_o)`.
+pub fn beta_printed(k: usize, t_o: f64) -> f64 {
+    k as f64 / (2.0 * t_o)
+}
+
+/// Exact Remark 4 bound `beta_o = k e/((1+e) T_o)`.
+pub fn beta_exact(k: usize, t_o: f64) -> f64 {
+    k as f64 * E / ((1.0 + E) * t_o)
+}
+
+/// Exact printed bound as a rational: `k / (2 T_o)`.
+pub fn beta_printed_q(k: usize, t_o: &Q) -> Q {
+    q_frac(k as i64, 2) / t_o
+}
+
+/// Printed `rho_max` as a rational: `1/(2T)`.
+pub fn rho_max_printed_q(big_t: &Q) -> Q {
+    q_frac(1, 2) / big_t
+}
+
+/// Rigorous enclosure of the exact `beta_o` for a rational `T_o`.
+pub fn beta_exact_enclosure(k: usize, t_o: &Q) -> Enclosure {
+    e_over_one_plus_e().scale(&(q_int(k as i64) / t_o))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mu_matches_printed_form_and_starts_at_one() {
+        for t in [0.0, 0.3, 2.0, 4.9] {
+            let printed = (1.0 + (-t / 5.0f64).exp()) / (2.0 * (-t / 5.0f64).exp());
+            assert!((mu(t, 5.0) - printed).abs() < 1e-12);
+        }
+        assert_eq!(mu(0.0, 5.0), 1.0);
+    }
+
+    #[test]
+    fn rho_is_derivative_over_mu_and_in_exact_range() {
+        let big_t = 5.0;
+        for t in [0.0, 1.0, 2.5, 4.99] {
+            let h = 1e-6;
+            let numeric = (mu(t + h, big_t) - mu(t - h, big_t)) / (2.0 * h) / mu(t, big_t);
+            assert!((rho(t, big_t) - numeric).abs() < 1e-8);
+            assert!(rho(t, big_t) >= 0.5 / big_t - 1e-15);
+            assert!(rho(t, big_t) < rho_max_exact(big_t));
+        }
+        assert_eq!(rho(5.0, big_t), 0.0);
+        // Just before T, rho approaches the exact supremum, above the printed bound.
+        assert!((rho(5.0 - 1e-9, big_t) - rho_max_exact(big_t)).abs() < 1e-9);
+        assert!(rho_max_exact(big_t) > rho_max_printed(big_t));
+    }
+
+    #[test]
+    fn example1_bounds() {
+        // k = 3, T_o = 5: printed 0.3, exact 3 e / (5 (1 + e)) = 0.438635...
+        assert!((beta_printed(3, 5.0) - 0.3).abs() < 1e-15);
+        assert!((beta_exact(3, 5.0) - 0.438_635_147_2).abs() < 1e-9);
+        let enc = beta_exact_enclosure(3, &q_int(5));
+        assert!((enc.to_f64() - beta_exact(3, 5.0)).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,130 @@
+//! Exact Routh-Hurwitz test: decides, on rational coefficients, whether every root of a real
+//! polynomial lies in the open left half-plane.
+
+use crate::poly::Poly;
+use crate::rational::Q;
+use num_traits::{Signed, Zero};
+
+/// Outcome of the Routh-Hurwitz test.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Routh {
+    /// True when every root has a negative real part.
+    pub hurwitz: bool,
+    /// Sign changes in the first column (the number of roots in the open right half-plane when
+    /// no zero appears), or `None` when a zero pivot ended the test.
+    pub sign_changes: Option<usize>,
+    /// Row index (0 = leading row) where a zero pivot appeared, if any: a root on the imaginary
+    /// axis or a symmetric root pattern, which is not Hurwitz.
+    pub zero_pivot_row: Option<usize>,
+}
+
+impl Routh {
+    /// One-line explanation.
+    pub fn describe(&self) -> String {
+        match (self.hurwitz, self.sign_changes, self.zero_pivot_row) {
+            (true, _, _) => "Routh array: first column all positive".to_string(),
+            (false, _, Some(row)) => format!(
+                "Routh array: zero pivot in row {row} (root on or mirrored about the imaginary axis)"
+            ),
+            (false, Some(k), None) => {
+                format!("Routh array: {k} sign change(s) in the first column ({k} right-half-plane root(s))")
+            }
+            (false, None, None) => "Routh array: not Hurwitz".to_string(),
+        }
+    }
+}
+
+/// Runs the Routh-Hurwitz test on `poly` (ascending coefficients, any non-zero leading sign).
+/// Degree 0 (a non-zero constant) has no roots and counts as Hurwitz.
+pub fn routh_hurwitz(poly: &Poly) -> Routh {
+    let Some(n) = poly.degree() else {
+        return Routh { hurwitz: false, sign_changes: None, zero_pivot_row: Some(0) };
+    };
+    let sign = if poly.leading().is_negative() { -Q::from_integer(1.into()) } else { Q::from_integer(1.into()) };
+    // Descending coefficients a_0 s^n + a_1 s^{n-1} + ..., normalised to a_0 > 0.
+    let desc: Vec<Q> = (0..=n).rev().map(|k| poly.coeff(k) * &sign).collect();
+    let width = n / 2 + 1;
+    let row = |start: usize| -> Vec<Q> {
+        (0..width)
+            .map(|j| desc.get(start + 2 * j).cloned().unwrap_or_else(Q::zero))
+            .collect()
+    };
+    let mut prev = row(0);
+    let mut cur = row(1);
+    let mut first_column = vec![prev[0].clone()];
+    for r in 1..=n {
+        if cur[0].is_zero() {
+            return Routh { hurwitz: false, sign_changes: None, zero_pivot_row: Some(r) };
+        }
+        first_column.push(cur[0].clone());
+        let next: Vec<Q> = (0..width)
+            .map(|j| {
+                let a = prev.get(j + 1).cloned().unwrap_or_else(Q::zero);
+                let b = cur.get(j + 1).cloned().unwrap_or_else(Q::zero);
+                (&cur[0] * a - &prev[0] * b) / &cur[0]
+            })
+            .collect();
+        prev = cur;
+        cur = next;
+    }
+    let sign_changes = first_column
+        .windows(2)
+        .filter(|w| w[0].is_positive() != w[1].is_positive())
+        .count();
+    Routh { hurwitz: sign_changes == 0, sign_changes: Some(sign_changes), zero_pivot_row: None }
+}
+
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rational::{q_frac, q_int};
+
+    fn p(c: &[Q]) -> Poly {
+        Poly::new(c.to_vec())
+    }
+
+    #[test]
+    fn known_polynomials() {
+        // s^3 + 0.5 s^2 + 25 s + 5: 0.5 * 25 = 12.5 > 5 -> Hurwitz.
+        let ex1 = p(&[q_int(5), q_int(25), q_frac(1, 2), q_int(1)]);
+        assert!(routh_hurwitz(&ex1).hurwitz);
+        // s^3 + s^2 + s + 2: 1 * 1 < 2 -> two RHP roots.
+        let bad = p(&[q_int(2), q_int(1), q_int(1), q_int(1)]);
+        let r = routh_hurwitz(&bad);
+        assert!(!r.hurwitz);
+        assert_eq!(r.sign_changes, Some(2));
+        // s^2 + 1: roots on the imaginary axis.
+        let axis = p(&[q_int(1), q_int(0), q_int(1)]);
+        assert!(!routh_hurwitz(&axis).hurwitz);
+        // (s + 1)^8 is Hurwitz.
+        let eight = Poly::from_roots(&vec![q_int(-1); 8], &[]);
+        assert!(routh_hurwitz(&eight).hurwitz);
+        // s - 1 is not; s + 1 is; a constant is (no roots).
+        assert!(!routh_hurwitz(&p(&[q_int(-1), q_int(1)])).hurwitz);
+        assert!(routh_hurwitz(&p(&[q_int(1), q_int(1)])).hurwitz);
+        assert!(routh_hurwitz(&p(&[q_int(3)])).hurwitz);
+    }
+
+    #[test]
+    fn boundary_cases_are_exact() {
+        // s^3 + s^2 + 4 s + 4 = (s + 1)(s^2 + 4): marginal, must not pass.
+        let marginal = p(&[q_int(4), q_int(4), q_int(1), q_int(1)]);
+        assert!(!routh_hurwitz(&marginal).hurwitz);
+        // Nudge by 1e-30: now strictly Hurwitz (a_1 a_2 > a_3).
+        let eps = Q::new(1.into(), num_traits::pow(num_bigint::BigInt::from(10), 30));
+        let nudged = p(&[q_int(4), q_int(4) + eps, q_int(1), q_int(1)]);
+        assert!(routh_hurwitz(&nudged).hurwitz);
+    }
+
+    #[test]
+    fn agrees_with_roots_for_random_real_roots() {
+        // Products of (s - r) with r of either sign: Hurwitz iff all r < 0.
+        let roots_sets: [&[i64]; 5] = [&[-1, -2, -3], &[-1, 2], &[-5, -5, -5, -5], &[1], &[-1, -2, -3, -4, 5]];
+        for roots in roots_sets {
+            let qs: Vec<Q> = roots.iter().map(|&r| q_int(r)).collect();
+            let poly = Poly::from_roots(&qs, &[]);
+            assert_eq!(routh_hurwitz(&poly).hurwitz, roots.iter().all(|&r| r < 0), "{roots:?}");
+        }
+    }
+}
