@@ -1,1 +1,37 @@
-//! Simulation (placeholder, owned by the simulation work).
+//! Simulation: plants, disturbances, measurement noise, integrators, metrics, the closed-loop
+//! harness and baseline controllers (behind the `std` feature).
+//!
+//! ```
+//! use ftofc_runtime::sim::{baseline, simulate, Chain, Disturbance, SimConfig};
+//! // Example 1 plant, Gao's ADRC, 2 s.
+//! let plant = Chain::new(2, 1.0).unwrap();
+//! let mut ctl = baseline::adrc(2, 20.0, 4.0, 1e-3).unwrap();
+//! let cfg = SimConfig { record_every: 100, ..SimConfig::new(1e-3, 2.0) };
+//! let r = simulate(&plant, &mut ctl, &Disturbance::Example1, &[1.0, -1.0], &cfg).unwrap();
+//! assert_eq!(r.trajectory.len(), 20);
+//! assert!(r.metrics.j_x > 0.0);
+//! ```
+
+pub mod baseline;
+mod closed_loop;
+mod disturbance;
+mod error;
+mod integrate;
+mod metrics;
+mod noise;
+mod plant;
+pub mod rng;
+
+pub use closed_loop::{
+    simulate, simulate_observer, OutputFeedback, SimConfig, SimResult, StateObserver, Trajectory,
+    MAX_STEPS,
+};
+pub use disturbance::{Disturbance, DISTURBANCE_KINDS};
+pub use error::SimError;
+pub use integrate::Integrator;
+pub use metrics::{Metrics, MetricsAccumulator, DEFAULT_TOL};
+pub use noise::BandLimitedWhite;
+pub use plant::{
+    Chain, Example3, Manipulator, ManipulatorParams, ModelKind, Plant, PlantModel, MAX_ORDER,
+    MAX_STATES, MODEL_NAMES,
+};

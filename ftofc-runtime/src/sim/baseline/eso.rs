@@ -1,0 +1,192 @@
+//! Extended state observers with constant gains: linear and bi-limit (fixed-time).
+
+use super::law::binomial;
+use crate::sim::error::{positive, SimError};
+use crate::sim::plant::MAX_STATES;
+
+/// Output-error injection `phi_i(e)` of an [`Eso`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Injection {
+    /// `phi_i(e) = e`.
+    Linear,
+    /// Bi-limit homogeneous (SPEC section 7):
+    /// `phi_i(e) = (|e|^{a_i} + |e|^{b_i}) sgn(e)`, `a_i = i a - (i - 1)`, `b_i = i b - (i - 1)`,
+    /// with `a` in `(1 - 1/n, 1)` and `b` in `(1, 1 + 1/n)`. `a = b = 1` gives `2 e`.
+    BiLimit {
+        /// Low-degree exponent base `a`.
+        a: f64,
+        /// High-degree exponent base `b`.
+        b: f64,
+    },
+}
+
+/// ESO of order `n = p + 1` for `xi_p' = u + Delta`, discretised by explicit Euler:
+///
+/// `xih_i' = xih_{i+1} + [i = p] u + l_i phi_i(y - xih_1)`, `xih_{n}' = l_n phi_n(y - xih_1)`.
+///
+/// Starts (and resets) at `xih = 0`, like the paper's observers.
+///
+/// ```
+/// use ftofc_runtime::sim::baseline::Eso;
+/// let mut o = Eso::linear_bandwidth(1, 10.0, 1e-3).unwrap();
+/// assert_eq!(o.gains(), &[20.0, 100.0]);
+/// o.update(1.0, 0.0);
+/// assert_eq!(o.state(), &[0.02, 0.1]);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Eso {
+    p: usize,
+    dt: f64,
+    gains: Vec<f64>,
+    injection: Injection,
+    exp_a: Vec<f64>,
+    exp_b: Vec<f64>,
+    xh: Vec<f64>,
+}
+
+fn check_p(p: usize) -> Result<usize, SimError> {
+    if (1..=MAX_STATES).contains(&p) {
+        Ok(p)
+    } else {
+        Err(SimError::Invalid {
+            field: "p",
+            value: p as f64,
+            rule: "must be an integer in 1..=8",
+        })
+    }
+}
+
+/// `l_i = binom(n, i) w0^i`, the coefficients of `(s + w0)^n`.
+fn bandwidth_gains(n: usize, w0: f64) -> Vec<f64> {
+    (1..=n)
+        .map(|i| binomial(n, i) * w0.powi(i as i32))
+        .collect()
+}
+
+impl Eso {
+    /// General constructor: `gains = (l_1..l_n)` with `n = p + 1` (finite, `> 0`), step `dt > 0`.
+    pub fn new(gains: Vec<f64>, injection: Injection, dt: f64) -> Result<Self, SimError> {
+        if gains.len() < 2 {
+            return Err(SimError::Length {
+                field: "observer.L",
+                expected: 2,
+                got: gains.len(),
+            });
+        }
+        let p = check_p(gains.len() - 1)?;
+        let n = p + 1;
+        for &l in &gains {
+            positive("observer.L", l)?;
+        }
+        let dt = positive("dt", dt)?;
+        let (a, b) = match injection {
+            Injection::Linear => (1.0, 1.0),
+            Injection::BiLimit { a, b } => {
+                let lo = 1.0 - 1.0 / n as f64;
+                let hi = 1.0 + 1.0 / n as f64;
+                // a = b = 1 (linear limit) is allowed so the two can be compared exactly.
+                if !(a > lo && a <= 1.0) {
+                    return Err(SimError::Invalid {
+                        field: "observer.a",
+                        value: a,
+                        rule: "must be in (1 - 1/n, 1], n = p + 1",
+                    });
+                }
+                if !(b >= 1.0 && b < hi) {
+                    return Err(SimError::Invalid {
+                        field: "observer.b",
+                        value: b,
+                        rule: "must be in [1, 1 + 1/n), n = p + 1",
+                    });
+                }
+                (a, b)
+            }
+        };
+        let exp = |c: f64| (1..=n).map(|i| i as f64 * c - (i - 1) as f64).collect();
+        Ok(Self {
+            p,
+            dt,
+            gains,
+            injection,
+            exp_a: exp(a),
+            exp_b: exp(b),
+            xh: vec![0.0; n],
+        })
+    }
+
+    /// Linear ESO with bandwidth `w0` (rad/s): all observer poles at `-w0`.
+    pub fn linear_bandwidth(p: usize, w0: f64, dt: f64) -> Result<Self, SimError> {
+        let n = check_p(p)? + 1;
+        let w0 = positive("observer.w0", w0)?;
+        Self::new(bandwidth_gains(n, w0), Injection::Linear, dt)
+    }
+
+    /// Bi-limit fixed-time ESO with default exponents `a = 1 - 1/(2n)`, `b = 1 + 1/(2n)` and
+    /// gains `k_i = binom(n, i) w0^i / 2`.
+    ///
+    /// Fairness: since `a + b = 2`, the slope of `phi_i` at `|e| = 1` is `a_i + b_i = 2`, so at
+    /// unit error this observer has exactly the linear ESO's bandwidth-`w0` gains; it is faster
+    /// for large errors and (finite-time) for small ones.
+    pub fn fixed_time_bandwidth(p: usize, w0: f64, dt: f64) -> Result<Self, SimError> {
+        let n = check_p(p)? + 1;
+        let w0 = positive("observer.w0", w0)?;
+        let gains = bandwidth_gains(n, w0)
+            .into_iter()
+            .map(|l| 0.5 * l)
+            .collect();
+        let h = 0.5 / n as f64;
+        Self::new(
+            gains,
+            Injection::BiLimit {
+                a: 1.0 - h,
+                b: 1.0 + h,
+            },
+            dt,
+        )
+    }
+
+    /// Relative degree `p`.
+    pub fn relative_degree(&self) -> usize {
+        self.p
+    }
+    /// Gains `l_1..l_n`.
+    pub fn gains(&self) -> &[f64] {
+        &self.gains
+    }
+    /// The injection.
+    pub fn injection(&self) -> Injection {
+        self.injection
+    }
+    /// Step `dt` in s.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+    /// Estimates `xih_1..xih_n`.
+    pub fn state(&self) -> &[f64] {
+        &self.xh
+    }
+    /// Sets the estimates to 0.
+    pub fn reset(&mut self) {
+        self.xh.fill(0.0);
+    }
+
+    /// One explicit Euler step with measurement `y` and applied normalised input `u`.
+    #[inline]
+    pub fn update(&mut self, y: f64, u: f64) {
+        let e = y - self.xh[0];
+        let n = self.p + 1;
+        // Ascending in-place update: xh[i] uses xh[i + 1], not yet overwritten.
+        for i in 0..n {
+            let phi = match self.injection {
+                Injection::Linear => e,
+                Injection::BiLimit { .. } => {
+                    let m = e.abs();
+                    (m.powf(self.exp_a[i]) + m.powf(self.exp_b[i])).copysign(e)
+                }
+            };
+            let next = if i + 1 < n { self.xh[i + 1] } else { 0.0 };
+            let input = if i + 1 == self.p { u } else { 0.0 };
+            self.xh[i] += self.dt * (next + input + self.gains[i] * phi);
+        }
+    }
+}

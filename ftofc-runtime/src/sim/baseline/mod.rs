@@ -1,0 +1,133 @@
+//! Baseline observers and controllers for comparisons, run in the same harness as the FT-OFC.
+//!
+//! - [`Eso`]: extended state observer with linear (bandwidth) or bi-limit homogeneous
+//!   fixed-time injection (SPEC section 7),
+//! - [`ControlLaw`]: the SPEC section 5 output-feedback law with constant gains (`rho = 0`)
+//!   and Gao's ADRC PD law,
+//! - [`EsoController`]: any `Eso` + any `ControlLaw`; constructors [`linear_eso_sliding`],
+//!   [`adrc`], [`fixed_time_eso_sliding`],
+//! - [`QuasiContinuous3Smc`]: third-order sliding-mode controller with Levant's arbitrary-order
+//!   differentiator [`LevantDifferentiator`] (Example 2's comparison).
+//!
+//! Fair comparison: [`matched_bandwidth`] turns an observer polynomial
+//! `s^n + L_1 s^{n-1} + ... + L_n` into the bandwidth `w0 = L_n^{1/n}` of the repeated-pole
+//! polynomial `(s + w0)^n` with the same product of poles (same constant coefficient).
+//! All baselines are discretised by explicit Euler at their `dt`, like the generated code.
+
+mod eso;
+mod law;
+mod smc;
+
+pub use eso::{Eso, Injection};
+pub use law::{binomial, ControlLaw, PdLaw, SlidingLaw};
+pub use smc::{LevantDifferentiator, QuasiContinuous3Smc, SmcParams};
+
+use super::closed_loop::{OutputFeedback, StateObserver};
+use super::error::SimError;
+
+/// `w0 = L_n^{1/n}`: the bandwidth whose `(s + w0)^n` has the same constant coefficient (pole
+/// product) as `s^n + L_1 s^{n-1} + ... + L_n`.
+///
+/// ```
+/// use ftofc_runtime::sim::baseline::matched_bandwidth;
+/// // (s + 2)^3 = s^3 + 6 s^2 + 12 s + 8
+/// assert!((matched_bandwidth(&[6.0, 12.0, 8.0]).unwrap() - 2.0).abs() < 1e-12);
+/// ```
+pub fn matched_bandwidth(l: &[f64]) -> Result<f64, SimError> {
+    let ln = *l.last().ok_or(SimError::Length {
+        field: "observer.L",
+        expected: 2,
+        got: 0,
+    })?;
+    let ln = super::error::positive("observer.L", ln)?;
+    Ok(ln.powf(1.0 / l.len() as f64))
+}
+
+/// An [`Eso`] closed by a [`ControlLaw`]: `u_k = law(y_k, xih_k)`, then the observer
+/// advances with `(y_k, u_k)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EsoController {
+    /// The observer.
+    pub observer: Eso,
+    /// The control law.
+    pub law: ControlLaw,
+}
+
+impl EsoController {
+    /// Pairs an observer with a law of the same relative degree `p`.
+    pub fn new(observer: Eso, law: ControlLaw) -> Result<Self, SimError> {
+        if observer.relative_degree() != law.relative_degree() {
+            return Err(SimError::Length {
+                field: "controller.a",
+                expected: observer.relative_degree(),
+                got: law.relative_degree(),
+            });
+        }
+        Ok(Self { observer, law })
+    }
+}
+
+impl OutputFeedback for EsoController {
+    #[inline]
+    fn step(&mut self, y: f64) -> f64 {
+        let u = self.law.control(y, self.observer.state());
+        self.observer.update(y, u);
+        u
+    }
+    fn estimates(&self, out: &mut [f64]) {
+        let s = self.observer.state();
+        out[..s.len()].copy_from_slice(s);
+    }
+    fn reset(&mut self) {
+        self.observer.reset();
+    }
+}
+
+impl StateObserver for Eso {
+    #[inline]
+    fn observe(&mut self, y: f64, u: f64) {
+        self.update(y, u);
+    }
+    fn estimates(&self, out: &mut [f64]) {
+        let s = self.state();
+        out[..s.len()].copy_from_slice(s);
+    }
+    fn reset(&mut self) {
+        Eso::reset(self);
+    }
+}
+
+/// Linear ESO with bandwidth `w0` (`l_i = binom(n, i) w0^i`) + SPEC section 5 law, `rho = 0`.
+///
+/// ```
+/// use ftofc_runtime::sim::baseline::{linear_eso_sliding, SlidingLaw};
+/// let law = SlidingLaw::new(vec![1.0], 2.0, 25.0, 0.0).unwrap(); // Example 1's a1, k2, theta
+/// let c = linear_eso_sliding(10.0, 1e-4, law).unwrap();
+/// assert_eq!(c.observer.gains(), &[30.0, 300.0, 1000.0]);
+/// ```
+pub fn linear_eso_sliding(w0: f64, dt: f64, law: SlidingLaw) -> Result<EsoController, SimError> {
+    let p = law.relative_degree();
+    EsoController::new(Eso::linear_bandwidth(p, w0, dt)?, ControlLaw::Sliding(law))
+}
+
+/// Gao's linear ADRC: LESO of bandwidth `w0` + `u = -sum k_i xih_i - xih_{p+1}` with the PD
+/// gains of `(s + wc)^p` (for `p = 2`: `kp = wc^2`, `kd = 2 wc`), reference 0 in error coordinates.
+pub fn adrc(p: usize, w0: f64, wc: f64, dt: f64) -> Result<EsoController, SimError> {
+    EsoController::new(
+        Eso::linear_bandwidth(p, w0, dt)?,
+        ControlLaw::Pd(PdLaw::bandwidth(p, wc)?),
+    )
+}
+
+/// Bi-limit fixed-time ESO (see [`Eso::fixed_time_bandwidth`]) + SPEC section 5 law, `rho = 0`.
+pub fn fixed_time_eso_sliding(
+    w0: f64,
+    dt: f64,
+    law: SlidingLaw,
+) -> Result<EsoController, SimError> {
+    let p = law.relative_degree();
+    EsoController::new(
+        Eso::fixed_time_bandwidth(p, w0, dt)?,
+        ControlLaw::Sliding(law),
+    )
+}

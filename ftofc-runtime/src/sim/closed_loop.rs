@@ -1,0 +1,395 @@
+//! The simulation harness: a plant against an output-feedback controller (closed loop) or an
+//! observer fed a given input (open loop, Fig. 1), with recording and metrics.
+//!
+//! Step `k` (time `t_k = k dt`, never accumulated):
+//! 1. `y_k = h(t_k, x_k) + n(t_k)` (noise only on the measurement),
+//! 2. record `xih_k` (estimates *before* the controller consumes `y_k`), `e_k = xi_k - xih_k`,
+//! 3. `u_k = controller.step(y_k)` (or the given input), `u_plant = u_k / b0`,
+//! 4. metrics and (every `record_every` steps) a trajectory row for sample `k`,
+//! 5. `x_{k+1}` by the chosen [`Integrator`] with `u_plant` held over the step.
+//!
+//! Samples `k = 0..N-1` with `N = round(t_final / dt)` are recorded; nothing allocates per step
+//! except pushing rows into storage reserved up front.
+
+use std::io::{self, Write};
+
+use super::disturbance::Disturbance;
+use super::error::{positive, SimError};
+use super::integrate::Integrator;
+use super::metrics::{Metrics, MetricsAccumulator, DEFAULT_TOL};
+use super::noise::{BandLimitedWhite, NoiseSampler};
+use super::plant::{Plant, MAX_ORDER, MAX_STATES};
+
+/// An observer-based output-feedback controller stepped once per sample.
+///
+/// The macro-generated FT-OFC types and the [`baseline`](super::baseline) controllers
+/// implement it. `step` must use the controller's own fixed `dt`, which must equal the
+/// harness's [`SimConfig::dt`].
+pub trait OutputFeedback {
+    /// Consumes the measurement `y_k` (error coordinates), returns the normalised control
+    /// `u_k` (so that `xi_p' = u + Delta`) and advances the internal observer to `k + 1`.
+    fn step(&mut self, y: f64) -> f64;
+    /// Writes the current estimates `(xih_1, ..., xih_{p+1})` into `out[..p+1]`.
+    fn estimates(&self, out: &mut [f64]);
+    /// Returns to the initial state (time 0, initial estimates).
+    fn reset(&mut self);
+}
+
+/// An observer driven by a known input, for open-loop runs (Fig. 1).
+pub trait StateObserver {
+    /// Consumes `y_k` and the applied normalised input `u_k`; advances to `k + 1`.
+    fn observe(&mut self, y: f64, u: f64);
+    /// Writes the current estimates `(xih_1, ..., xih_{p+1})` into `out[..p+1]`.
+    fn estimates(&self, out: &mut [f64]);
+    /// Returns to the initial state.
+    fn reset(&mut self);
+}
+
+/// Run settings.
+///
+/// ```
+/// use ftofc_runtime::sim::SimConfig;
+/// let c = SimConfig::new(1e-4, 10.0);
+/// assert_eq!(c.steps().unwrap(), 100_000);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimConfig {
+    /// Step `dt` in s (`> 0`), also the controller's sampling period.
+    pub dt: f64,
+    /// Final time `t_f` in s (`> 0`); `N = round(t_f / dt)` samples.
+    pub t_final: f64,
+    /// Record one trajectory row every this many steps (`>= 1`; default 1).
+    pub record_every: usize,
+    /// Plant integrator (default explicit Euler, the paper's).
+    pub integrator: Integrator,
+    /// Optional measurement noise on `y`.
+    pub noise: Option<BandLimitedWhite>,
+    /// Tolerance of the observer convergence time (default 0.05).
+    pub tol: f64,
+}
+
+/// Largest accepted number of steps (guards against `t_final / dt` typos).
+pub const MAX_STEPS: usize = 1 << 32;
+
+impl SimConfig {
+    /// Euler, no noise, every step recorded, `tol = 0.05`.
+    pub fn new(dt: f64, t_final: f64) -> Self {
+        Self {
+            dt,
+            t_final,
+            record_every: 1,
+            integrator: Integrator::Euler,
+            noise: None,
+            tol: DEFAULT_TOL,
+        }
+    }
+
+    /// Validates the settings and returns `N`.
+    pub fn steps(&self) -> Result<usize, SimError> {
+        let dt = positive("dt", self.dt)?;
+        let tf = positive("plant.t_final", self.t_final)?;
+        positive("tol", self.tol)?;
+        if self.record_every == 0 {
+            return Err(SimError::Invalid {
+                field: "every",
+                value: 0.0,
+                rule: "must be >= 1",
+            });
+        }
+        if let Some(n) = &self.noise {
+            n.validate()?;
+        }
+        let n = (tf / dt).round();
+        if !(n >= 1.0 && n <= MAX_STEPS as f64) {
+            return Err(SimError::Invalid {
+                field: "plant.t_final",
+                value: tf,
+                rule: "t_final / dt must round to a step count in 1..=2^32",
+            });
+        }
+        Ok(n as usize)
+    }
+}
+
+/// Recorded samples: one row per recorded step, laid out as
+/// `t, y, u, x1..x{nx}, xh1..xh{p+1}, e1..e{p+1}`.
+///
+/// `y` is the (noisy) measurement the controller saw, `u` the normalised control, `e` the true
+/// estimation error `xi - xih` (with `xi_{p+1} = Delta`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    state_dim: usize,
+    order: usize,
+    data: Vec<f64>,
+}
+
+impl Trajectory {
+    fn new(state_dim: usize, order: usize, rows: usize) -> Self {
+        let mut data = Vec::new();
+        data.reserve_exact(rows * (3 + state_dim + 2 * order));
+        Self {
+            state_dim,
+            order,
+            data,
+        }
+    }
+
+    /// Plant state dimension `nx`.
+    pub fn state_dim(&self) -> usize {
+        self.state_dim
+    }
+    /// Observer order `p + 1`.
+    pub fn order(&self) -> usize {
+        self.order
+    }
+    /// Values per row: `3 + nx + 2 (p + 1)`.
+    pub fn row_len(&self) -> usize {
+        3 + self.state_dim + 2 * self.order
+    }
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.data.len() / self.row_len()
+    }
+    /// `true` if no row was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.data.is_empty()
+    }
+    /// Row `i` (panics if `i >= len()`, like slice indexing).
+    pub fn row(&self, i: usize) -> &[f64] {
+        let w = self.row_len();
+        &self.data[i * w..(i + 1) * w]
+    }
+    /// Iterator over rows.
+    pub fn rows(&self) -> impl Iterator<Item = &[f64]> {
+        self.data.chunks_exact(self.row_len())
+    }
+    /// Column names: `t, y, u, x1.., xh1.., e1..`.
+    pub fn header(&self) -> Vec<String> {
+        let mut h: Vec<String> = ["t", "y", "u"].iter().map(|s| s.to_string()).collect();
+        h.extend((1..=self.state_dim).map(|i| format!("x{i}")));
+        h.extend((1..=self.order).map(|i| format!("xh{i}")));
+        h.extend((1..=self.order).map(|i| format!("e{i}")));
+        h
+    }
+    /// Index of the column called `name` (see [`Trajectory::header`]).
+    pub fn column_index(&self, name: &str) -> Option<usize> {
+        self.header().iter().position(|h| h == name)
+    }
+    /// All values of column `j`.
+    pub fn column(&self, j: usize) -> Vec<f64> {
+        self.rows().map(|r| r[j]).collect()
+    }
+    /// Writes a CSV with [`Trajectory::header`] and all rows (shortest round-trip decimals).
+    pub fn write_csv<W: Write>(&self, mut w: W) -> io::Result<()> {
+        writeln!(w, "{}", self.header().join(","))?;
+        for r in self.rows() {
+            let mut first = true;
+            for v in r {
+                if !first {
+                    w.write_all(b",")?;
+                }
+                first = false;
+                write!(w, "{v}")?;
+            }
+            w.write_all(b"\n")?;
+        }
+        Ok(())
+    }
+}
+
+/// Trajectory and metrics of one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimResult {
+    /// Recorded rows.
+    pub trajectory: Trajectory,
+    /// Indices over all samples.
+    pub metrics: Metrics,
+}
+
+/// Runs `plant` in closed loop with `controller` from `x0` (calls `controller.reset()` first).
+///
+/// ```
+/// use ftofc_runtime::sim::{simulate, Chain, Disturbance, OutputFeedback, SimConfig};
+/// /// `u = -y` on `x' = u`: `x_k = (1 - dt)^k`.
+/// struct P;
+/// impl OutputFeedback for P {
+///     fn step(&mut self, y: f64) -> f64 { -y }
+///     fn estimates(&self, out: &mut [f64]) { out[..2].fill(0.0) }
+///     fn reset(&mut self) {}
+/// }
+/// let plant = Chain::new(1, 1.0).unwrap();
+/// let r = simulate(&plant, &mut P, &Disturbance::None, &[1.0], &SimConfig::new(0.1, 1.0)).unwrap();
+/// assert!((r.trajectory.row(9)[3] - 0.9f64.powi(9)).abs() < 1e-15);
+/// ```
+pub fn simulate<P, C>(
+    plant: &P,
+    controller: &mut C,
+    disturbance: &Disturbance,
+    x0: &[f64],
+    config: &SimConfig,
+) -> Result<SimResult, SimError>
+where
+    P: Plant + ?Sized,
+    C: OutputFeedback + ?Sized,
+{
+    controller.reset();
+    run(
+        plant,
+        &mut ClosedDriver(controller),
+        disturbance,
+        x0,
+        config,
+    )
+}
+
+/// Runs `plant` open loop under the normalised input `input(t)` while `observer` watches
+/// `(y, u)` (calls `observer.reset()` first). The plant receives `input(t) / b0`.
+pub fn simulate_observer<P, O, F>(
+    plant: &P,
+    observer: &mut O,
+    disturbance: &Disturbance,
+    x0: &[f64],
+    input: F,
+    config: &SimConfig,
+) -> Result<SimResult, SimError>
+where
+    P: Plant + ?Sized,
+    O: StateObserver + ?Sized,
+    F: FnMut(f64) -> f64,
+{
+    observer.reset();
+    run(
+        plant,
+        &mut OpenDriver { observer, input },
+        disturbance,
+        x0,
+        config,
+    )
+}
+
+/// What produces `u_k` in the loop; lets closed and open loop share one implementation.
+trait Driver {
+    fn estimates(&self, out: &mut [f64]);
+    fn act(&mut self, t: f64, y: f64) -> f64;
+}
+
+struct ClosedDriver<'a, C: ?Sized>(&'a mut C);
+
+impl<C: OutputFeedback + ?Sized> Driver for ClosedDriver<'_, C> {
+    #[inline]
+    fn estimates(&self, out: &mut [f64]) {
+        self.0.estimates(out)
+    }
+    #[inline]
+    fn act(&mut self, _t: f64, y: f64) -> f64 {
+        self.0.step(y)
+    }
+}
+
+struct OpenDriver<'a, O: ?Sized, F> {
+    observer: &'a mut O,
+    input: F,
+}
+
+impl<O: StateObserver + ?Sized, F: FnMut(f64) -> f64> Driver for OpenDriver<'_, O, F> {
+    #[inline]
+    fn estimates(&self, out: &mut [f64]) {
+        self.observer.estimates(out)
+    }
+    #[inline]
+    fn act(&mut self, t: f64, y: f64) -> f64 {
+        let u = (self.input)(t);
+        self.observer.observe(y, u);
+        u
+    }
+}
+
+fn run<P, D>(
+    plant: &P,
+    driver: &mut D,
+    disturbance: &Disturbance,
+    x0: &[f64],
+    config: &SimConfig,
+) -> Result<SimResult, SimError>
+where
+    P: Plant + ?Sized,
+    D: Driver,
+{
+    let steps = config.steps()?;
+    disturbance.validate()?;
+    let nx = plant.state_dim();
+    let p = plant.relative_degree();
+    let n = p + 1;
+    debug_assert!(nx <= MAX_STATES && n <= MAX_ORDER);
+    if x0.len() != nx {
+        return Err(SimError::Length {
+            field: "plant.x0",
+            expected: nx,
+            got: x0.len(),
+        });
+    }
+    for &v in x0 {
+        super::error::finite("plant.x0", v)?;
+    }
+    let b0 = plant.nominal_gain();
+    let dt = config.dt;
+    let every = config.record_every;
+    let mut x = [0.0; MAX_STATES];
+    x[..nx].copy_from_slice(x0);
+    let mut xh = [0.0; MAX_ORDER];
+    let mut xi = [0.0; MAX_ORDER];
+    let mut e = [0.0; MAX_ORDER];
+    let mut noise = config.noise.map(NoiseSampler::new);
+    let mut traj = Trajectory::new(nx, n, steps.div_ceil(every));
+    let mut acc = MetricsAccumulator::new(dt, config.tol);
+    for k in 0..steps {
+        let t = k as f64 * dt;
+        let d = disturbance.value(t);
+        // Euler asks for d(t) again; reuse it instead of recomputing sin/cos.
+        let d_of = |s: f64| if s == t { d } else { disturbance.value(s) };
+        let y_clean = plant.output(t, &x[..nx]);
+        let y = match noise.as_mut() {
+            Some(s) => y_clean + s.value(t),
+            None => y_clean,
+        };
+        driver.estimates(&mut xh[..n]);
+        let u = driver.act(t, y);
+        if !u.is_finite() {
+            return Err(SimError::NonFinite {
+                what: "control u",
+                t,
+            });
+        }
+        let u_plant = u / b0;
+        plant.extended_state(t, &x[..nx], u_plant, d, &mut xi[..n]);
+        for i in 0..n {
+            e[i] = xi[i] - xh[i];
+        }
+        if !e[..n].iter().all(|v| v.is_finite()) {
+            return Err(SimError::NonFinite {
+                what: "estimates",
+                t,
+            });
+        }
+        acc.push(t, &x[..nx], u, &e[..n]);
+        if k % every == 0 {
+            traj.data.extend_from_slice(&[t, y, u]);
+            traj.data.extend_from_slice(&x[..nx]);
+            traj.data.extend_from_slice(&xh[..n]);
+            traj.data.extend_from_slice(&e[..n]);
+        }
+        config
+            .integrator
+            .step(plant, t, dt, u_plant, d_of, &mut x[..nx]);
+        if !x[..nx].iter().all(|v| v.is_finite()) {
+            return Err(SimError::NonFinite {
+                what: "plant state",
+                t: t + dt,
+            });
+        }
+    }
+    Ok(SimResult {
+        trajectory: traj,
+        metrics: acc.finish(),
+    })
+}

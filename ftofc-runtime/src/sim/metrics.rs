@@ -1,0 +1,108 @@
+//! Performance indices of SPEC section 6: `J_x`, `J_u`, `J_e`, observer convergence time, peak `|u|`.
+
+/// Summary of one run over the samples `t_k = k dt`, `k = 0..N-1`.
+///
+/// Integrals use the left rectangle rule `sum_k f(t_k) dt`; the `sum_*` fields are the plain
+/// sums `sum_k f(t_k)` (the paper's printed magnitudes look like these), so `j = sum * dt`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Metrics {
+    /// `J_x = int x^T x dt` over the plant state.
+    pub j_x: f64,
+    /// `J_u = int u^2 dt` over the (normalised) control.
+    pub j_u: f64,
+    /// `J_e = int e^T e dt`, `e = (xi_1 - xih_1, ..., Delta - xih_{p+1})`.
+    pub j_e: f64,
+    /// `sum_k x_k^T x_k`.
+    pub sum_x: f64,
+    /// `sum_k u_k^2`.
+    pub sum_u: f64,
+    /// `sum_k e_k^T e_k`.
+    pub sum_e: f64,
+    /// `max_k |u_k|`.
+    pub peak_u: f64,
+    /// First sample time after which `|e_i| <= tol` for all `i` and all later samples;
+    /// `None` if the last sample still violates it.
+    pub convergence_time: Option<f64>,
+    /// Tolerance used for `convergence_time`.
+    pub tol: f64,
+    /// Number of samples `N`.
+    pub samples: usize,
+}
+
+/// Default tolerance of the observer convergence time (SPEC/issue: 0.05).
+pub const DEFAULT_TOL: f64 = 0.05;
+
+/// Accumulates [`Metrics`] one sample at a time, without allocating.
+///
+/// ```
+/// use ftofc_runtime::sim::MetricsAccumulator;
+/// let mut m = MetricsAccumulator::new(0.5, 0.05);
+/// m.push(0.0, &[1.0], 2.0, &[1.0]);
+/// m.push(0.5, &[1.0], -3.0, &[0.0]);
+/// let r = m.finish();
+/// assert_eq!((r.j_x, r.sum_u, r.peak_u), (1.0, 13.0, 3.0));
+/// assert_eq!(r.convergence_time, Some(0.5));
+/// ```
+#[derive(Debug, Clone)]
+pub struct MetricsAccumulator {
+    dt: f64,
+    tol: f64,
+    sum_x: f64,
+    sum_u: f64,
+    sum_e: f64,
+    peak_u: f64,
+    samples: usize,
+    /// Time of the first sample after the latest violating one (`Some(t0)` if none violated).
+    settled_since: Option<f64>,
+    last_violated: bool,
+}
+
+impl MetricsAccumulator {
+    /// New accumulator for step `dt` (s) and convergence tolerance `tol`.
+    pub fn new(dt: f64, tol: f64) -> Self {
+        Self {
+            dt,
+            tol,
+            sum_x: 0.0,
+            sum_u: 0.0,
+            sum_e: 0.0,
+            peak_u: 0.0,
+            samples: 0,
+            settled_since: None,
+            last_violated: true,
+        }
+    }
+
+    /// Adds the sample at time `t` with state `x`, control `u` and estimation error `e`.
+    #[inline]
+    pub fn push(&mut self, t: f64, x: &[f64], u: f64, e: &[f64]) {
+        self.sum_x += x.iter().map(|v| v * v).sum::<f64>();
+        self.sum_u += u * u;
+        self.sum_e += e.iter().map(|v| v * v).sum::<f64>();
+        self.peak_u = self.peak_u.max(u.abs());
+        self.samples += 1;
+        let violated = e.iter().any(|v| v.is_nan() || v.abs() > self.tol);
+        if violated {
+            self.settled_since = None;
+        } else if self.last_violated {
+            self.settled_since = Some(t);
+        }
+        self.last_violated = violated;
+    }
+
+    /// The indices so far.
+    pub fn finish(&self) -> Metrics {
+        Metrics {
+            j_x: self.sum_x * self.dt,
+            j_u: self.sum_u * self.dt,
+            j_e: self.sum_e * self.dt,
+            sum_x: self.sum_x,
+            sum_u: self.sum_u,
+            sum_e: self.sum_e,
+            peak_u: self.peak_u,
+            convergence_time: self.settled_since,
+            tol: self.tol,
+            samples: self.samples,
+        }
+    }
+}
