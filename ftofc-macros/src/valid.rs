@@ -1,0 +1,122 @@
+//! Checking the parsed arguments and the item, producing the model `expand` works from.
+
+use crate::attr::{Args, FloatTy};
+
+/// Largest supported relative degree (keep equal to `ftofc_runtime::MAX_P`).
+pub const MAX_P: u64 = 8;
+
+/// Gains designed and verified at compile time (`spec = "..."`), ready to embed.
+#[cfg_attr(not(feature = "spec"), allow(dead_code))]
+pub struct Embedded {
+    /// Absolute path of the spec file (tracked with `include_bytes!` for rebuilds).
+    pub path: String,
+    /// The spec path as written, for documentation.
+    pub shown: String,
+    /// Design parameter `m`.
+    pub m: usize,
+    /// Sample period (s).
+    pub dt: f64,
+    /// Observer `T_o` (s) and weight.
+    pub t_o: f64,
+    /// Observer weight `w_o`.
+    pub w_o: f64,
+    /// `L_1..L_n`.
+    pub l: Vec<f64>,
+    /// Gain polynomial coefficients.
+    pub polys: Vec<Vec<f64>>,
+    /// Controller `T_c` (s).
+    pub t_c: f64,
+    /// Controller weight `w_c`.
+    pub w_c: f64,
+    /// `a_1..a_{p-1}`.
+    pub a: Vec<f64>,
+    /// `k2`.
+    pub k2: f64,
+    /// `theta`.
+    pub theta: f64,
+    /// `phi`.
+    pub phi: f64,
+    /// `b0`.
+    pub b0: f64,
+    /// Output limits.
+    pub u_min: Option<f64>,
+    /// Output limits.
+    pub u_max: Option<f64>,
+}
+
+/// Everything `expand` needs, already checked.
+pub struct Model {
+    /// Relative degree `p` in `1..=8`.
+    pub p: usize,
+    /// Float type.
+    pub float: FloatTy,
+    /// The user's unit struct (attributes, visibility, name kept).
+    pub item: syn::ItemStruct,
+    /// Compile-time design, when `spec = "..."` was given.
+    pub embedded: Option<Embedded>,
+}
+
+/// Validates the arguments and the item.
+pub fn validate(args: Args, item: syn::ItemStruct) -> syn::Result<Model> {
+    let mut errors: Option<syn::Error> = None;
+    let mut push = |e: syn::Error| match &mut errors {
+        Some(all) => all.combine(e),
+        None => errors = Some(e),
+    };
+    let p = match args.p {
+        Some((v, _)) if (1..=MAX_P).contains(&v) => usize::try_from(v).ok(),
+        Some((v, span)) => {
+            push(syn::Error::new(
+                span,
+                format!("p must be in 1..=8 (relative degree), got {v}"),
+            ));
+            None
+        }
+        None => {
+            push(syn::Error::new(
+                args.span,
+                "missing `p = N` (relative degree, 1..=8)",
+            ));
+            None
+        }
+    };
+    if !matches!(item.fields, syn::Fields::Unit) {
+        push(syn::Error::new_spanned(
+            &item.fields,
+            "#[ftofc] expects a unit struct (`pub struct Loop;`); it generates the fields",
+        ));
+    }
+    if !item.generics.params.is_empty() || item.generics.where_clause.is_some() {
+        push(syn::Error::new_spanned(
+            &item.generics,
+            "#[ftofc] expects a struct without generics",
+        ));
+    }
+    if let Some(e) = errors {
+        return Err(e);
+    }
+    let p = p.unwrap_or(1);
+    let embedded = match &args.spec {
+        None => None,
+        Some(lit) => Some(load_spec(lit, p, args.float)?),
+    };
+    Ok(Model {
+        p,
+        float: args.float,
+        item,
+        embedded,
+    })
+}
+
+#[cfg(feature = "spec")]
+fn load_spec(lit: &syn::LitStr, p: usize, float: FloatTy) -> syn::Result<Embedded> {
+    crate::spec::load(lit, p, float)
+}
+
+#[cfg(not(feature = "spec"))]
+fn load_spec(lit: &syn::LitStr, _p: usize, _float: FloatTy) -> syn::Result<Embedded> {
+    Err(syn::Error::new_spanned(
+        lit,
+        "`spec = \"...\"` needs feature `spec` of ftofc-runtime (the compile-time design library)",
+    ))
+}
