@@ -1,1 +1,24 @@
-//! Lyapunov certificates (placeholder, owned by the certificates work).
+//! Lyapunov certificates: found by semidefinite programming (Clarabel), then re-verified in
+//! exact rational arithmetic, so a certificate is reported as verified only when the inequality
+//! holds exactly for the matrix that is reported.
+//!
+//! What this module decides (SPEC sections 3-5):
+//! - [`controller_certificate`]: Theorem 1 / Corollary 1, `P >= I` with
+//!   `A_t(rho)^T P + P A_t(rho) <= -alpha I` at `rho = 0` and `rho = rho_max`.
+//! - [`observer_certificate`]: Remark 4, `P >= I` with `A_o^T P + P A_o + 2 beta P <= -eps I` at
+//!   `beta = beta_o`, and the largest `beta*` for which such a certificate is found.
+//! - [`theta_bound`]: an invariant-ellipsoid bound on the estimation-error terms that `theta`
+//!   must dominate (the paper's eq. 45, which it evaluates from simulation).
+use ftofc_faer_blas as _;
+
+pub mod balance;
+pub mod exact;
+mod lyap;
+pub(crate) mod sdp;
+pub mod theta;
+
+pub use lyap::{
+    companion_controller, companion_observer, controller_certificate, observer_certificate,
+    CertOptions, ControllerCertificate, ObserverCertificate, SolverOutcome,
+};
+pub use theta::{error_functional, theta_bound, ThetaBound};
