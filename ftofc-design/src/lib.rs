@@ -1,1 +1,9 @@
-//! ftofc-design CLI library.
+//! The `ftofc-design` command line: a thin layer over [`ftofc_design_core`].
+//!
+//! Exit codes are the same for every subcommand: 0 = every spec valid, 1 = a check failed,
+//! 2 = a spec (or an argument) could not be read, parsed or validated.
+
+pub mod cli;
+pub mod output;
+
+pub use cli::run;

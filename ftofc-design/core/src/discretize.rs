@@ -1,0 +1,82 @@
+//! Explicit-Euler discretization check of the observer error dynamics (beyond the paper).
+//!
+//! The runtime advances `e' = (A - g(t) c^T) e` by `e_{k+1} = (I + dt (A - g(t_k) c^T)) e_k`.
+//! The frozen matrix must have spectral radius below 1 at every `t` in `[0, T_o]` and after
+//! saturation (`g = L`). Its eigenvalues are `1 + dt lambda` for the eigenvalues `lambda` of
+//! `A - g c^T`, which is how they are computed (more accurate than forming `I + dt F`).
+
+use crate::eig::{eigenvalues, EigError};
+use crate::gains::gains_from_polynomials;
+
+/// Number of uniformly spaced times in `[0, T_o]` at which the frozen matrix is checked.
+pub const SAMPLES: usize = 33;
+
+/// Result of the discretization check.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Discretization {
+    /// Largest spectral radius seen.
+    pub max_spectral_radius: f64,
+    /// Time where it occurred; `None` means after saturation (`t >= T_o`, `g = L`).
+    pub worst_t: Option<f64>,
+    /// Spectral radius after saturation.
+    pub saturated_radius: f64,
+    /// Times checked in `[0, T_o]` (plus the saturated matrix).
+    pub samples: usize,
+}
+
+impl Discretization {
+    /// True when every frozen matrix is a contraction in spectral radius.
+    pub fn stable(&self) -> bool {
+        self.max_spectral_radius < 1.0
+    }
+}
+
+/// `A - g c^T`: first column `-g`, ones on the super-diagonal.
+pub fn observer_matrix(g: &[f64]) -> Vec<Vec<f64>> {
+    let n = g.len();
+    (0..n)
+        .map(|i| (0..n).map(|j| if j == 0 { -g[i] } else if j == i + 1 { 1.0 } else { 0.0 }).collect())
+        .collect()
+}
+
+fn euler_radius(g: &[f64], dt: f64) -> Result<f64, EigError> {
+    let ev = eigenvalues(&observer_matrix(g))?;
+    Ok(ev.iter().map(|z| (1.0 + dt * z[0]).hypot(dt * z[1])).fold(0.0, f64::max))
+}
+
+/// Checks the Euler-discretized observer at step `dt` for the gain polynomials `coeffs` (valid
+/// on `[0, T_o)`) and the saturated gains `l`.
+pub fn check_euler(coeffs: &[Vec<f64>], l: &[f64], t_o: f64, dt: f64) -> Result<Discretization, EigError> {
+    let saturated_radius = euler_radius(l, dt)?;
+    let mut worst = (saturated_radius, None);
+    for s in 0..SAMPLES {
+        // The last sample sits just before T_o (the polynomials hold on [0, T_o)).
+        let t = t_o * s as f64 / (SAMPLES - 1) as f64 * (1.0 - 1e-12);
+        let r = euler_radius(&gains_from_polynomials(coeffs, t, t_o), dt)?;
+        if r > worst.0 {
+            worst = (r, Some(t));
+        }
+    }
+    Ok(Discretization { max_spectral_radius: worst.0, worst_t: worst.1, saturated_radius, samples: SAMPLES + 1 })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scalar_case_is_analytic() {
+        // n = 1 (not used by specs, but the formula holds): radius |1 - dt g|.
+        let d = check_euler(&[vec![3.0]], &[3.0], 1.0, 0.1).unwrap();
+        assert!((d.max_spectral_radius - 0.7).abs() < 1e-12);
+        let d = check_euler(&[vec![30.0]], &[30.0], 1.0, 0.1).unwrap();
+        assert!((d.max_spectral_radius - 2.0).abs() < 1e-12 && !d.stable());
+    }
+
+    #[test]
+    fn double_root_radius() {
+        // (s + 2)^2 -> L = (4, 4): Euler eigenvalues 1 - 2 dt (double).
+        let d = check_euler(&[vec![4.0, 0.0], vec![4.0, 0.0, 0.0]], &[4.0, 4.0], 1.0, 0.01).unwrap();
+        assert!((d.max_spectral_radius - 0.98).abs() < 1e-6, "{d:?}");
+    }
+}

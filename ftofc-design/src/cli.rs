@@ -1,0 +1,179 @@
+//! Argument parsing (clap) and dispatch of the subcommands.
+
+use crate::output::write_atomic;
+use clap::{Parser, Subcommand};
+use ftofc_design_core::error::{EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
+use ftofc_design_core::report::render_text;
+use ftofc_design_core::{design_file, design_str, DesignReport, Error, EXAMPLE1_SPEC};
+use std::ffi::OsString;
+use std::path::{Path, PathBuf};
+
+const EXAMPLES: &str = "\
+Examples:
+  ftofc-design                                   design the embedded example (specs/example1.toml)
+  ftofc-design design specs/example1.toml        readable report
+  ftofc-design design specs/example1.toml --json --out gains.json
+  ftofc-design check specs/                      one line per spec, for CI
+
+Exit codes: 0 all valid, 1 a check failed, 2 a spec or argument could not be read/parsed/validated.";
+
+/// Design, verify and export finite-time output-feedback controller gains.
+#[derive(Parser, Debug)]
+#[command(name = "ftofc-design", version, about, after_help = EXAMPLES)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Design one spec: pole placement, exact stability checks, gain polynomials, report.
+    #[command(after_help = EXAMPLES)]
+    Design {
+        /// The spec file (TOML).
+        spec: PathBuf,
+        /// Print the JSON design document instead of the text report.
+        #[arg(long)]
+        json: bool,
+        /// Write the JSON design document to FILE atomically (only if every check passes).
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+        /// With --out: write the document even when a check fails (it records valid = false).
+        #[arg(long, requires = "out")]
+        allow_invalid: bool,
+    },
+    /// Check specs (files, or folders of *.toml): one line each.
+    #[command(after_help = EXAMPLES)]
+    Check {
+        /// Spec files or folders.
+        #[arg(required = true)]
+        paths: Vec<PathBuf>,
+    },
+}
+
+/// Parses `args` (including the program name) and runs; returns the process exit code.
+pub fn run<I, T>(args: I) -> u8
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() { EXIT_BAD_INPUT } else { 0 };
+        }
+    };
+    match cli.command {
+        None => match design_str(EXAMPLE1_SPEC, "specs/example1.toml (embedded)") {
+            Ok(r) => {
+                print!("{}", render_text(&r, "specs/example1.toml (embedded)"));
+                exit_for(&r)
+            }
+            Err(e) => fail(&e),
+        },
+        Some(Command::Design { spec, json, out, allow_invalid }) => cmd_design(&spec, json, out.as_deref(), allow_invalid),
+        Some(Command::Check { paths }) => cmd_check(&paths),
+    }
+}
+
+fn fail(e: &Error) -> u8 {
+    eprintln!("error: {e}");
+    e.exit_code()
+}
+
+fn exit_for(r: &DesignReport) -> u8 {
+    if r.valid {
+        0
+    } else {
+        EXIT_CHECK_FAILED
+    }
+}
+
+fn cmd_design(spec: &Path, json: bool, out: Option<&Path>, allow_invalid: bool) -> u8 {
+    let report = match design_file(spec) {
+        Ok(r) => r,
+        Err(e) => return fail(&e),
+    };
+    let origin = spec.display().to_string();
+    match out {
+        Some(path) => {
+            if !report.valid && !allow_invalid {
+                eprint!("{}", render_text(&report, &origin));
+                eprintln!(
+                    "error: {}: not written: the gain set fails {} (use --allow-invalid to write it anyway)",
+                    path.display(),
+                    failed_names(&report)
+                );
+                return EXIT_CHECK_FAILED;
+            }
+            let mut doc = report.to_json();
+            doc.push('\n');
+            if let Err(e) = write_atomic(path, doc.as_bytes()) {
+                return fail(&e);
+            }
+            if json {
+                print!("{doc}");
+            } else {
+                print!("{}", render_text(&report, &origin));
+                println!("wrote {}", path.display());
+            }
+        }
+        None if json => println!("{}", report.to_json()),
+        None => print!("{}", render_text(&report, &origin)),
+    }
+    exit_for(&report)
+}
+
+fn failed_names(r: &DesignReport) -> String {
+    let names: Vec<&str> = r.failed().iter().map(|c| c.name.as_str()).collect();
+    names.join(", ")
+}
+
+/// Expands folders into their `*.toml` files (sorted, not recursive).
+fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
+    let mut files = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let entries = std::fs::read_dir(p).map_err(|source| Error::Read { path: p.clone(), source })?;
+            let mut found: Vec<PathBuf> = entries
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| f.is_file() && f.extension().is_some_and(|x| x == "toml"))
+                .collect();
+            found.sort();
+            files.extend(found);
+        } else {
+            files.push(p.clone());
+        }
+    }
+    Ok(files)
+}
+
+fn cmd_check(paths: &[PathBuf]) -> u8 {
+    let files = match collect(paths) {
+        Ok(f) => f,
+        Err(e) => return fail(&e),
+    };
+    if files.is_empty() {
+        eprintln!("error: no *.toml specs found in the given paths");
+        return EXIT_BAD_INPUT;
+    }
+    let mut code = 0;
+    for f in &files {
+        match design_file(f) {
+            Ok(r) if r.valid => println!("ok      {}: {} ({} checks pass)", f.display(), r.name, r.checks.len()),
+            Ok(r) => {
+                println!("INVALID {}: {}: failed {}", f.display(), r.name, failed_names(&r));
+                for c in r.failed() {
+                    println!("          {}: {}", c.name, c.detail);
+                }
+                code = code.max(EXIT_CHECK_FAILED);
+            }
+            Err(e) => {
+                println!("ERROR   {e}");
+                code = EXIT_BAD_INPUT;
+            }
+        }
+    }
+    code
+}
