@@ -1,0 +1,219 @@
+//! Baseline observers/controllers in the harness, against properties that hold independently
+//! of the implementation (linear error dynamics, exact steady states, limiting cases).
+#![cfg(feature = "std")]
+
+use ftofc_runtime::sim::baseline::{
+    adrc, fixed_time_eso_sliding, linear_eso_sliding, matched_bandwidth, Eso, EsoController,
+    Injection, LevantDifferentiator, PdLaw, QuasiContinuous3Smc, SlidingLaw, SmcParams,
+};
+use ftofc_runtime::sim::{
+    simulate, simulate_observer, Chain, Disturbance, Manipulator, ManipulatorParams, SimConfig,
+    SimResult, Trajectory,
+};
+
+fn example1_law() -> SlidingLaw {
+    SlidingLaw::new(vec![1.0], 2.0, 25.0, 0.0).unwrap()
+}
+
+fn last(t: &Trajectory) -> &[f64] {
+    t.row(t.len() - 1)
+}
+
+/// Open-loop observer run on `x'' = u + 0.7` with `u = 0.3 sin t`.
+fn observe(eso: &mut Eso, dt: f64, t_f: f64) -> SimResult {
+    let plant = Chain::new(2, 1.0).unwrap();
+    simulate_observer(
+        &plant,
+        eso,
+        &Disturbance::constant(0.7),
+        &[1.0, -1.0],
+        |t| 0.3 * t.sin(),
+        &SimConfig::new(dt, t_f),
+    )
+    .unwrap()
+}
+
+#[test]
+fn linear_eso_converges_to_constant_disturbance() {
+    let mut eso = Eso::linear_bandwidth(2, 10.0, 1e-3).unwrap();
+    let r = observe(&mut eso, 1e-3, 10.0);
+    let row = last(&r.trajectory);
+    // columns: t y u x1 x2 xh1 xh2 xh3 e1 e2 e3
+    assert!((row[7] - 0.7).abs() < 1e-9, "xh3 = {}", row[7]);
+    for e in &row[8..11] {
+        assert!(e.abs() < 1e-9, "e = {e}");
+    }
+    // Triple pole at -10: |e| falls below 0.05 within a couple of seconds, not at once.
+    let tc = r.metrics.convergence_time.unwrap();
+    assert!(tc > 0.1 && tc < 3.0, "convergence time {tc}");
+}
+
+#[test]
+fn adrc_rejects_constant_disturbance() {
+    let plant = Chain::new(2, 1.0).unwrap();
+    let mut c = adrc(2, 20.0, 3.0, 1e-3).unwrap();
+    let cfg = SimConfig::new(1e-3, 15.0);
+    let r = simulate(
+        &plant,
+        &mut c,
+        &Disturbance::constant(0.7),
+        &[1.0, -1.0],
+        &cfg,
+    )
+    .unwrap();
+    let row = last(&r.trajectory);
+    // Equilibrium: x = 0, xh3 = d, u = -d.
+    assert!(
+        row[3].abs() < 1e-6 && row[4].abs() < 1e-6,
+        "x = {:?}",
+        &row[3..5]
+    );
+    assert!((row[7] - 0.7).abs() < 1e-6);
+    assert!((row[2] + 0.7).abs() < 1e-6);
+}
+
+#[test]
+fn linear_eso_error_does_not_depend_on_the_controller() {
+    // e' = (A - L c^T) e + b d' is independent of u for a linear ESO with known u.
+    let plant = Chain::new(2, 1.0).unwrap();
+    let cfg = SimConfig::new(1e-3, 5.0);
+    let mut a = adrc(2, 10.0, 2.0, 1e-3).unwrap();
+    let mut b = linear_eso_sliding(10.0, 1e-3, example1_law()).unwrap();
+    let ra = simulate(&plant, &mut a, &Disturbance::Example1, &[1.0, -1.0], &cfg).unwrap();
+    let rb = simulate(&plant, &mut b, &Disturbance::Example1, &[1.0, -1.0], &cfg).unwrap();
+    assert!(
+        (ra.metrics.j_u - rb.metrics.j_u).abs() > 1.0,
+        "controllers must differ"
+    );
+    let rel = (ra.metrics.j_e - rb.metrics.j_e).abs() / ra.metrics.j_e;
+    assert!(rel < 1e-9, "J_e {} vs {}", ra.metrics.j_e, rb.metrics.j_e);
+}
+
+#[test]
+fn bilimit_observer_with_unit_exponents_is_the_linear_one_with_double_gains() {
+    let k = vec![15.0, 150.0, 500.0];
+    let double: Vec<f64> = k.iter().map(|v| 2.0 * v).collect();
+    let mut ft = Eso::new(k, Injection::BiLimit { a: 1.0, b: 1.0 }, 1e-3).unwrap();
+    let mut lin = Eso::new(double, Injection::Linear, 1e-3).unwrap();
+    let (a, b) = (observe(&mut ft, 1e-3, 3.0), observe(&mut lin, 1e-3, 3.0));
+    for (ra, rb) in a.trajectory.rows().zip(b.trajectory.rows()) {
+        for (x, y) in ra.iter().zip(rb) {
+            assert!((x - y).abs() <= 1e-9 * (1.0 + y.abs()), "{x} vs {y}");
+        }
+    }
+}
+
+#[test]
+fn fixed_time_eso_converges_and_controls_example1() {
+    let mut eso = Eso::fixed_time_bandwidth(2, 10.0, 1e-3).unwrap();
+    let r = observe(&mut eso, 1e-3, 10.0);
+    for e in &last(&r.trajectory)[8..11] {
+        assert!(e.abs() < 1e-3, "e = {e}");
+    }
+    let plant = Chain::new(2, 1.0).unwrap();
+    let mut c = fixed_time_eso_sliding(10.0, 1e-4, example1_law()).unwrap();
+    let cfg = SimConfig {
+        record_every: 100,
+        ..SimConfig::new(1e-4, 10.0)
+    };
+    let r = simulate(&plant, &mut c, &Disturbance::Example1, &[1.0, -1.0], &cfg).unwrap();
+    for row in r.trajectory.rows().filter(|r| r[0] >= 9.0) {
+        assert!(
+            row[3].abs() < 0.01 && row[4].abs() < 0.01,
+            "x = {:?}",
+            &row[3..5]
+        );
+    }
+    assert!(r.metrics.convergence_time.is_some());
+}
+
+#[test]
+fn linear_eso_with_section5_law_regulates_example1() {
+    let plant = Chain::new(2, 1.0).unwrap();
+    let mut c = linear_eso_sliding(10.0, 1e-4, example1_law()).unwrap();
+    let cfg = SimConfig {
+        record_every: 100,
+        ..SimConfig::new(1e-4, 10.0)
+    };
+    let r = simulate(&plant, &mut c, &Disturbance::Example1, &[1.0, -1.0], &cfg).unwrap();
+    for row in r.trajectory.rows().filter(|r| r[0] >= 9.0) {
+        assert!(
+            row[3].abs() < 0.05 && row[4].abs() < 0.05,
+            "x = {:?}",
+            &row[3..5]
+        );
+    }
+}
+
+#[test]
+fn levant_differentiator_recovers_derivatives_of_sine() {
+    let dt = 1e-4;
+    let mut d = LevantDifferentiator::new(2, 2.0, dt).unwrap();
+    let mut worst = [0.0f64; 2];
+    for k in 0..100_000 {
+        let t = k as f64 * dt;
+        if t > 5.0 {
+            let z = d.state();
+            worst[0] = worst[0].max((z[1] - t.cos()).abs());
+            worst[1] = worst[1].max((z[2] + t.sin()).abs());
+        }
+        d.update(t.sin());
+    }
+    // Levant's accuracy is O(dt^{(k+1-i)/(k+1)}) for the i-th derivative; measured 5e-5, 7e-4.
+    assert!(worst[0] < 5e-4 && worst[1] < 5e-3, "{worst:?}");
+}
+
+#[test]
+fn third_order_smc_tracks_the_manipulator_reference() {
+    let params = ManipulatorParams::default().with_seeded_uncertainty(1);
+    let plant = Manipulator::new(params).unwrap();
+    let mut smc = QuasiContinuous3Smc::new(SmcParams::default()).unwrap();
+    let cfg = SimConfig {
+        record_every: 500,
+        ..SimConfig::new(1e-4, 15.0)
+    };
+    let r = simulate(&plant, &mut smc, &Disturbance::None, &[0.5, 0.0], &cfg).unwrap();
+    for row in r.trajectory.rows().filter(|r| r[0] >= 12.0) {
+        // y = a - cos t, and the Delta estimate z2 - u.
+        assert!(row[1].abs() < 1e-4, "tracking error {}", row[1]);
+        assert!(row[10].abs() < 0.02, "Delta estimation error {}", row[10]);
+    }
+    assert!(r.metrics.peak_u < 20.0);
+}
+
+#[test]
+fn bandwidth_helpers_match_hand_expansions() {
+    // (s + 2)^3 = s^3 + 6 s^2 + 12 s + 8: PD gains on (x1, x2, x3) = (8, 12, 6).
+    assert_eq!(PdLaw::bandwidth(3, 2.0).unwrap().gains(), &[8.0, 12.0, 6.0]);
+    // (s + 3)^4 = s^4 + 12 s^3 + 54 s^2 + 108 s + 81.
+    let eso = Eso::linear_bandwidth(3, 3.0, 1e-3).unwrap();
+    assert_eq!(eso.gains(), &[12.0, 54.0, 108.0, 81.0]);
+    // Example 1's printed L = (0.5, 25, 5): w0 = 5^{1/3}.
+    let w0 = matched_bandwidth(&[0.5, 25.0, 5.0]).unwrap();
+    assert!((w0.powi(3) - 5.0).abs() < 1e-12);
+}
+
+#[test]
+fn bad_baseline_parameters_name_the_field() {
+    let msg = |e: ftofc_runtime::sim::SimError| e.to_string();
+    assert!(
+        msg(Eso::new(vec![1.0, -2.0], Injection::Linear, 1e-3).unwrap_err()).contains("observer.L")
+    );
+    assert!(msg(Eso::new(vec![1.0], Injection::Linear, 1e-3).unwrap_err()).contains("observer.L"));
+    let bad_a = Injection::BiLimit { a: 0.5, b: 1.1 };
+    assert!(msg(Eso::new(vec![1.0, 1.0, 1.0], bad_a, 1e-3).unwrap_err()).contains("observer.a"));
+    let bad_b = Injection::BiLimit { a: 0.9, b: 1.5 };
+    assert!(msg(Eso::new(vec![1.0, 1.0, 1.0], bad_b, 1e-3).unwrap_err()).contains("observer.b"));
+    assert!(msg(Eso::linear_bandwidth(2, 10.0, 0.0).unwrap_err()).contains("dt"));
+    assert!(msg(SlidingLaw::new(vec![1.0], -2.0, 1.0, 0.0).unwrap_err()).contains("controller.k2"));
+    assert!(msg(adrc(2, 10.0, f64::NAN, 1e-3).unwrap_err()).contains("controller.wc"));
+    let eso = Eso::linear_bandwidth(3, 10.0, 1e-3).unwrap();
+    let law = ftofc_runtime::sim::baseline::ControlLaw::Sliding(example1_law());
+    assert!(EsoController::new(eso, law).is_err());
+    assert!(matched_bandwidth(&[]).is_err());
+    let smc = SmcParams {
+        lipschitz: 0.0,
+        ..Default::default()
+    };
+    assert!(msg(QuasiContinuous3Smc::new(smc).unwrap_err()).contains("smc.lipschitz"));
+}
