@@ -3,7 +3,7 @@
 
 use crate::attr::FloatTy;
 use crate::valid::{Embedded, Model};
-use proc_macro2::{Ident, Span, TokenStream};
+use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
 fn idents(prefix: &str, n: usize) -> Vec<Ident> {
@@ -11,14 +11,13 @@ fn idents(prefix: &str, n: usize) -> Vec<Ident> {
 }
 
 /// A float literal that is exact for `v` (Rust's `{:?}` prints the shortest round-trip form).
+/// A float literal equal to `v` (finite: the spec loader refused anything else).
 fn lit(v: f64) -> TokenStream {
-    let s = format!("{v:?}");
-    let l = proc_macro2::Literal::f64_suffixed(v);
-    if v.is_finite() {
-        quote!(#l)
+    let l = proc_macro2::Literal::f64_suffixed(v.abs());
+    if v.is_sign_negative() {
+        quote!(-#l)
     } else {
-        let _ = s;
-        quote!(0.0_f64)
+        quote!(#l)
     }
 }
 
@@ -434,9 +433,4 @@ pub fn expand(model: &Model) -> TokenStream {
             }
         };
     }
-}
-
-#[allow(dead_code)]
-fn _span() -> Span {
-    Span::call_site()
 }
