@@ -1,0 +1,69 @@
+//! A counting global allocator: 1e6 calls of the generated `step` allocate zero bytes.
+#![allow(unsafe_code)] // the one `unsafe impl GlobalAlloc`; see tests/Cargo.toml
+
+use ftofc_runtime::ftofc;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+thread_local! {
+    static ALLOCATED: Cell<usize> = const { Cell::new(0) };
+}
+
+struct Counting;
+
+// SAFETY: forwards every call unchanged to `System`, which upholds the `GlobalAlloc` contract;
+// the counter is a const-initialized thread-local `Cell` (no allocation, no reentrancy).
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATED.with(|c| c.set(c.get() + layout.size()));
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `System.alloc` with this layout.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[ftofc(p = 2, spec = "../specs/example1.toml")]
+struct Loop;
+
+#[ftofc(p = 4, float = f32)]
+struct Loop4;
+
+fn allocated() -> usize {
+    ALLOCATED.with(Cell::get)
+}
+
+#[test]
+fn a_million_steps_allocate_nothing() {
+    // The counter works: a Vec is seen.
+    let before = allocated();
+    let v = std::hint::black_box(vec![0u8; 100]);
+    assert!(allocated() >= before + 100);
+    drop(v);
+
+    let mut c = Loop::new();
+    let d4 = ftofc_runtime::Design::from_parts(ftofc_runtime::DesignParts {
+        p: 4,
+        l: &[1.0, 2.0, 3.0, 4.0, 5.0],
+        gain_polynomials: &[&[1.0; 2], &[1.0; 3], &[1.0; 4], &[1.0; 5], &[1.0; 6]],
+        a: &[1.0, 2.0, 3.0],
+        ..ftofc_runtime::DesignParts::EMPTY
+    })
+    .unwrap();
+    let mut c4 = Loop4::new(&d4).unwrap();
+    let start = allocated();
+    let mut x = [1.0f64, -1.0];
+    for k in 0..1_000_000u32 {
+        let u = c.step(std::hint::black_box(x[0]));
+        let t = f64::from(k) * 1e-4;
+        x = [x[0] + 1e-4 * x[1], x[1] + 1e-4 * (u + (t.sin() + t.cos()) / 2.0)];
+        std::hint::black_box(c4.step(std::hint::black_box(0.1)));
+    }
+    std::hint::black_box(c.estimates());
+    assert_eq!(allocated() - start, 0, "bytes allocated during 1e6 steps");
+}
