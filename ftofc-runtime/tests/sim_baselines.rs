@@ -217,3 +217,48 @@ fn bad_baseline_parameters_name_the_field() {
     };
     assert!(msg(QuasiContinuous3Smc::new(smc).unwrap_err()).contains("smc.lipschitz"));
 }
+
+#[test]
+fn harness_matches_a_hand_written_loop_of_the_same_equations() {
+    // Example 1 with LESO (w0 = 10) + SPEC section 5 law, written out by hand.
+    let (dt, steps) = (1e-4, 20_000);
+    let (l1, l2, l3) = (30.0, 300.0, 1000.0);
+    let (mut x1, mut x2, mut h1, mut h2, mut h3) = (1.0f64, -1.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let (mut sx, mut su, mut se) = (0.0, 0.0, 0.0);
+    for k in 0..steps {
+        let t = k as f64 * dt;
+        let d = 0.5 * (t.sin() + t.cos());
+        let sigma = h2 + x1;
+        let u = -2.0 * sigma - h2 - h3 - 25.0 * sigma.signum();
+        sx += x1 * x1 + x2 * x2;
+        su += u * u;
+        se += (x1 - h1).powi(2) + (x2 - h2).powi(2) + (d - h3).powi(2);
+        let e = x1 - h1;
+        h1 += dt * (h2 + l1 * e);
+        h2 += dt * (h3 + u + l2 * e);
+        h3 += dt * (l3 * e);
+        let (n1, n2) = (x1 + dt * x2, x2 + dt * (u + d));
+        x1 = n1;
+        x2 = n2;
+    }
+    let plant = Chain::new(2, 1.0).unwrap();
+    let mut c = linear_eso_sliding(10.0, dt, example1_law()).unwrap();
+    let cfg = SimConfig::new(dt, steps as f64 * dt);
+    let r = simulate(&plant, &mut c, &Disturbance::Example1, &[1.0, -1.0], &cfg).unwrap();
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    assert!(
+        rel(r.metrics.sum_x, sx) < 1e-9,
+        "{} vs {sx}",
+        r.metrics.sum_x
+    );
+    assert!(
+        rel(r.metrics.sum_u, su) < 1e-9,
+        "{} vs {su}",
+        r.metrics.sum_u
+    );
+    assert!(
+        rel(r.metrics.sum_e, se) < 1e-9,
+        "{} vs {se}",
+        r.metrics.sum_e
+    );
+}

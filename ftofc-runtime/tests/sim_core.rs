@@ -392,3 +392,17 @@ fn divergence_is_reported_not_propagated_as_nan() {
     .unwrap_err();
     assert!(matches!(err, SimError::NonFinite { .. }), "{err}");
 }
+
+#[test]
+fn spec_tables_deserialize_with_kind_tags() {
+    let d: Disturbance =
+        serde_json::from_str(r#"{"kind":"sine","amplitude":2,"frequency":3,"phase":0.5}"#).unwrap();
+    assert!(close(d.value(1.0), 2.0 * 3.5f64.sin(), 1e-15));
+    let d: Disturbance = serde_json::from_str(r#"{"kind":"example3"}"#).unwrap();
+    assert_eq!(d, Disturbance::Example3);
+    let e = serde_json::from_str::<Disturbance>(r#"{"kind":"square"}"#).unwrap_err();
+    assert!(e.to_string().contains("square"), "{e}");
+    let n: BandLimitedWhite =
+        serde_json::from_str(r#"{"power":1e-6,"sample_time":0.001,"seed":3}"#).unwrap();
+    assert_eq!(n, BandLimitedWhite::new(1e-6, 1e-3, 3).unwrap());
+}

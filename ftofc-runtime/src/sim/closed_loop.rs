@@ -342,6 +342,7 @@ where
     let mut noise = config.noise.map(NoiseSampler::new);
     let mut traj = Trajectory::new(nx, n, steps.div_ceil(every));
     let mut acc = MetricsAccumulator::new(dt, config.tol);
+    let mut until_record = 0usize;
     for k in 0..steps {
         let t = k as f64 * dt;
         let d = disturbance.value(t);
@@ -372,12 +373,15 @@ where
             });
         }
         acc.push(t, &x[..nx], u, &e[..n]);
-        if k % every == 0 {
+        // A countdown instead of `k % every`: a 64-bit division per step is measurable.
+        if until_record == 0 {
+            until_record = every;
             traj.data.extend_from_slice(&[t, y, u]);
             traj.data.extend_from_slice(&x[..nx]);
             traj.data.extend_from_slice(&xh[..n]);
             traj.data.extend_from_slice(&e[..n]);
         }
+        until_record -= 1;
         config
             .integrator
             .step(plant, t, dt, u_plant, d_of, &mut x[..nx]);

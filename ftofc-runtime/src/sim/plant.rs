@@ -108,11 +108,29 @@ impl Plant for Chain {
     #[inline]
     fn derivative(&self, _t: f64, x: &[f64], u: f64, d: f64, dx: &mut [f64]) {
         let p = self.p;
-        dx[..p - 1].copy_from_slice(&x[1..p]);
+        // LLVM turns a short copy loop into a `memmove` call, which costs more per step than
+        // the moves; the common small orders are spelled out.
+        match p {
+            1 => {}
+            2 => dx[0] = x[1],
+            3 => {
+                dx[0] = x[1];
+                dx[1] = x[2];
+            }
+            _ => dx[..p - 1].copy_from_slice(&x[1..p]),
+        }
         dx[p - 1] = self.b * u + d;
     }
+    #[inline]
     fn extended_state(&self, _t: f64, x: &[f64], u: f64, d: f64, out: &mut [f64]) {
-        out[..self.p].copy_from_slice(&x[..self.p]);
+        match self.p {
+            1 => out[0] = x[0],
+            2 => {
+                out[0] = x[0];
+                out[1] = x[1];
+            }
+            p => out[..p].copy_from_slice(&x[..p]),
+        }
         out[self.p] = (self.b - self.b0) * u + d;
     }
 }

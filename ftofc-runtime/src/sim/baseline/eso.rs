@@ -174,19 +174,30 @@ impl Eso {
     #[inline]
     pub fn update(&mut self, y: f64, u: f64) {
         let e = y - self.xh[0];
-        let n = self.p + 1;
-        // Ascending in-place update: xh[i] uses xh[i + 1], not yet overwritten.
-        for i in 0..n {
-            let phi = match self.injection {
-                Injection::Linear => e,
-                Injection::BiLimit { .. } => {
-                    let m = e.abs();
-                    (m.powf(self.exp_a[i]) + m.powf(self.exp_b[i])).copysign(e)
+        match self.injection {
+            Injection::Linear => self.advance(u, |_| e),
+            Injection::BiLimit { .. } => {
+                let m = e.abs();
+                let (ea, eb) = (&self.exp_a, &self.exp_b);
+                let phi = |i: usize| (m.powf(ea[i]) + m.powf(eb[i])).copysign(e);
+                let mut v = [0.0; MAX_STATES + 1];
+                for (i, vi) in v.iter_mut().enumerate().take(self.p + 1) {
+                    *vi = phi(i);
                 }
-            };
-            let next = if i + 1 < n { self.xh[i + 1] } else { 0.0 };
-            let input = if i + 1 == self.p { u } else { 0.0 };
-            self.xh[i] += self.dt * (next + input + self.gains[i] * phi);
+                self.advance(u, |i| v[i]);
+            }
         }
+    }
+
+    /// `xih_i += dt (xih_{i+1} + [i = p] u + l_i phi_i)`, ascending and in place: `xh[i]`
+    /// reads `xh[i + 1]` before that is overwritten.
+    #[inline]
+    fn advance(&mut self, u: f64, phi: impl Fn(usize) -> f64) {
+        let (p, dt) = (self.p, self.dt);
+        for i in 0..p {
+            let input = if i + 1 == p { u } else { 0.0 };
+            self.xh[i] += dt * (self.xh[i + 1] + input + self.gains[i] * phi(i));
+        }
+        self.xh[p] += dt * self.gains[p] * phi(p);
     }
 }

@@ -74,9 +74,9 @@ impl OutputFeedback for EsoController {
         self.observer.update(y, u);
         u
     }
+    #[inline]
     fn estimates(&self, out: &mut [f64]) {
-        let s = self.observer.state();
-        out[..s.len()].copy_from_slice(s);
+        StateObserver::estimates(&self.observer, out);
     }
     fn reset(&mut self) {
         self.observer.reset();
@@ -88,9 +88,11 @@ impl StateObserver for Eso {
     fn observe(&mut self, y: f64, u: f64) {
         self.update(y, u);
     }
+    #[inline]
     fn estimates(&self, out: &mut [f64]) {
-        let s = self.state();
-        out[..s.len()].copy_from_slice(s);
+        for (o, v) in out.iter_mut().zip(self.state()) {
+            *o = *v;
+        }
     }
     fn reset(&mut self) {
         Eso::reset(self);
