@@ -53,14 +53,15 @@ pub fn load(lit: &syn::LitStr, p: usize, float: FloatTy) -> syn::Result<Embedded
     if !path.is_file() {
         return Err(err(
             lit,
-            format!(
-                "spec file `{shown}` not found (looked at {}; paths are relative to CARGO_MANIFEST_DIR)",
-                path.display()
-            ),
+            format!("spec file `{shown}` not found (paths are relative to CARGO_MANIFEST_DIR)"),
         ));
     }
     let report = ftofc_design_core::design_file(&path)
-        .map_err(|e| err(lit, format!("spec `{shown}` is invalid: {e}")))?;
+        .map_err(|e| {
+            // Name the file as the user wrote it, not by its machine-specific absolute path.
+            let msg = e.to_string().replace(&path.display().to_string(), &shown);
+            err(lit, format!("spec `{shown}` is invalid: {msg}"))
+        })?;
     let doc: Value = serde_json::from_str(&report.to_json())
         .map_err(|e| err(lit, format!("design report of `{shown}` is not JSON: {e}")))?;
     if doc.get("valid").and_then(Value::as_bool) != Some(true) {

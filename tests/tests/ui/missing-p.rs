@@ -1,0 +1,6 @@
+use ftofc_runtime::ftofc;
+
+#[ftofc(float = f32)]
+pub struct Loop;
+
+fn main() {}
