@@ -1,0 +1,102 @@
+//! `Design::from_json`: the document of docs/DESIGN-JSON.md, and errors naming the field.
+
+use ftofc_runtime::{ftofc, Design, DesignError};
+use serde_json::{json, Value};
+
+#[ftofc(p = 2)]
+struct Loop;
+
+fn doc() -> Value {
+    json!({
+        "name": "example1", "p": 2, "m": 0, "dt": 1e-4, "valid": true,
+        "checks": [ { "name": "A_o Hurwitz", "passed": true, "detail": "..." } ],
+        "observer": {
+            "T": 5.0, "w": 1.0, "L": [6.0, 11.0, 6.0],
+            "eigenvalues": [[-1.0, 0.0], [-2.0, 0.0], [-3.0, 0.0]],
+            "beta_printed": 0.3, "beta_exact": 0.43864,
+            "gain_polynomials": [[7.2, -0.6], [12.0, 0.5, -0.1], [6.0, 0.1, 0.2, 0.3]],
+            "future_field": {"ignored": true}
+        },
+        "controller": {
+            "T": 5.0, "w": 1.0, "a": [1.0], "k2": 2.0, "theta": 25.0, "phi": 0.0,
+            "b0": 1.0, "u_min": null, "u_max": null
+        },
+        "discretization": { "method": "euler", "dt": 1e-4, "max_spectral_radius": 0.9999, "stable": true }
+    })
+}
+
+fn err(v: &Value) -> String {
+    Design::from_json(&v.to_string()).unwrap_err().to_string()
+}
+
+#[test]
+fn reads_the_contract_document() {
+    let d = Design::from_json(&doc().to_string()).unwrap();
+    assert_eq!((d.p(), d.m(), d.dt(), d.t_o(), d.t_c()), (2, 0, 1e-4, 5.0, 5.0));
+    assert_eq!(d.l(), &[6.0, 11.0, 6.0]);
+    assert_eq!(d.gain_polynomial(2), &[6.0, 0.1, 0.2, 0.3]);
+    assert_eq!((d.a(), d.k2(), d.theta(), d.b0(), d.u_min()), (&[1.0][..], 2.0, 25.0, 1.0, None));
+    // e^{dt/T} - 1 and the saturation sample, computed independently.
+    assert!((d.growth_o() - (1e-4f64 / 5.0).exp_m1()).abs() < 1e-20);
+    let k = d.observer_steps();
+    assert!(k as f64 * 1e-4 >= 5.0 && (k - 1) as f64 * 1e-4 < 5.0);
+    let mut c = Loop::new(&d).unwrap();
+    // First sample by hand: x = 1: g = (6.6, 12.4, 6.6); rho_c = 1/(2 T_c) = 0.1;
+    // u = -(0.1 + 2)(0 + 1 * 0.5) - 0 - 0 - 25 = -26.05.
+    assert!((c.step(0.5) + 26.05).abs() < 1e-12);
+    let xh = c.estimates();
+    let want = [1e-4 * 6.6 * 0.5, 1e-4 * (-26.05 + 12.4 * 0.5), 1e-4 * 6.6 * 0.5];
+    for (g, w) in xh.iter().zip(want) {
+        assert!((g - w).abs() < 1e-15, "{xh:?} vs {want:?}");
+    }
+}
+
+#[test]
+fn limits_and_b0_are_read() {
+    let mut v = doc();
+    v["controller"]["b0"] = json!(2.0);
+    v["controller"]["u_min"] = json!(-1.0);
+    v["controller"]["u_max"] = json!(3.0);
+    let d = Design::from_json(&v.to_string()).unwrap();
+    assert_eq!((d.b0(), d.u_min(), d.u_max()), (2.0, Some(-1.0), Some(3.0)));
+    let mut c = Loop::new(&d).unwrap();
+    // v = -26.05 as above; u = v / b0 = -13.025 clamped to -1; observer sees b0 u = -2.
+    assert_eq!(c.step(0.5), -1.0);
+    assert!((c.estimates()[1] - 1e-4 * (-2.0 + 12.4 * 0.5)).abs() < 1e-15);
+}
+
+#[test]
+fn errors_name_the_field() {
+    let mut v = doc();
+    v["valid"] = json!(false);
+    assert!(err(&v).starts_with("valid:"));
+    assert!(Design::from_json_allow_invalid(&v.to_string()).is_ok());
+
+    let cases: Vec<(&str, Value, &str)> = vec![
+        ("/p", json!(3), "observer.L: expected 4 entries, found 3"),
+        ("/p", json!(-1), "p: expected a non-negative integer"),
+        ("/dt", json!(0.0), "dt: must be > 0 (got 0)"),
+        ("/dt", json!("fast"), "dt: expected a number"),
+        ("/observer/L", json!([1.0, 2.0]), "observer.L: expected 3 entries, found 2"),
+        (
+            "/observer/gain_polynomials/1",
+            json!([1.0, 2.0]),
+            "observer.gain_polynomials[1]: expected 3 entries, found 2",
+        ),
+        ("/controller/theta", json!(-1.0), "controller.theta: must be >= 0 (got -1)"),
+        ("/controller/a", json!([1.0, 2.0]), "controller.a: expected 1 entries, found 2"),
+        ("/controller/T", json!(null), "controller.T: expected a number"),
+    ];
+    for (ptr, val, want) in cases {
+        let mut v = doc();
+        *v.pointer_mut(ptr).unwrap() = val;
+        assert_eq!(err(&v), want, "{ptr}");
+    }
+    let mut v = doc();
+    v["observer"].as_object_mut().unwrap().remove("L");
+    assert_eq!(err(&v), "observer.L: required field is missing");
+    assert_eq!(
+        Design::from_json("{\"p\": 2,").unwrap_err(),
+        DesignError::Syntax { line: 1, column: 8 }
+    );
+}
