@@ -19,6 +19,7 @@ pub mod theta;
 
 pub use lyap::{
     companion_controller, companion_observer, controller_certificate, observer_certificate,
-    CertOptions, ControllerCertificate, ObserverCertificate, SolverOutcome,
+    verify_controller, verify_observer, CertOptions, ControllerCertificate, ObserverCertificate,
+    SolverOutcome,
 };
 pub use theta::{error_functional, theta_bound, ThetaBound};

@@ -298,7 +298,14 @@ pub fn dsyrk(
     let op = if t { av.transpose() } else { av };
     let mut prod = Mat::<f64>::zeros(n, n);
     if k > 0 && n > 0 && alpha != 0.0 {
-        matmul(prod.as_mut(), Accum::Replace, op, op.transpose(), 1.0, Par::Seq);
+        matmul(
+            prod.as_mut(),
+            Accum::Replace,
+            op,
+            op.transpose(),
+            1.0,
+            Par::Seq,
+        );
     }
     let mut cm = view_mut(c, n, n, ldc as usize);
     update_triangle(&mut cm, up, beta, alpha, &prod);
@@ -347,7 +354,14 @@ pub fn dsyr2k(
     };
     let mut prod = Mat::<f64>::zeros(n, n);
     if k > 0 && n > 0 && alpha != 0.0 {
-        matmul(prod.as_mut(), Accum::Replace, oa, ob.transpose(), 1.0, Par::Seq);
+        matmul(
+            prod.as_mut(),
+            Accum::Replace,
+            oa,
+            ob.transpose(),
+            1.0,
+            Par::Seq,
+        );
         matmul(prod.as_mut(), Accum::Add, ob, oa.transpose(), 1.0, Par::Seq);
     }
     let mut cm = view_mut(c, n, n, ldc as usize);
@@ -380,11 +394,11 @@ pub fn dpotrf(uplo: u8, n: i32, a: &mut [f64], lda: i32) -> Result<(), i32> {
     if !all_finite(full.as_ref()) {
         return Err(1);
     }
-    let llt = full
-        .llt(Side::Lower)
-        .map_err(|faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index }| {
+    let llt = full.llt(Side::Lower).map_err(
+        |faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index }| {
             index as i32 + 1
-        })?;
+        },
+    )?;
     let l = llt.L();
     let mut am = view_mut(a, n, n, lda);
     for j in 0..n {

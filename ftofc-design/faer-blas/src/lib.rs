@@ -109,12 +109,34 @@ pub unsafe extern "C" fn dgemm_(
         let (ta, tb) = (ch(val(transa)), ch(val(transb)));
         let (m, n, k) = (val(m), val(n), val(k));
         let (lda, ldb, ldc) = (val(lda), val(ldb), val(ldc));
-        let (ar, ac) = if ta.eq_ignore_ascii_case(&b'N') { (m, k) } else { (k, m) };
-        let (br, bc) = if tb.eq_ignore_ascii_case(&b'N') { (k, n) } else { (n, k) };
+        let (ar, ac) = if ta.eq_ignore_ascii_case(&b'N') {
+            (m, k)
+        } else {
+            (k, m)
+        };
+        let (br, bc) = if tb.eq_ignore_ascii_case(&b'N') {
+            (k, n)
+        } else {
+            (n, k)
+        };
         let a = rd(a, mlen(ar, ac, lda));
         let b = rd(b, mlen(br, bc, ldb));
         let c = wr(c, mlen(m, n, ldc));
-        let _ = dense::dgemm(ta, tb, m, n, k, val(alpha), a, lda, b, ldb, val(beta), c, ldc);
+        let _ = dense::dgemm(
+            ta,
+            tb,
+            m,
+            n,
+            k,
+            val(alpha),
+            a,
+            lda,
+            b,
+            ldb,
+            val(beta),
+            c,
+            ldc,
+        );
     }
 }
 
@@ -136,7 +158,11 @@ pub unsafe extern "C" fn dgemv_(
     unsafe {
         let t = ch(val(trans));
         let (m, n, lda, incx, incy) = (val(m), val(n), val(lda), val(incx), val(incy));
-        let (lx, ly) = if t.eq_ignore_ascii_case(&b'N') { (n, m) } else { (m, n) };
+        let (lx, ly) = if t.eq_ignore_ascii_case(&b'N') {
+            (n, m)
+        } else {
+            (m, n)
+        };
         let a = rd(a, mlen(m, n, lda));
         let x = rd(x, vlen(lx, incx));
         let y = wr(y, vlen(ly, incy));
@@ -163,7 +189,18 @@ pub unsafe extern "C" fn dsymv_(
         let a = rd(a, mlen(n, n, lda));
         let x = rd(x, vlen(n, incx));
         let y = wr(y, vlen(n, incy));
-        let _ = dense::dsymv(ch(val(uplo)), n, val(alpha), a, lda, x, incx, val(beta), y, incy);
+        let _ = dense::dsymv(
+            ch(val(uplo)),
+            n,
+            val(alpha),
+            a,
+            lda,
+            x,
+            incx,
+            val(beta),
+            y,
+            incy,
+        );
     }
 }
 
@@ -184,10 +221,25 @@ pub unsafe extern "C" fn dsyrk_(
     unsafe {
         let t = ch(val(trans));
         let (n, k, lda, ldc) = (val(n), val(k), val(lda), val(ldc));
-        let (ar, ac) = if t.eq_ignore_ascii_case(&b'N') { (n, k) } else { (k, n) };
+        let (ar, ac) = if t.eq_ignore_ascii_case(&b'N') {
+            (n, k)
+        } else {
+            (k, n)
+        };
         let a = rd(a, mlen(ar, ac, lda));
         let c = wr(c, mlen(n, n, ldc));
-        let _ = dense::dsyrk(ch(val(uplo)), t, n, k, val(alpha), a, lda, val(beta), c, ldc);
+        let _ = dense::dsyrk(
+            ch(val(uplo)),
+            t,
+            n,
+            k,
+            val(alpha),
+            a,
+            lda,
+            val(beta),
+            c,
+            ldc,
+        );
     }
 }
 
@@ -210,7 +262,11 @@ pub unsafe extern "C" fn dsyr2k_(
     unsafe {
         let t = ch(val(trans));
         let (n, k, lda, ldb, ldc) = (val(n), val(k), val(lda), val(ldb), val(ldc));
-        let (ar, ac) = if t.eq_ignore_ascii_case(&b'N') { (n, k) } else { (k, n) };
+        let (ar, ac) = if t.eq_ignore_ascii_case(&b'N') {
+            (n, k)
+        } else {
+            (k, n)
+        };
         let a = rd(a, mlen(ar, ac, lda));
         let b = rd(b, mlen(ar, ac, ldb));
         let c = wr(c, mlen(n, n, ldc));
@@ -314,10 +370,34 @@ pub unsafe extern "C" fn dsyevr_(
             &mut []
         };
         let isuppz = wr(isuppz, nn.map(|x| 2 * x));
-        let work = wr(work, if query { Some(1) } else { usize::try_from(lwork).ok() });
-        let iwork = wr(iwork, if query { Some(1) } else { usize::try_from(liwork).ok() });
+        let work = wr(
+            work,
+            if query {
+                Some(1)
+            } else {
+                usize::try_from(lwork).ok()
+            },
+        );
+        let iwork = wr(
+            iwork,
+            if query {
+                Some(1)
+            } else {
+                usize::try_from(liwork).ok()
+            },
+        );
         let mut mm = 0;
-        let out = SyevrOut { m: &mut mm, w, z, ldz, isuppz, work, lwork, iwork, liwork };
+        let out = SyevrOut {
+            m: &mut mm,
+            w,
+            z,
+            ldz,
+            isuppz,
+            work,
+            lwork,
+            iwork,
+            liwork,
+        };
         let r = dense::dsyevr(jz, ch(val(range)), ch(val(uplo)), n, a, lda, out);
         if !m.is_null() {
             *m = mm;
@@ -343,7 +423,11 @@ unsafe fn svd_out<'a>(
     lwork: i32,
 ) -> SvdOut<'a> {
     let k = m.min(n);
-    let wl = if lwork == -1 { Some(1) } else { usize::try_from(lwork).ok() };
+    let wl = if lwork == -1 {
+        Some(1)
+    } else {
+        usize::try_from(lwork).ok()
+    };
     unsafe {
         SvdOut {
             s: wr(s, usize::try_from(k).ok()),

@@ -60,7 +60,9 @@ impl RatMat {
     /// The transpose.
     pub fn transpose(&self) -> Self {
         let n = self.n;
-        let a = (0..n * n).map(|k| self.a[(k % n) * n + k / n].clone()).collect();
+        let a = (0..n * n)
+            .map(|k| self.a[(k % n) * n + k / n].clone())
+            .collect();
         Self { n, a }
     }
 
@@ -87,7 +89,12 @@ impl RatMat {
 
     /// `self + s * other`.
     pub fn add_scaled(&self, s: &BigRational, other: &Self) -> Self {
-        let a = self.a.iter().zip(&other.a).map(|(x, y)| x + s * y).collect();
+        let a = self
+            .a
+            .iter()
+            .zip(&other.a)
+            .map(|(x, y)| x + s * y)
+            .collect();
         Self { n: self.n, a }
     }
 

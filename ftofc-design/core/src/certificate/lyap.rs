@@ -30,9 +30,9 @@ pub struct CertOptions {
 impl Default for CertOptions {
     fn default() -> Self {
         Self {
-            p_bound: 1e3,
+            p_bound: 1e6,
             margin_min: 1e-6,
-            bisection_steps: 8,
+            bisection_steps: 6,
         }
     }
 }
@@ -183,7 +183,10 @@ pub(crate) fn min_eig(m: &[f64], n: usize) -> f64 {
 /// returning the largest `t >= 0` among a few candidates that passes for all, or `None`.
 pub(crate) fn verify(p: &RatMat, ineqs: &[Ineq]) -> Option<BigRational> {
     let n = p.n;
-    if !p.add_scaled(&rational(-1.0)?, &RatMat::identity(n)).is_positive_definite() {
+    if !p
+        .add_scaled(&rational(-1.0)?, &RatMat::identity(n))
+        .is_positive_definite()
+    {
         return None;
     }
     let id = RatMat::identity(n);
@@ -191,7 +194,10 @@ pub(crate) fn verify(p: &RatMat, ineqs: &[Ineq]) -> Option<BigRational> {
     for q in ineqs {
         let a = RatMat::from_f64(&q.a, n)?;
         let s = rational_upper(q.s)?;
-        let m = a.transpose().mul(p).add_scaled(&BigRational::from_integer(1.into()), &p.mul(&a));
+        let m = a
+            .transpose()
+            .mul(p)
+            .add_scaled(&BigRational::from_integer(1.into()), &p.mul(&a));
         let m = m.add_scaled(&s, p).neg();
         let lam = min_eig(&m.to_f64(), n);
         let mut cands: Vec<f64> = if lam.is_finite() && lam > 0.0 {
@@ -242,7 +248,10 @@ pub(crate) fn search(ineqs: &[Ineq], n: usize, opts: &CertOptions) -> Found {
         Block {
             dim: n,
             f0: identity(n, opts.p_bound),
-            terms: basis.iter().map(|(v, e)| (*v, e.iter().map(|x| -x).collect())).collect(),
+            terms: basis
+                .iter()
+                .map(|(v, e)| (*v, e.iter().map(|x| -x).collect()))
+                .collect(),
         },
     ];
     for q in ineqs {
@@ -291,7 +300,9 @@ pub(crate) fn search(ineqs: &[Ineq], n: usize, opts: &CertOptions) -> Found {
         p.iter_mut().for_each(|x| *x *= f);
     }
     for _ in 0..4 {
-        let Some(pr) = RatMat::from_f64(&p, n) else { break };
+        let Some(pr) = RatMat::from_f64(&p, n) else {
+            break;
+        };
         if let Some(m) = verify(&pr, ineqs) {
             return Found {
                 p: Some(pr),
@@ -335,7 +346,11 @@ back exactly, re-verified by exact rational LDL^T";
 /// // p = 1: nothing to certify
 /// assert!(controller_certificate(&[], 0.1, &CertOptions::default()).vacuous);
 /// ```
-pub fn controller_certificate(a: &[f64], rho_max: f64, opts: &CertOptions) -> ControllerCertificate {
+pub fn controller_certificate(
+    a: &[f64],
+    rho_max: f64,
+    opts: &CertOptions,
+) -> ControllerCertificate {
     let d = a.len();
     if d == 0 {
         return ControllerCertificate {
@@ -369,7 +384,10 @@ pub fn controller_certificate(a: &[f64], rho_max: f64, opts: &CertOptions) -> Co
     // A_t(rho)^T P + P A_t(rho) = C^T P + P C + 2 rho P: rho enters as the shift s = 2 rho,
     // which `verify` rounds up to a rational (affine in rho, so the two ends cover the range).
     let ineqs = [
-        Ineq { a: c.clone(), s: 0.0 },
+        Ineq {
+            a: c.clone(),
+            s: 0.0,
+        },
         Ineq {
             a: c,
             s: 2.0 * rho_max,
@@ -437,7 +455,16 @@ pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> Obser
     }
     let a = companion_observer(l);
     let beta_up = rational_upper(beta_o).map(|r| to_f64(&r)).unwrap_or(beta_o);
-    let at = |beta: f64| search(&[Ineq { a: a.clone(), s: 2.0 * beta }], n, opts);
+    let at = |beta: f64| {
+        search(
+            &[Ineq {
+                a: a.clone(),
+                s: 2.0 * beta,
+            }],
+            n,
+            opts,
+        )
+    };
     let found = at(beta_up);
     // Bisection for beta*: lo always has a verified certificate (or is None).
     let hi0 = decay_upper(&a, n);
@@ -485,4 +512,56 @@ pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> Obser
         solver: found.solver,
         detail,
     }
+}
+
+fn flat(p: &[Vec<f64>]) -> Option<(Vec<f64>, usize)> {
+    let n = p.len();
+    p.iter().all(|r| r.len() == n).then(|| (p.concat(), n))
+}
+
+/// Re-verifies a controller certificate from its reported numbers alone: exact check that
+/// `P - I > 0` and `-(A_t(rho)^T P + P A_t(rho))` is positive definite at `rho = 0` and at a
+/// rational upper bound of `rho_max`. Returns the verified `alpha` (`>= 0`), `None` if the
+/// check fails or the shapes are wrong.
+///
+/// ```
+/// use ftofc_design_core::certificate::verify_controller;
+/// // a_1 = 1: A_t = rho - 1; P = 2 gives -(2 (rho - 1) 2) = 4 (1 - rho) > 0
+/// assert!(verify_controller(&[vec![2.0]], &[1.0], 0.5).unwrap() > 1.99);
+/// assert!(verify_controller(&[vec![0.5]], &[1.0], 0.5).is_none()); // P >= I fails
+/// ```
+pub fn verify_controller(p: &[Vec<f64>], a: &[f64], rho_max: f64) -> Option<f64> {
+    let (pf, n) = flat(p)?;
+    if n != a.len() || n == 0 {
+        return None;
+    }
+    let c = companion_controller(a);
+    let pr = RatMat::from_f64(&pf, n)?;
+    let ineqs = [
+        Ineq {
+            a: c.clone(),
+            s: 0.0,
+        },
+        Ineq {
+            a: c,
+            s: 2.0 * rho_max,
+        },
+    ];
+    verify(&pr, &ineqs).map(|m| to_f64(&m))
+}
+
+/// Re-verifies an observer certificate: exact check that `P - I > 0` and
+/// `-(A_o^T P + P A_o + 2 beta P)` is positive definite (`beta` rounded up). Returns the
+/// verified `eps`.
+pub fn verify_observer(p: &[Vec<f64>], l: &[f64], beta: f64) -> Option<f64> {
+    let (pf, n) = flat(p)?;
+    if n != l.len() || n == 0 {
+        return None;
+    }
+    let pr = RatMat::from_f64(&pf, n)?;
+    let ineqs = [Ineq {
+        a: companion_observer(l),
+        s: 2.0 * beta,
+    }];
+    verify(&pr, &ineqs).map(|m| to_f64(&m))
 }

@@ -15,7 +15,7 @@
 //! (always asymptotically, `limsup |E| <= bound`); `theta` passes when `theta > bound`.
 
 use super::balance;
-use super::exact::{rational, rational_upper, ratio_to_f64, RatMat};
+use super::exact::{ratio_to_f64, rational, rational_upper, RatMat};
 use super::lyap::{companion_observer, min_eig, CertOptions, SolverOutcome};
 use super::sdp::{self, Block, LmiProblem};
 use clarabel::solver::SolverStatus;
@@ -171,7 +171,11 @@ fn verify(a: &[f64], cs: &[Vec<f64>], lambda: f64, p: &[f64], gamma: f64) -> Opt
     let ar = RatMat::from_f64(a, n)?;
     let lam = rational(lambda)?;
     let one = BigRational::one();
-    let lyap = ar.transpose().mul(&pr).add_scaled(&one, &pr.mul(&ar)).add_scaled(&lam, &pr);
+    let lyap = ar
+        .transpose()
+        .mul(&pr)
+        .add_scaled(&one, &pr.mul(&ar))
+        .add_scaled(&lam, &pr);
     // -[[lyap, P b], [b^T P, -lambda]] > 0, b = e_n
     let mut big = vec![BigRational::zero(); m * m];
     for i in 0..n {
@@ -267,8 +271,13 @@ pub fn theta_bound(
     if !(beta.is_finite() && beta > 0.0) {
         return fail("A_o is not Hurwitz: no invariant ellipsoid".into());
     }
-    let rho_up = rational_upper(rho_max).map(|r| ratio_to_f64(&r)).unwrap_or(rho_max);
-    let cs = vec![error_functional(a, k2, 0.0), error_functional(a, k2, rho_up)];
+    let rho_up = rational_upper(rho_max)
+        .map(|r| ratio_to_f64(&r))
+        .unwrap_or(rho_max);
+    let cs = vec![
+        error_functional(a, k2, 0.0),
+        error_functional(a, k2, rho_up),
+    ];
     let k = balance::balance(&ao, n);
     let margin = opts.margin_min;
     // Golden-section search on lambda in (0, 2 beta).
@@ -293,7 +302,11 @@ pub fn theta_bound(
             f2 = eval(x2);
         }
     }
-    let (lam, best) = if f1.gamma <= f2.gamma { (x1, f1) } else { (x2, f2) };
+    let (lam, best) = if f1.gamma <= f2.gamma {
+        (x1, f1)
+    } else {
+        (x2, f2)
+    };
     let solver = SolverOutcome {
         status: format!("{:?}", best.status),
         iterations: best.iterations,
@@ -320,13 +333,14 @@ pub fn theta_bound(
     };
     let bound = sigma_s.map(|s| s * per);
     let passes = bound.map(|b| theta > b);
-    let detail = match (bound, passes) {
-        (Some(b), Some(ok)) => format!(
+    let detail =
+        match (bound, passes) {
+            (Some(b), Some(ok)) => format!(
             "|E| <= {b:.4} after T_o (invariant ellipsoid, lambda = {lam:.4}); theta = {theta} {}",
             if ok { "exceeds it" } else { "is below it: fails" }
         ),
-        _ => format!("|E| <= {per:.4} * sigma_S after T_o (observer.sigma_S not given)"),
-    };
+            _ => format!("|E| <= {per:.4} * sigma_S after T_o (observer.sigma_S not given)"),
+        };
     ThetaBound {
         bound,
         bound_per_sigma: Some(per),
