@@ -6,7 +6,7 @@
 
 use crate::eig::{cross_check, max_real, Eigenvalue};
 use crate::poly::Poly;
-use crate::rational::{Enclosure, Q};
+use crate::rational::{e_over_one_plus_e, e_over_one_plus_e_coarse, to_f64, Enclosure, Q};
 use crate::routh::routh_hurwitz;
 use serde::Serialize;
 
@@ -24,7 +24,11 @@ pub struct Check {
 impl Check {
     /// Builds a check.
     pub fn new(name: &str, passed: bool, detail: impl Into<String>) -> Check {
-        Check { name: name.to_string(), passed, detail: detail.into() }
+        Check {
+            name: name.to_string(),
+            passed,
+            detail: detail.into(),
+        }
     }
 }
 
@@ -35,25 +39,59 @@ pub enum Decision {
     Left,
     /// Proven: some root on or right of `-beta`.
     NotLeft,
-    /// `beta` is irrational and a root sits inside the enclosure's width (below 1e-30).
+    /// `beta` is irrational and a root sits inside the tightest enclosure (width below 1e-30).
     Undecided,
 }
 
-/// Decides exactly whether all roots of `poly` are left of `-beta` for `beta` in `[lo, hi]`
-/// (`lo == hi` for a rational bound).
-pub fn roots_left_of(poly: &Poly, beta: &Enclosure) -> Decision {
-    if routh_hurwitz(&poly.shift(&beta.hi)).hurwitz {
-        Decision::Left
-    } else if beta.lo == beta.hi || !routh_hurwitz(&poly.shift(&beta.lo)).hurwitz {
-        Decision::NotLeft
-    } else {
-        Decision::Undecided
+/// A stability bound `beta`: a rational, or a rational multiple of the irrational `e/(1+e)`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Bound {
+    /// A rational bound (the printed ones).
+    Rational(Q),
+    /// `factor * e/(1+e)` (the exact ones: `k/T_o` for Remark 4, `1/T_c` for Corollary 1).
+    EFactor(Q),
+}
+
+impl Bound {
+    /// Enclosures from coarse to tight: cheap short fractions first.
+    fn enclosures(&self) -> Vec<Enclosure> {
+        match self {
+            Bound::Rational(q) => vec![Enclosure {
+                lo: q.clone(),
+                hi: q.clone(),
+            }],
+            Bound::EFactor(f) => [Some(3), Some(9), None]
+                .into_iter()
+                .map(|d| match d {
+                    Some(d) => e_over_one_plus_e_coarse(d).scale(f),
+                    None => e_over_one_plus_e().scale(f),
+                })
+                .collect(),
+        }
+    }
+
+    /// Nearest `f64`.
+    pub fn to_f64(&self) -> f64 {
+        match self {
+            Bound::Rational(q) => to_f64(q),
+            Bound::EFactor(f) => e_over_one_plus_e().scale(f).to_f64(),
+        }
     }
 }
 
-/// A rational bound as a degenerate enclosure.
-pub fn point(q: &Q) -> Enclosure {
-    Enclosure { lo: q.clone(), hi: q.clone() }
+/// Decides exactly whether all roots of `poly` are left of `-beta`: Routh-Hurwitz on
+/// `poly(s - hi)` proves "left", on `poly(s - lo)` proves "not left", for enclosures `[lo, hi]`
+/// of `beta` that tighten until one of them decides.
+pub fn roots_left_of(poly: &Poly, beta: &Bound) -> Decision {
+    for enc in beta.enclosures() {
+        if routh_hurwitz(&poly.shift(&enc.hi)).hurwitz {
+            return Decision::Left;
+        }
+        if !routh_hurwitz(&poly.shift(&enc.lo)).hurwitz {
+            return Decision::NotLeft;
+        }
+    }
+    Decision::Undecided
 }
 
 /// Exact decision plus floating cross-check for "eigenvalues left of `-beta`".
@@ -93,9 +131,14 @@ impl BoundCheck {
 
 /// Runs [`roots_left_of`] and cross-checks it against eigenvalues `ev` of a matrix with
 /// characteristic polynomial `poly` (largest root multiplicity `mult`).
-pub fn bound_check(poly: &Poly, beta: &Enclosure, ev: &[Eigenvalue], mult: usize) -> BoundCheck {
+pub fn bound_check(poly: &Poly, beta: &Bound, ev: &[Eigenvalue], mult: usize) -> BoundCheck {
     let decision = roots_left_of(poly, beta);
     let cc = cross_check(decision == Decision::Left, ev, beta.to_f64(), mult);
     let agrees = decision == Decision::Undecided || cc.agrees;
-    BoundCheck { decision, agrees, max_real: max_real(ev), tolerance: cc.tolerance }
+    BoundCheck {
+        decision,
+        agrees,
+        max_real: max_real(ev),
+        tolerance: cc.tolerance,
+    }
 }

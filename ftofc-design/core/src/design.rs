@@ -1,20 +1,20 @@
 //! The design pipeline: spec -> placed gains -> exact and floating checks -> a [`DesignReport`]
 //! (the JSON document of `ftofc-design design --json`, see `docs/DESIGN-JSON.md`).
 
-use crate::checks::{bound_check, point, BoundCheck, Check};
+use crate::checks::{bound_check, Bound, BoundCheck, Check};
 use crate::discretize::check_euler;
+use crate::discretize::observer_matrix;
 use crate::eig::{companion, eigenvalues, Eigenvalue};
 use crate::error::{Error, Result};
 use crate::gains::{dense_gains, derive, gains_from_polynomials};
 use crate::place::{observer_gains, surface_gains};
 use crate::profile::{
-    beta_exact, beta_exact_enclosure, beta_printed, beta_printed_q, observer_exponent, rho_max_exact,
-    rho_max_exact_enclosure, rho_max_printed, rho_max_printed_q,
+    beta_exact, beta_printed, beta_printed_q, observer_exponent, rho_max_exact, rho_max_printed,
+    rho_max_printed_q,
 };
+use crate::rational::q_int;
 use crate::routh::routh_hurwitz;
 use crate::spec::{load_spec, parse_spec, Spec};
-use crate::discretize::observer_matrix;
-use crate::rational::q_int;
 use serde::Serialize;
 use std::path::Path;
 
@@ -137,13 +137,22 @@ impl DesignReport {
 fn fmt_eigs(ev: &[Eigenvalue]) -> String {
     let parts: Vec<String> = ev
         .iter()
-        .map(|z| if z[1].abs() < 1e-12 { format!("{:.4}", z[0]) } else { format!("{:.4}{:+.4}i", z[0], z[1]) })
+        .map(|z| {
+            if z[1].abs() < 1e-12 {
+                format!("{:.4}", z[0])
+            } else {
+                format!("{:.4}{:+.4}i", z[0], z[1])
+            }
+        })
         .collect();
     parts.join(", ")
 }
 
 fn numeric(spec: &Spec, what: impl std::fmt::Display) -> Error {
-    Error::Numeric { origin: spec.origin.clone(), what: what.to_string() }
+    Error::Numeric {
+        origin: spec.origin.clone(),
+        what: what.to_string(),
+    }
 }
 
 fn verdict(bc: &BoundCheck) -> &'static str {
@@ -169,7 +178,7 @@ pub fn design(spec: &Spec) -> Result<DesignReport> {
     let a_o: Vec<Vec<f64>> = observer_matrix(&l.values);
     let ev_o = eigenvalues(&a_o).map_err(|e| numeric(spec, e))?;
     let mult_o = l.char_poly.max_root_multiplicity();
-    let hurwitz = bound_check(&l.char_poly, &point(&q_int(0)), &ev_o, mult_o);
+    let hurwitz = bound_check(&l.char_poly, &Bound::Rational(q_int(0)), &ev_o, mult_o);
     let routh = routh_hurwitz(&l.char_poly);
     checks.push(Check::new(
         "A_o Hurwitz",
@@ -180,9 +189,14 @@ pub fn design(spec: &Spec) -> Result<DesignReport> {
             fmt_eigs(&ev_o)
         )),
     ));
-    let beta_x = beta_exact_enclosure(k, &spec.observer.t.exact);
+    let beta_x = Bound::EFactor(q_int(k as i64) / &spec.observer.t.exact);
     let remark4 = bound_check(&l.char_poly, &beta_x, &ev_o, mult_o);
-    let remark4_printed = bound_check(&l.char_poly, &point(&beta_printed_q(k, &spec.observer.t.exact)), &ev_o, mult_o);
+    let remark4_printed = bound_check(
+        &l.char_poly,
+        &Bound::Rational(beta_printed_q(k, &spec.observer.t.exact)),
+        &ev_o,
+        mult_o,
+    );
     let (bx, bp) = (beta_exact(k, t_o), beta_printed(k, t_o));
     checks.push(Check::new(
         "Remark 4",
@@ -198,19 +212,32 @@ pub fn design(spec: &Spec) -> Result<DesignReport> {
     // Controller: A_t(rho) Hurwitz over {0} u [1/(2T_c), rho_max).
     let ev_c = eigenvalues(&companion(&a.values)).map_err(|e| numeric(spec, e))?;
     let mult_c = a.char_poly.max_root_multiplicity();
-    let rho_x = rho_max_exact_enclosure(&spec.controller.t.exact);
+    let rho_x = Bound::EFactor(q_int(1) / &spec.controller.t.exact);
     let (rx, rp) = (rho_max_exact(t_c), rho_max_printed(t_c));
     let (corollary1, corollary1_printed) = if p == 1 {
-        checks.push(Check::new("Corollary 1", true, "p = 1: no reduced sliding motion, the condition is vacuous"));
+        checks.push(Check::new(
+            "Corollary 1",
+            true,
+            "p = 1: no reduced sliding motion, the condition is vacuous",
+        ));
         (true, true)
     } else {
-        let at0 = bound_check(&a.char_poly, &point(&q_int(0)), &ev_c, mult_c);
+        let at0 = bound_check(&a.char_poly, &Bound::Rational(q_int(0)), &ev_c, mult_c);
         let cor = bound_check(&a.char_poly, &rho_x, &ev_c, mult_c);
-        let cor_p = bound_check(&a.char_poly, &point(&rho_max_printed_q(&spec.controller.t.exact)), &ev_c, mult_c);
+        let cor_p = bound_check(
+            &a.char_poly,
+            &Bound::Rational(rho_max_printed_q(&spec.controller.t.exact)),
+            &ev_c,
+            mult_c,
+        );
         checks.push(Check::new(
             "A_t Hurwitz",
             at0.passed(),
-            at0.annotate(format!("{}; eig(C_a) = {}", routh_hurwitz(&a.char_poly).describe(), fmt_eigs(&ev_c))),
+            at0.annotate(format!(
+                "{}; eig(C_a) = {}",
+                routh_hurwitz(&a.char_poly).describe(),
+                fmt_eigs(&ev_c)
+            )),
         ));
         checks.push(Check::new(
             "Corollary 1",

@@ -5,7 +5,7 @@
 //! saturation (`g = L`). Its eigenvalues are `1 + dt lambda` for the eigenvalues `lambda` of
 //! `A - g c^T`, which is how they are computed (more accurate than forming `I + dt F`).
 
-use crate::eig::{eigenvalues, EigError};
+use crate::eig::EigError;
 use crate::gains::gains_from_polynomials;
 
 /// Number of uniformly spaced times in `[0, T_o]` at which the frozen matrix is checked.
@@ -35,18 +35,53 @@ impl Discretization {
 pub fn observer_matrix(g: &[f64]) -> Vec<Vec<f64>> {
     let n = g.len();
     (0..n)
-        .map(|i| (0..n).map(|j| if j == 0 { -g[i] } else if j == i + 1 { 1.0 } else { 0.0 }).collect())
+        .map(|i| {
+            (0..n)
+                .map(|j| {
+                    if j == 0 {
+                        -g[i]
+                    } else if j == i + 1 {
+                        1.0
+                    } else {
+                        0.0
+                    }
+                })
+                .collect()
+        })
         .collect()
 }
 
+/// Spectral radius of `I + dt (A - g c^T)`. nalgebra's Schur (`complex_eigenvalues`) is used here
+/// because it is about 10x faster than faer's general eigen-solver at these sizes (9x9: 13 us vs
+/// 120 us, measured with `cargo run --release -p ftofc-design-core --example prof`), and this runs
+/// for every frozen matrix; the reported eigenvalues of `A_o` and `C_a` come from faer.
 fn euler_radius(g: &[f64], dt: f64) -> Result<f64, EigError> {
-    let ev = eigenvalues(&observer_matrix(g))?;
-    Ok(ev.iter().map(|z| (1.0 + dt * z[0]).hypot(dt * z[1])).fold(0.0, f64::max))
+    let n = g.len();
+    if g.iter().any(|v| !v.is_finite()) {
+        return Err(EigError::NoConvergence(n));
+    }
+    let rows = observer_matrix(g);
+    let m = nalgebra::DMatrix::from_fn(n, n, |i, j| rows[i][j]);
+    let ev = m.complex_eigenvalues();
+    let r = ev
+        .iter()
+        .map(|z| (1.0 + dt * z.re).hypot(dt * z.im))
+        .fold(0.0, f64::max);
+    if r.is_finite() {
+        Ok(r)
+    } else {
+        Err(EigError::NoConvergence(n))
+    }
 }
 
 /// Checks the Euler-discretized observer at step `dt` for the gain polynomials `coeffs` (valid
 /// on `[0, T_o)`) and the saturated gains `l`.
-pub fn check_euler(coeffs: &[Vec<f64>], l: &[f64], t_o: f64, dt: f64) -> Result<Discretization, EigError> {
+pub fn check_euler(
+    coeffs: &[Vec<f64>],
+    l: &[f64],
+    t_o: f64,
+    dt: f64,
+) -> Result<Discretization, EigError> {
     let saturated_radius = euler_radius(l, dt)?;
     let mut worst = (saturated_radius, None);
     for s in 0..SAMPLES {
@@ -57,7 +92,12 @@ pub fn check_euler(coeffs: &[Vec<f64>], l: &[f64], t_o: f64, dt: f64) -> Result<
             worst = (r, Some(t));
         }
     }
-    Ok(Discretization { max_spectral_radius: worst.0, worst_t: worst.1, saturated_radius, samples: SAMPLES + 1 })
+    Ok(Discretization {
+        max_spectral_radius: worst.0,
+        worst_t: worst.1,
+        saturated_radius,
+        samples: SAMPLES + 1,
+    })
 }
 
 #[cfg(test)]
@@ -74,9 +114,27 @@ mod tests {
     }
 
     #[test]
+    fn nalgebra_radius_agrees_with_faer_eigenvalues() {
+        let g = [16.0, 89.0, 174.0, 3.0];
+        let ev = crate::eig::eigenvalues(&observer_matrix(&g)).unwrap();
+        let dt = 0.01;
+        let faer_r = ev
+            .iter()
+            .map(|z| (1.0 + dt * z[0]).hypot(dt * z[1]))
+            .fold(0.0, f64::max);
+        assert!((euler_radius(&g, dt).unwrap() - faer_r).abs() < 1e-12);
+    }
+
+    #[test]
     fn double_root_radius() {
         // (s + 2)^2 -> L = (4, 4): Euler eigenvalues 1 - 2 dt (double).
-        let d = check_euler(&[vec![4.0, 0.0], vec![4.0, 0.0, 0.0]], &[4.0, 4.0], 1.0, 0.01).unwrap();
+        let d = check_euler(
+            &[vec![4.0, 0.0], vec![4.0, 0.0, 0.0]],
+            &[4.0, 4.0],
+            1.0,
+            0.01,
+        )
+        .unwrap();
         assert!((d.max_spectral_radius - 0.98).abs() < 1e-6, "{d:?}");
     }
 }

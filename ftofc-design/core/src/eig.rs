@@ -14,7 +14,9 @@ pub type Eigenvalue = [f64; 2];
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EigError {
     /// The QR iteration did not converge or the matrix holds non-finite entries.
-    #[error("eigenvalue computation failed for a {0}x{0} matrix (non-finite entries or no convergence)")]
+    #[error(
+        "eigenvalue computation failed for a {0}x{0} matrix (non-finite entries or no convergence)"
+    )]
     NoConvergence(usize),
 }
 
@@ -97,8 +99,16 @@ pub struct CrossCheck {
 pub fn cross_check(exact_stable: bool, ev: &[Eigenvalue], shift: f64, mult: usize) -> CrossCheck {
     let float_margin = max_real(ev) + shift;
     let tolerance = agreement_tolerance(ev.len(), mult, ev);
-    let agrees = if exact_stable { float_margin < tolerance } else { float_margin > -tolerance };
-    CrossCheck { float_margin, tolerance, agrees }
+    let agrees = if exact_stable {
+        float_margin < tolerance
+    } else {
+        float_margin > -tolerance
+    };
+    CrossCheck {
+        float_margin,
+        tolerance,
+        agrees,
+    }
 }
 
 #[cfg(test)]
@@ -127,9 +137,15 @@ mod tests {
     fn sixfold_root_error_is_within_tolerance() {
         // (s + 1)^6: binomial coefficients 1, 6, 15, 20, 15, 6.
         let ev = eigenvalues(&companion(&[1.0, 6.0, 15.0, 20.0, 15.0, 6.0])).unwrap();
-        let worst = ev.iter().map(|z| (z[0] + 1.0).hypot(z[1])).fold(0.0, f64::max);
+        let worst = ev
+            .iter()
+            .map(|z| (z[0] + 1.0).hypot(z[1]))
+            .fold(0.0, f64::max);
         let tol = agreement_tolerance(6, 6, &ev);
-        assert!(worst > 1e-6, "a 6-fold root is expected to lose digits: {worst}");
+        assert!(
+            worst > 1e-6,
+            "a 6-fold root is expected to lose digits: {worst}"
+        );
         assert!(worst < tol, "{worst} vs {tol}");
         // A simple-root tolerance would wrongly reject it.
         assert!(worst > agreement_tolerance(6, 1, &ev));

@@ -44,7 +44,11 @@ pub struct GainDerivation {
 
 /// `D q`: the time derivative of `q(x(t))`, `x = 1/mu_1`: `x' = -(x - x^2/2)/T_o`.
 fn d_dt(q: &Poly, t_o: &Q) -> Poly {
-    let x_dot = Poly::new(vec![Q::from_integer(0.into()), -(Q::one() / t_o), q_frac(1, 2) / t_o]);
+    let x_dot = Poly::new(vec![
+        Q::from_integer(0.into()),
+        -(Q::one() / t_o),
+        q_frac(1, 2) / t_o,
+    ]);
     &q.derivative() * &x_dot
 }
 
@@ -86,7 +90,15 @@ pub fn derive(p: usize, k: usize, t_o: &Q, l: &[Q]) -> GainDerivation {
         }
         gains.push(g);
     }
-    GainDerivation { p, k, derivative_ratios: ratios, n_matrix, w_vector, gains, t_o: t_o.clone() }
+    GainDerivation {
+        p,
+        k,
+        derivative_ratios: ratios,
+        n_matrix,
+        w_vector,
+        gains,
+        t_o: t_o.clone(),
+    }
 }
 
 /// Outcome of the symbolic verification.
@@ -121,7 +133,8 @@ impl GainDerivation {
         });
         let nm = &self.n_matrix;
         let zero = Poly::zero();
-        let entry = |i: usize, j: usize| -> &Poly { nm.get(i).and_then(|r| r.get(j)).unwrap_or(&zero) };
+        let entry =
+            |i: usize, j: usize| -> &Poly { nm.get(i).and_then(|r| r.get(j)).unwrap_or(&zero) };
         let w_consistent = (0..n).all(|i| {
             let d_m = &(p1 * entry(i, 0)) + &d_dt(entry(i, 0), t_o);
             self.w_vector[i] == &d_m - entry(i + 1, 0)
@@ -135,7 +148,11 @@ impl GainDerivation {
                     lhs = &lhs + entry(i, j - 1);
                 }
                 lhs = &lhs - entry(i + 1, j);
-                let rhs = if j == 0 { self.w_vector[i].clone() } else { Poly::zero() };
+                let rhs = if j == 0 {
+                    self.w_vector[i].clone()
+                } else {
+                    Poly::zero()
+                };
                 lhs == rhs
             })
         });
@@ -146,7 +163,12 @@ impl GainDerivation {
             }
             s == &self.w_vector[i] + &Poly::constant(l[i].clone())
         });
-        IdentityCheck { ratios_consistent, w_consistent, lyapunov_identity, gains_solve }
+        IdentityCheck {
+            ratios_consistent,
+            w_consistent,
+            lyapunov_identity,
+            gains_solve,
+        }
     }
 
     /// Gain polynomial coefficients as `f64` (ascending in `x`), padded to degree `i` for `g_i`.
@@ -154,7 +176,11 @@ impl GainDerivation {
         self.gains
             .iter()
             .enumerate()
-            .map(|(i, g)| (0..=i + 1).map(|j| crate::rational::to_f64(&g.coeff(j))).collect())
+            .map(|(i, g)| {
+                (0..=i + 1)
+                    .map(|j| crate::rational::to_f64(&g.coeff(j)))
+                    .collect()
+            })
             .collect()
     }
 }
@@ -253,7 +279,9 @@ mod tests {
     fn polynomials_agree_with_dense_construction() {
         for (p, m) in [(1usize, 0usize), (2, 0), (2, 1), (4, 0), (8, 0)] {
             let t_o = 5.0;
-            let l: Vec<f64> = (1..=p + 1).map(|i| binom(p + 1, i) as f64 * 2f64.powi(i as i32)).collect();
+            let l: Vec<f64> = (1..=p + 1)
+                .map(|i| binom(p + 1, i) as f64 * 2f64.powi(i as i32))
+                .collect();
             let d = derive(p, p + m + 1, &from_decimal_f64(t_o).unwrap(), &qs(&l));
             let c = d.coefficients_f64();
             for t in [0.0, 0.7, 2.5, 4.99] {

@@ -81,7 +81,11 @@ pub fn observer_gains(spec: &Spec) -> Result<PlacedGains> {
     };
     let values: Vec<f64> = exact.iter().map(to_f64).collect();
     check_range(spec, "observer", source, &values)?;
-    Ok(PlacedGains { exact, values, char_poly })
+    Ok(PlacedGains {
+        exact,
+        values,
+        char_poly,
+    })
 }
 
 /// Sliding-surface gains `a` (`p - 1` values, empty for p = 1).
@@ -102,5 +106,9 @@ pub fn surface_gains(spec: &Spec) -> Result<PlacedGains> {
     };
     let values: Vec<f64> = exact.iter().map(to_f64).collect();
     check_range(spec, "controller", source, &values)?;
-    Ok(PlacedGains { exact, values, char_poly })
+    Ok(PlacedGains {
+        exact,
+        values,
+        char_poly,
+    })
 }

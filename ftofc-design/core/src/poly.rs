@@ -93,10 +93,9 @@ impl Poly {
     pub fn shift(&self, beta: &Q) -> Poly {
         // Horner in polynomials: q = (((c_n)(s - beta) + c_{n-1})(s - beta) + ...).
         let linear = Poly::new(vec![-beta.clone(), Q::one()]);
-        self.coeffs
-            .iter()
-            .rev()
-            .fold(Poly::zero(), |acc, c| &(&acc * &linear) + &Poly::constant(c.clone()))
+        self.coeffs.iter().rev().fold(Poly::zero(), |acc, c| {
+            &(&acc * &linear) + &Poly::constant(c.clone())
+        })
     }
 
     /// Monic polynomial `prod (v - r)` from real roots and conjugate pairs `(re, im)`, each pair
@@ -231,7 +230,10 @@ mod tests {
         let roots = vec![q_int(-1); 3];
         assert_eq!(Poly::from_roots(&roots, &[]), p(&[1, 3, 3, 1]));
         // (s + 1 - 2i)(s + 1 + 2i) = s^2 + 2 s + 5
-        assert_eq!(Poly::from_roots(&[], &[(q_int(-1), q_int(2))]), p(&[5, 2, 1]));
+        assert_eq!(
+            Poly::from_roots(&[], &[(q_int(-1), q_int(2))]),
+            p(&[5, 2, 1])
+        );
     }
 
     #[test]
@@ -251,7 +253,10 @@ mod tests {
         assert_eq!(Poly::from_roots(&mixed, &[]).max_root_multiplicity(), 2);
         assert_eq!(p(&[5, 2, 1]).max_root_multiplicity(), 1);
         let pair = (q_int(-1), q_int(1));
-        assert_eq!(Poly::from_roots(&[], &[pair.clone(), pair]).max_root_multiplicity(), 2);
+        assert_eq!(
+            Poly::from_roots(&[], &[pair.clone(), pair]).max_root_multiplicity(),
+            2
+        );
     }
 
     #[test]

@@ -123,13 +123,41 @@ pub fn euler_e() -> Enclosure {
 
 /// Rigorous enclosure of `e / (1 + e)`, the factor in every exact bound of SPEC section 2
 /// (`e/(1+e) = 1 - 1/(1+e)` is increasing in `e`).
+/// Computed once per process.
 pub fn e_over_one_plus_e() -> Enclosure {
-    let e = euler_e();
-    let f = |v: &Q| v / (Q::one() + v);
-    Enclosure {
-        lo: f(&e.lo),
-        hi: f(&e.hi),
-    }
+    static CACHE: std::sync::OnceLock<Enclosure> = std::sync::OnceLock::new();
+    CACHE
+        .get_or_init(|| {
+            let e = euler_e();
+            let f = |v: &Q| v / (Q::one() + v);
+            Enclosure {
+                lo: f(&e.lo),
+                hi: f(&e.hi),
+            }
+        })
+        .clone()
+}
+
+/// A coarser enclosure of `e/(1+e)` with small denominators (`10^-digits` wide), proven to
+/// contain the tight one; exact tests try it first because short fractions keep the rational
+/// arithmetic cheap, and fall back to the tight enclosure only when it cannot decide.
+pub fn e_over_one_plus_e_coarse(digits: u32) -> Enclosure {
+    let tight = e_over_one_plus_e();
+    let scale = BigInt::from(10u32).pow(digits);
+    let lo = Q::new(
+        (&tight.lo * Q::from_integer(scale.clone()))
+            .floor()
+            .to_integer(),
+        scale.clone(),
+    );
+    let hi = Q::new(
+        (&tight.hi * Q::from_integer(scale.clone()))
+            .ceil()
+            .to_integer(),
+        scale,
+    );
+    debug_assert!(lo <= tight.lo && hi >= tight.hi);
+    Enclosure { lo, hi }
 }
 
 /// Formats a rational compactly: integers as integers, others as `num/den (~float)`.
@@ -170,6 +198,10 @@ mod tests {
         assert!(e.lo < e.hi);
         assert!(to_f64(&(&e.hi - &e.lo)) < 1e-30);
         assert!((e.to_f64() - std::f64::consts::E).abs() < 1e-15);
+        let coarse = e_over_one_plus_e_coarse(4);
+        let tight = e_over_one_plus_e();
+        assert!(coarse.lo <= tight.lo && coarse.hi >= tight.hi);
+        assert!(to_f64(&(&coarse.hi - &coarse.lo)) <= 2e-4);
         let r = e_over_one_plus_e();
         let expect = std::f64::consts::E / (1.0 + std::f64::consts::E);
         assert!((r.to_f64() - expect).abs() < 1e-15);

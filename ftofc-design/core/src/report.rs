@@ -15,7 +15,13 @@ fn eigs(ev: &[Eigenvalue]) -> String {
     }
     let parts: Vec<String> = ev
         .iter()
-        .map(|z| if z[1].abs() < 1e-12 { format!("{:.6}", z[0]) } else { format!("{:.6} {:+.6}i", z[0], z[1]) })
+        .map(|z| {
+            if z[1].abs() < 1e-12 {
+                format!("{:.6}", z[0])
+            } else {
+                format!("{:.6} {:+.6}i", z[0], z[1])
+            }
+        })
         .collect();
     parts.join(", ")
 }
@@ -44,39 +50,96 @@ pub fn render_text(r: &DesignReport, origin: &str) -> String {
     let o = &r.observer;
     let c = &r.controller;
     let _ = writeln!(s, "ftofc design report: {} ({origin})", r.name);
-    let _ = writeln!(s, "  p = {}, m = {}, k = p + m + 1 = {}, dt = {:e} s", r.p, r.m, o.k, r.dt);
+    let _ = writeln!(
+        s,
+        "  p = {}, m = {}, k = p + m + 1 = {}, dt = {:e} s",
+        r.p, r.m, o.k, r.dt
+    );
     let _ = writeln!(s, "\nobserver (FT-ESO): T_o = {} s, w_o = {}", o.t, o.w);
     let _ = writeln!(s, "  L             = {}", list(&o.l));
     let _ = writeln!(s, "  eig(A_o)      = {}", eigs(&o.eigenvalues));
-    let _ = writeln!(s, "  Remark 4 bound: beta_o exact = {:.6} (k e/((1+e) T_o)), printed = {:.6} (k/(2 T_o))", o.beta_exact, o.beta_printed);
-    let _ = writeln!(s, "                  exact: {}, printed: {}", pass(o.remark4_exact), pass(o.remark4_printed));
-    let _ = writeln!(s, "  gains for t < T_o, x = 1/mu_1 in ({:.4}, 1]:", 2.0 / (1.0 + std::f64::consts::E));
+    let _ = writeln!(
+        s,
+        "  Remark 4 bound: beta_o exact = {:.6} (k e/((1+e) T_o)), printed = {:.6} (k/(2 T_o))",
+        o.beta_exact, o.beta_printed
+    );
+    let _ = writeln!(
+        s,
+        "                  exact: {}, printed: {}",
+        pass(o.remark4_exact),
+        pass(o.remark4_printed)
+    );
+    let _ = writeln!(
+        s,
+        "  gains for t < T_o, x = 1/mu_1 in ({:.4}, 1]:",
+        2.0 / (1.0 + std::f64::consts::E)
+    );
     for (i, g) in o.gain_polynomials.iter().enumerate() {
         let _ = writeln!(s, "    g_{}(x) = {}", i + 1, poly(g));
     }
     let _ = writeln!(s, "\ncontroller (FT-OFC): T_c = {} s, w_c = {}", c.t, c.w);
     let _ = writeln!(s, "  a             = {}", list(&c.a));
     let _ = writeln!(s, "  eig(C_a)      = {}", eigs(&c.eigenvalues));
-    let _ = writeln!(s, "  rho_max       : exact = {:.6} (e/((1+e) T_c)), printed = {:.6} (1/(2 T_c))", c.rho_max_exact, c.rho_max_printed);
-    let _ = writeln!(s, "  Corollary 1   : exact: {}, printed: {}", pass(c.corollary1), pass(c.corollary1_printed));
+    let _ = writeln!(
+        s,
+        "  rho_max       : exact = {:.6} (e/((1+e) T_c)), printed = {:.6} (1/(2 T_c))",
+        c.rho_max_exact, c.rho_max_printed
+    );
+    let _ = writeln!(
+        s,
+        "  Corollary 1   : exact: {}, printed: {}",
+        pass(c.corollary1),
+        pass(c.corollary1_printed)
+    );
     let limits = match (c.u_min, c.u_max) {
         (None, None) => "none".to_string(),
-        (lo, hi) => format!("[{}, {}]", lo.map_or("-inf".into(), |v| v.to_string()), hi.map_or("+inf".into(), |v| v.to_string())),
+        (lo, hi) => format!(
+            "[{}, {}]",
+            lo.map_or("-inf".into(), |v| v.to_string()),
+            hi.map_or("+inf".into(), |v| v.to_string())
+        ),
     };
-    let law = if c.phi > 0.0 { format!("sat(v/{})", c.phi) } else { "sgn".to_string() };
-    let _ = writeln!(s, "  k2 = {}, theta = {}, switching = {law}, b0 = {}, output limits {limits}", c.k2, c.theta, c.b0);
+    let law = if c.phi > 0.0 {
+        format!("sat(v/{})", c.phi)
+    } else {
+        "sgn".to_string()
+    };
+    let _ = writeln!(
+        s,
+        "  k2 = {}, theta = {}, switching = {law}, b0 = {}, output limits {limits}",
+        c.k2, c.theta, c.b0
+    );
     let d = &r.discretization;
-    let _ = writeln!(s, "\ndiscretization ({}, dt = {:e} s): max spectral radius {:.8} -> {}", d.method, d.dt, d.max_spectral_radius, if d.stable { "stable" } else { "UNSTABLE" });
+    let _ = writeln!(
+        s,
+        "\ndiscretization ({}, dt = {:e} s): max spectral radius {:.8} -> {}",
+        d.method,
+        d.dt,
+        d.max_spectral_radius,
+        if d.stable { "stable" } else { "UNSTABLE" }
+    );
     let _ = writeln!(s, "\nchecks:");
     for ch in &r.checks {
-        let _ = writeln!(s, "  [{}] {}: {}", if ch.passed { "pass" } else { "FAIL" }, ch.name, ch.detail);
+        let _ = writeln!(
+            s,
+            "  [{}] {}: {}",
+            if ch.passed { "pass" } else { "FAIL" },
+            ch.name,
+            ch.detail
+        );
     }
     let failed = r.failed();
     if failed.is_empty() {
         let _ = writeln!(s, "\nverdict: VALID - all {} checks pass", r.checks.len());
     } else {
         let names: Vec<&str> = failed.iter().map(|c| c.name.as_str()).collect();
-        let _ = writeln!(s, "\nverdict: INVALID - {} of {} checks fail: {}", failed.len(), r.checks.len(), names.join(", "));
+        let _ = writeln!(
+            s,
+            "\nverdict: INVALID - {} of {} checks fail: {}",
+            failed.len(),
+            r.checks.len(),
+            names.join(", ")
+        );
     }
     s
 }

@@ -2,8 +2,9 @@
 //! polynomial lies in the open left half-plane.
 
 use crate::poly::Poly;
-use crate::rational::Q;
-use num_traits::{Signed, Zero};
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_traits::{One, Signed, Zero};
 
 /// Outcome of the Routh-Hurwitz test.
 #[derive(Clone, Debug, PartialEq)]
@@ -36,17 +37,44 @@ impl Routh {
 
 /// Runs the Routh-Hurwitz test on `poly` (ascending coefficients, any non-zero leading sign).
 /// Degree 0 (a non-zero constant) has no roots and counts as Hurwitz.
+///
+/// The array is built fraction-free on integers: the polynomial is first scaled by the lcm of its
+/// denominators, and each new row is `|c0|`-scaled (a positive factor, so signs are unchanged)
+/// and divided by the gcd of its entries.
 pub fn routh_hurwitz(poly: &Poly) -> Routh {
     let Some(n) = poly.degree() else {
-        return Routh { hurwitz: false, sign_changes: None, zero_pivot_row: Some(0) };
+        return Routh {
+            hurwitz: false,
+            sign_changes: None,
+            zero_pivot_row: Some(0),
+        };
     };
-    let sign = if poly.leading().is_negative() { -Q::from_integer(1.into()) } else { Q::from_integer(1.into()) };
-    // Descending coefficients a_0 s^n + a_1 s^{n-1} + ..., normalised to a_0 > 0.
-    let desc: Vec<Q> = (0..=n).rev().map(|k| poly.coeff(k) * &sign).collect();
+    let lcm = poly
+        .coeffs()
+        .iter()
+        .fold(BigInt::one(), |acc, c| acc.lcm(c.denom()));
+    let flip = poly.leading().is_negative();
+    // Descending integer coefficients a_0 s^n + a_1 s^{n-1} + ..., normalised to a_0 > 0.
+    let desc: Vec<BigInt> = (0..=n)
+        .rev()
+        .map(|k| {
+            let c = poly.coeff(k);
+            let v = c.numer() * (&lcm / c.denom());
+            if flip {
+                -v
+            } else {
+                v
+            }
+        })
+        .collect();
     let width = n / 2 + 1;
-    let row = |start: usize| -> Vec<Q> {
+    let row = |start: usize| -> Vec<BigInt> {
         (0..width)
-            .map(|j| desc.get(start + 2 * j).cloned().unwrap_or_else(Q::zero))
+            .map(|j| {
+                desc.get(start + 2 * j)
+                    .cloned()
+                    .unwrap_or_else(BigInt::zero)
+            })
             .collect()
     };
     let mut prev = row(0);
@@ -54,16 +82,31 @@ pub fn routh_hurwitz(poly: &Poly) -> Routh {
     let mut first_column = vec![prev[0].clone()];
     for r in 1..=n {
         if cur[0].is_zero() {
-            return Routh { hurwitz: false, sign_changes: None, zero_pivot_row: Some(r) };
+            return Routh {
+                hurwitz: false,
+                sign_changes: None,
+                zero_pivot_row: Some(r),
+            };
         }
         first_column.push(cur[0].clone());
-        let next: Vec<Q> = (0..width)
+        let sign = if cur[0].is_negative() {
+            -BigInt::one()
+        } else {
+            BigInt::one()
+        };
+        let mut next: Vec<BigInt> = (0..width)
             .map(|j| {
-                let a = prev.get(j + 1).cloned().unwrap_or_else(Q::zero);
-                let b = cur.get(j + 1).cloned().unwrap_or_else(Q::zero);
-                (&cur[0] * a - &prev[0] * b) / &cur[0]
+                let a = prev.get(j + 1).cloned().unwrap_or_else(BigInt::zero);
+                let b = cur.get(j + 1).cloned().unwrap_or_else(BigInt::zero);
+                (&cur[0] * a - &prev[0] * b) * &sign
             })
             .collect();
+        let g = next.iter().fold(BigInt::zero(), |acc, v| acc.gcd(v));
+        if !g.is_zero() && !g.is_one() {
+            for v in &mut next {
+                *v /= &g;
+            }
+        }
         prev = cur;
         cur = next;
     }
@@ -71,14 +114,17 @@ pub fn routh_hurwitz(poly: &Poly) -> Routh {
         .windows(2)
         .filter(|w| w[0].is_positive() != w[1].is_positive())
         .count();
-    Routh { hurwitz: sign_changes == 0, sign_changes: Some(sign_changes), zero_pivot_row: None }
+    Routh {
+        hurwitz: sign_changes == 0,
+        sign_changes: Some(sign_changes),
+        zero_pivot_row: None,
+    }
 }
-
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rational::{q_frac, q_int};
+    use crate::rational::{q_frac, q_int, Q};
 
     fn p(c: &[Q]) -> Poly {
         Poly::new(c.to_vec())
@@ -120,11 +166,21 @@ mod tests {
     #[test]
     fn agrees_with_roots_for_random_real_roots() {
         // Products of (s - r) with r of either sign: Hurwitz iff all r < 0.
-        let roots_sets: [&[i64]; 5] = [&[-1, -2, -3], &[-1, 2], &[-5, -5, -5, -5], &[1], &[-1, -2, -3, -4, 5]];
+        let roots_sets: [&[i64]; 5] = [
+            &[-1, -2, -3],
+            &[-1, 2],
+            &[-5, -5, -5, -5],
+            &[1],
+            &[-1, -2, -3, -4, 5],
+        ];
         for roots in roots_sets {
             let qs: Vec<Q> = roots.iter().map(|&r| q_int(r)).collect();
             let poly = Poly::from_roots(&qs, &[]);
-            assert_eq!(routh_hurwitz(&poly).hurwitz, roots.iter().all(|&r| r < 0), "{roots:?}");
+            assert_eq!(
+                routh_hurwitz(&poly).hurwitz,
+                roots.iter().all(|&r| r < 0),
+                "{roots:?}"
+            );
         }
     }
 }

@@ -30,7 +30,10 @@ pub struct Num {
 
 impl Num {
     fn new(value: f64) -> Option<Num> {
-        Some(Num { value, exact: from_decimal_f64(value)? })
+        Some(Num {
+            value,
+            exact: from_decimal_f64(value)?,
+        })
     }
 }
 
@@ -272,7 +275,11 @@ struct Ctx<'a> {
 
 impl Ctx<'_> {
     fn err<T>(&self, field: impl Into<String>, rule: impl Into<String>) -> Result<T> {
-        Err(Error::Invalid { origin: self.origin.to_string(), field: field.into(), rule: rule.into() })
+        Err(Error::Invalid {
+            origin: self.origin.to_string(),
+            field: field.into(),
+            rule: rule.into(),
+        })
     }
 
     fn finite(&self, field: &str, v: f64) -> Result<Num> {
@@ -328,19 +335,30 @@ impl Ctx<'_> {
                 toml::Value::Table(t) => {
                     for key in t.keys() {
                         if key != "re" && key != "im" {
-                            return self.err(&field, format!("unknown key `{key}`; a complex pole is {{ re = .., im = .. }}"));
+                            return self.err(
+                                &field,
+                                format!(
+                                    "unknown key `{key}`; a complex pole is {{ re = .., im = .. }}"
+                                ),
+                            );
                         }
                     }
                     let get = |k: &str| -> Result<f64> {
                         match t.get(k) {
                             Some(x) => self.number(&format!("{field}.{k}"), x),
-                            None => self.err(&field, format!("missing `{k}`; a complex pole is {{ re = .., im = .. }}")),
+                            None => self.err(
+                                &field,
+                                format!("missing `{k}`; a complex pole is {{ re = .., im = .. }}"),
+                            ),
                         }
                     };
                     let re = self.bounded(&format!("{field}.re"), get("re")?, MAX_POLE)?;
                     let im = self.bounded(&format!("{field}.im"), get("im")?, MAX_POLE)?;
                     if im.value == 0.0 {
-                        return self.err(format!("{field}.im"), "must be non-zero; write a real pole as a plain number");
+                        return self.err(
+                            format!("{field}.im"),
+                            "must be non-zero; write a real pole as a plain number",
+                        );
                     }
                     Pole::Pair { re, im }
                 }
@@ -389,11 +407,24 @@ impl Ctx<'_> {
         .flatten()
         .collect();
         if given.len() > 1 {
-            return self.err(table, format!("give exactly one of `{coeff_name}`, `poles`, `bandwidth`; got {}", given.join(" and ")));
+            return self.err(
+                table,
+                format!(
+                    "give exactly one of `{coeff_name}`, `poles`, `bandwidth`; got {}",
+                    given.join(" and ")
+                ),
+            );
         }
         if let Some(c) = coeffs {
             if c.len() != count {
-                return self.err(format!("{table}.{coeff_name}"), format!("needs {count} values for p = {}, got {}", self.p_of(table, count), c.len()));
+                return self.err(
+                    format!("{table}.{coeff_name}"),
+                    format!(
+                        "needs {count} values for p = {}, got {}",
+                        self.p_of(table, count),
+                        c.len()
+                    ),
+                );
             }
             let nums = c
                 .iter()
@@ -404,22 +435,35 @@ impl Ctx<'_> {
         }
         if let Some(raw) = poles {
             let poles = self.poles(table, &raw)?;
-            let n: usize = poles.iter().map(|p| if matches!(p, Pole::Real(_)) { 1 } else { 2 }).sum();
+            let n: usize = poles
+                .iter()
+                .map(|p| if matches!(p, Pole::Real(_)) { 1 } else { 2 })
+                .sum();
             if n != count {
-                return self.err(format!("{table}.poles"), format!(
-                    "needs {count} poles for p = {} (a complex entry counts twice), got {n}",
-                    self.p_of(table, count)
-                ));
+                return self.err(
+                    format!("{table}.poles"),
+                    format!(
+                        "needs {count} poles for p = {} (a complex entry counts twice), got {n}",
+                        self.p_of(table, count)
+                    ),
+                );
             }
             return Ok(GainSource::Poles(poles));
         }
         if let Some(bw) = bandwidth {
-            return Ok(GainSource::Bandwidth(self.positive(&format!("{table}.bandwidth"), bw, MAX_POLE)?));
+            return Ok(GainSource::Bandwidth(self.positive(
+                &format!("{table}.bandwidth"),
+                bw,
+                MAX_POLE,
+            )?));
         }
         if count == 0 {
             return Ok(GainSource::Coefficients(Vec::new()));
         }
-        self.err(table, format!("one of `{coeff_name}` ({count} values), `poles` or `bandwidth` is required"))
+        self.err(
+            table,
+            format!("one of `{coeff_name}` ({count} values), `poles` or `bandwidth` is required"),
+        )
     }
 
     fn p_of(&self, table: &str, count: usize) -> usize {
@@ -442,7 +486,10 @@ pub fn parse_spec(text: &str, origin: &str) -> Result<Spec> {
 
 /// Reads, parses and validates a spec file.
 pub fn load_spec(path: &Path) -> Result<Spec> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
     parse_spec(&text, &path.display().to_string())
 }
 
@@ -452,18 +499,27 @@ fn validate(raw: RawSpec, origin: &str) -> Result<Spec> {
         return cx.err("name", "must not be empty");
     }
     if !(1..=8).contains(&raw.p) {
-        return cx.err("p", format!("relative degree must be in 1..=8, got {}", raw.p));
+        return cx.err(
+            "p",
+            format!("relative degree must be in 1..=8, got {}", raw.p),
+        );
     }
     let p = raw.p as usize;
     if !(0..=MAX_M).contains(&raw.m) {
-        return cx.err("m", format!("must be an integer in 0..={MAX_M}, got {}", raw.m));
+        return cx.err(
+            "m",
+            format!("must be an integer in 0..={MAX_M}, got {}", raw.m),
+        );
     }
     let m = raw.m as usize;
     let o = raw.observer;
     let t_o = cx.positive("observer.T", o.t, MAX_TIME)?;
     let w_o = cx.positive("observer.w", o.w.unwrap_or(1.0), 1e6)?;
     let obs_gains = cx.gain_source("observer", "L", p + 1, o.l, o.poles, o.bandwidth)?;
-    let sigma_s = o.sigma_s.map(|v| cx.non_negative("observer.sigma_S", v, MAX_GAIN)).transpose()?;
+    let sigma_s = o
+        .sigma_s
+        .map(|v| cx.non_negative("observer.sigma_S", v, MAX_GAIN))
+        .transpose()?;
     let c = raw.controller;
     let t_c = cx.positive("controller.T", c.t, MAX_TIME)?;
     let w_c = cx.positive("controller.w", c.w.unwrap_or(1.0), 1e6)?;
@@ -473,7 +529,13 @@ fn validate(raw: RawSpec, origin: &str) -> Result<Spec> {
     let phi = cx.non_negative("controller.phi", c.phi.unwrap_or(0.0), MAX_GAIN)?;
     let b0 = cx.bounded("controller.b0", c.b0.unwrap_or(1.0), MAX_GAIN)?;
     if b0.value.abs() < 1e-12 {
-        return cx.err("controller.b0", format!("input gain must be non-zero (|b0| >= 1e-12), got {}", b0.value));
+        return cx.err(
+            "controller.b0",
+            format!(
+                "input gain must be non-zero (|b0| >= 1e-12), got {}",
+                b0.value
+            ),
+        );
     }
     for (field, v) in [("controller.u_min", c.u_min), ("controller.u_max", c.u_max)] {
         if let Some(v) = v {
@@ -482,7 +544,10 @@ fn validate(raw: RawSpec, origin: &str) -> Result<Spec> {
     }
     if let (Some(lo), Some(hi)) = (c.u_min, c.u_max) {
         if lo >= hi {
-            return cx.err("controller.u_min", format!("must be < controller.u_max, got {lo} >= {hi}"));
+            return cx.err(
+                "controller.u_min",
+                format!("must be < controller.u_max, got {lo} >= {hi}"),
+            );
         }
     }
     let dt = cx.positive("dt", raw.dt, MAX_TIME)?;
@@ -497,8 +562,23 @@ fn validate(raw: RawSpec, origin: &str) -> Result<Spec> {
         p,
         m,
         dt,
-        observer: ObserverSpec { t: t_o, w: w_o, gains: obs_gains, sigma_s },
-        controller: ControllerSpec { t: t_c, w: w_c, gains: ctl_gains, k2, theta, phi, b0, u_min: c.u_min, u_max: c.u_max },
+        observer: ObserverSpec {
+            t: t_o,
+            w: w_o,
+            gains: obs_gains,
+            sigma_s,
+        },
+        controller: ControllerSpec {
+            t: t_c,
+            w: w_c,
+            gains: ctl_gains,
+            k2,
+            theta,
+            phi,
+            b0,
+            u_min: c.u_min,
+            u_max: c.u_max,
+        },
         plant,
     };
     // Placed gains must stay in range: absurd poles overflow the coefficients.
@@ -512,7 +592,12 @@ fn validate_plant(cx: &Ctx, pl: RawPlant, p: usize) -> Result<PlantSpec> {
         "chain" => PlantModel::Chain,
         "manipulator" => PlantModel::Manipulator,
         "example3" => PlantModel::Example3,
-        other => return cx.err("plant.model", format!("unknown model `{other}`; known: chain, manipulator, example3")),
+        other => {
+            return cx.err(
+                "plant.model",
+                format!("unknown model `{other}`; known: chain, manipulator, example3"),
+            )
+        }
     };
     let needs_p = match model {
         PlantModel::Chain => None,
@@ -521,12 +606,22 @@ fn validate_plant(cx: &Ctx, pl: RawPlant, p: usize) -> Result<PlantSpec> {
     };
     if let Some(np) = needs_p {
         if np != p {
-            return cx.err("plant.model", format!("`{}` has relative degree {np}, but p = {p}", model.name()));
+            return cx.err(
+                "plant.model",
+                format!("`{}` has relative degree {np}, but p = {p}", model.name()),
+            );
         }
     }
     let dim = model.state_dim(p);
     if pl.x0.len() != dim {
-        return cx.err("plant.x0", format!("`{}` with p = {p} has {dim} states, got {} values", model.name(), pl.x0.len()));
+        return cx.err(
+            "plant.x0",
+            format!(
+                "`{}` with p = {p} has {dim} states, got {} values",
+                model.name(),
+                pl.x0.len()
+            ),
+        );
     }
     for (i, &v) in pl.x0.iter().enumerate() {
         cx.bounded(&format!("plant.x0[{i}]"), v, MAX_GAIN)?;
@@ -600,13 +695,35 @@ fn validate_plant(cx: &Ctx, pl: RawPlant, p: usize) -> Result<PlantSpec> {
     let integrator = match pl.integrator.as_deref() {
         None | Some("euler") => Integrator::Euler,
         Some("rk4") => Integrator::Rk4,
-        Some(other) => return cx.err("plant.integrator", format!("unknown integrator `{other}`; known: euler, rk4")),
+        Some(other) => {
+            return cx.err(
+                "plant.integrator",
+                format!("unknown integrator `{other}`; known: euler, rk4"),
+            )
+        }
     };
-    let b0 = pl.b0.map(|v| cx.bounded("plant.b0", v, MAX_GAIN).map(|n| n.value)).transpose()?;
+    let b0 = pl
+        .b0
+        .map(|v| cx.bounded("plant.b0", v, MAX_GAIN).map(|n| n.value))
+        .transpose()?;
     let seed = match pl.seed {
         None => 0,
         Some(s) if s >= 0 => s as u64,
-        Some(s) => return cx.err("plant.seed", format!("must be a non-negative integer, got {s}")),
+        Some(s) => {
+            return cx.err(
+                "plant.seed",
+                format!("must be a non-negative integer, got {s}"),
+            )
+        }
     };
-    Ok(PlantSpec { model, x0: pl.x0, t_final: pl.t_final, disturbance, noise, integrator, b0, seed })
+    Ok(PlantSpec {
+        model,
+        x0: pl.x0,
+        t_final: pl.t_final,
+        disturbance,
+        noise,
+        integrator,
+        b0,
+        seed,
+    })
 }

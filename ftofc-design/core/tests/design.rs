@@ -16,7 +16,9 @@ fn printed_example1_eigenvalues_satisfy_vieta_and_fail_remark4() {
     // Sum of roots = -L_1, product = -L_3 for s^3 + L_1 s^2 + L_2 s + L_3.
     let sum: f64 = ev.iter().map(|z| z[0]).sum();
     assert!((sum + 0.5).abs() < 1e-12);
-    let (re, im) = ev.iter().fold((1.0, 0.0), |(a, b), z| (a * z[0] - b * z[1], a * z[1] + b * z[0]));
+    let (re, im) = ev.iter().fold((1.0, 0.0), |(a, b), z| {
+        (a * z[0] - b * z[1], a * z[1] + b * z[0])
+    });
     assert!((re + 5.0).abs() < 1e-10 && im.abs() < 1e-10);
     assert!(!r.valid && !r.observer.remark4_exact && !r.observer.remark4_printed);
     let e = std::f64::consts::E;
@@ -31,10 +33,14 @@ fn repeated_poles_give_binomial_gains_for_p_8() {
     let r = design_str(&spec(8, "bandwidth = 2.0", "bandwidth = 2.0"), "t").unwrap();
     // (s + 2)^9: L_i = C(9, i) 2^i.
     let binom9 = [9.0, 36.0, 84.0, 126.0, 126.0, 84.0, 36.0, 9.0, 1.0];
-    let l: Vec<f64> = (0..9).map(|i| binom9[i] * 2f64.powi(i as i32 + 1)).collect();
+    let l: Vec<f64> = (0..9)
+        .map(|i| binom9[i] * 2f64.powi(i as i32 + 1))
+        .collect();
     assert_eq!(r.observer.l, l);
     // (s + 2)^7 ascending: a_i = C(7, i-1) 2^(8-i).
-    let a: Vec<f64> = (0..7).map(|i| [1.0, 7.0, 21.0, 35.0, 35.0, 21.0, 7.0][i] * 2f64.powi(7 - i as i32)).collect();
+    let a: Vec<f64> = (0..7)
+        .map(|i| [1.0, 7.0, 21.0, 35.0, 35.0, 21.0, 7.0][i] * 2f64.powi(7 - i as i32))
+        .collect();
     assert_eq!(r.controller.a, a);
     // The 9-fold root: floating eigenvalues scatter, but the exact decision passes and agrees.
     assert!(r.valid, "{:#?}", r.checks);
@@ -42,7 +48,11 @@ fn repeated_poles_give_binomial_gains_for_p_8() {
 
 #[test]
 fn complex_pair_counts_twice() {
-    let r = design_str(&spec(2, "poles = [-6.0, { re = -5.0, im = 2.0 }]", "a = [1.0]"), "t").unwrap();
+    let r = design_str(
+        &spec(2, "poles = [-6.0, { re = -5.0, im = 2.0 }]", "a = [1.0]"),
+        "t",
+    )
+    .unwrap();
     // (s + 6)(s^2 + 10 s + 29) = s^3 + 16 s^2 + 89 s + 174
     assert_eq!(r.observer.l, vec![16.0, 89.0, 174.0]);
 }
@@ -80,7 +90,9 @@ fn random_stable_pole_sets_are_valid_for_p_1_to_8() {
     // all p; -1.5 clears the largest Remark 4 bound here (p = 8: 9 e/(5 (1 + e)) = 1.316).
     let mut state: u64 = 12345;
     let mut next = || {
-        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (state >> 11) as f64 / (1u64 << 53) as f64
     };
     for p in 1..=8 {
@@ -100,7 +112,11 @@ fn random_stable_pole_sets_are_valid_for_p_1_to_8() {
                 }
             }
             let obs = format!("poles = [{}]", poles.join(", "));
-            let r = design_str(&spec(p, &obs, if p > 1 { "bandwidth = 1.5" } else { "" }), "t").unwrap();
+            let r = design_str(
+                &spec(p, &obs, if p > 1 { "bandwidth = 1.5" } else { "" }),
+                "t",
+            )
+            .unwrap();
             assert!(r.valid, "p = {p}, {obs}: {:#?}", r.failed());
             // The exact Hurwitz decision agrees with the placed poles (all negative).
             assert!(r.observer.eigenvalues.iter().all(|z| z[0] < 0.0));
@@ -111,5 +127,8 @@ fn random_stable_pole_sets_are_valid_for_p_1_to_8() {
 #[test]
 fn spec_numbers_keep_their_exact_decimal() {
     let s = parse_spec(&spec(2, "L = [0.1, 0.3, 0.03]", "a = [1.0]"), "t").unwrap();
-    assert_eq!(s.dt.exact, num_rational::BigRational::new(1.into(), 10_000.into()));
+    assert_eq!(
+        s.dt.exact,
+        num_rational::BigRational::new(1.into(), 10_000.into())
+    );
 }

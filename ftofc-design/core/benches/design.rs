@@ -1,0 +1,33 @@
+//! `design` (spec parse + placement + exact checks + gain derivation + discretization check,
+//! without certificates) for p = 1, 2, 4, 8. Run: `cargo bench -p ftofc-design-core --bench design`.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use ftofc_design_core::{design, parse_spec};
+use std::hint::black_box;
+
+fn spec(p: usize) -> String {
+    let poles: Vec<String> = (0..=p)
+        .map(|i| format!("{}", -(2.0 + i as f64 * 0.5)))
+        .collect();
+    let ctl = if p > 1 { "bandwidth = 1.5\n" } else { "" };
+    format!(
+        "name = \"bench\"\np = {p}\ndt = 1e-4\n[observer]\nT = 5.0\npoles = [{}]\n[controller]\nT = 5.0\n{ctl}k2 = 2.0\ntheta = 25.0\n",
+        poles.join(", ")
+    )
+}
+
+fn bench(c: &mut Criterion) {
+    let mut group = c.benchmark_group("design");
+    for p in [1usize, 2, 4, 8] {
+        let text = spec(p);
+        let parsed = parse_spec(&text, "bench").expect("valid bench spec");
+        assert!(design(&parsed).expect("designs").valid);
+        group.bench_function(format!("p={p}"), |b| {
+            b.iter(|| design(black_box(&parsed)).expect("designs"))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
