@@ -595,7 +595,7 @@ pub fn dsyevr(
         b'N' => false,
         _ => return Err(-1),
     };
-    if range.to_ascii_uppercase() != b'A' {
+    if !range.eq_ignore_ascii_case(&b'A') {
         return Err(-2);
     }
     let up = is_upper(uplo).ok_or(-3)?;
@@ -763,7 +763,7 @@ fn svd_common(
 }
 
 fn svd_job(job: u8) -> bool {
-    job.to_ascii_uppercase() == b'S'
+    job.eq_ignore_ascii_case(&b'S')
 }
 
 /// Economy SVD `A = U diag(s) V^T` (LAPACK `dgesdd`, `jobz = 'S'` only). `A` is destroyed.
