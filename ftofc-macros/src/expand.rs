@@ -37,7 +37,14 @@ fn opt(v: Option<f64>) -> TokenStream {
 }
 
 fn embedded_design(e: &Embedded, p: usize) -> TokenStream {
-    let (m, dt, t_o, w_o, t_c, w_c) = (e.m, lit(e.dt), lit(e.t_o), lit(e.w_o), lit(e.t_c), lit(e.w_c));
+    let (m, dt, t_o, w_o, t_c, w_c) = (
+        e.m,
+        lit(e.dt),
+        lit(e.t_o),
+        lit(e.w_o),
+        lit(e.t_c),
+        lit(e.w_c),
+    );
     let (k2, theta, phi, b0) = (lit(e.k2), lit(e.theta), lit(e.phi), lit(e.b0));
     let l = lits(&e.l);
     let a = lits(&e.a);
@@ -108,7 +115,9 @@ pub fn expand(model: &Model) -> TokenStream {
 
     // Gains during the transient: destructure each coefficient array, Horner in x = 1/mu_1.
     let gain_evals = (0..n).map(|i| {
-        let cs: Vec<Ident> = (0..i + 2).map(|j| format_ident!("c{}_{}", i + 1, j)).collect();
+        let cs: Vec<Ident> = (0..i + 2)
+            .map(|j| format_ident!("c{}_{}", i + 1, j))
+            .collect();
         let field = &poly_fields[i];
         let g = &gs[i];
         let h = horner(&cs);
@@ -187,7 +196,10 @@ pub fn expand(model: &Model) -> TokenStream {
             embedded_design(e, p),
         ),
     };
-    let zero_polys = poly_fields.iter().zip(&poly_lens).map(|(fld, len)| quote!(#fld: [0.0; #len]));
+    let zero_polys = poly_fields
+        .iter()
+        .zip(&poly_lens)
+        .map(|(fld, len)| quote!(#fld: [0.0; #len]));
 
     quote! {
         #(#attrs)*

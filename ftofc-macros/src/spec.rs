@@ -20,8 +20,12 @@ fn num(lit: &syn::LitStr, v: &Value, path: &[&str]) -> syn::Result<f64> {
             .get(k)
             .ok_or_else(|| err(lit, format!("design report lacks `{}`", path.join("."))))?;
     }
-    cur.as_f64()
-        .ok_or_else(|| err(lit, format!("design report: `{}` is not a number", path.join("."))))
+    cur.as_f64().ok_or_else(|| {
+        err(
+            lit,
+            format!("design report: `{}` is not a number", path.join(".")),
+        )
+    })
 }
 
 fn opt(lit: &syn::LitStr, v: &Value, key: &str) -> syn::Result<Option<f64>> {
@@ -56,12 +60,11 @@ pub fn load(lit: &syn::LitStr, p: usize, float: FloatTy) -> syn::Result<Embedded
             format!("spec file `{shown}` not found (paths are relative to CARGO_MANIFEST_DIR)"),
         ));
     }
-    let report = ftofc_design_core::design_file(&path)
-        .map_err(|e| {
-            // Name the file as the user wrote it, not by its machine-specific absolute path.
-            let msg = e.to_string().replace(&path.display().to_string(), &shown);
-            err(lit, format!("spec `{shown}` is invalid: {msg}"))
-        })?;
+    let report = ftofc_design_core::design_file(&path).map_err(|e| {
+        // Name the file as the user wrote it, not by its machine-specific absolute path.
+        let msg = e.to_string().replace(&path.display().to_string(), &shown);
+        err(lit, format!("spec `{shown}` is invalid: {msg}"))
+    })?;
     let doc: Value = serde_json::from_str(&report.to_json())
         .map_err(|e| err(lit, format!("design report of `{shown}` is not JSON: {e}")))?;
     if doc.get("valid").and_then(Value::as_bool) != Some(true) {
@@ -151,12 +154,11 @@ pub fn load(lit: &syn::LitStr, p: usize, float: FloatTy) -> syn::Result<Embedded
         u_max: opt(lit, &doc, "u_max")?,
     };
     let scalars = [e.dt, e.t_o, e.w_o, e.t_c, e.w_c, e.k2, e.theta, e.phi, e.b0];
-    let all = e
-        .l
-        .iter()
-        .chain(e.polys.iter().flatten())
-        .chain(&e.a)
-        .chain(&scalars);
+    let all =
+        e.l.iter()
+            .chain(e.polys.iter().flatten())
+            .chain(&e.a)
+            .chain(&scalars);
     for v in all {
         let fits = match float {
             FloatTy::F64 => v.is_finite(),

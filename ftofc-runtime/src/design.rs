@@ -490,9 +490,14 @@ mod tests {
 
     #[test]
     fn expm1_matches_std() {
-        for &x in &[0.0, 1e-300, 1e-12, 2e-5, 1e-3, 0.1, 0.49, 0.5, 0.51, 0.9, 1.0, 3.7, 20.0] {
+        for &x in &[
+            0.0, 1e-300, 1e-12, 2e-5, 1e-3, 0.1, 0.49, 0.5, 0.51, 0.9, 1.0, 3.7, 20.0,
+        ] {
             let (a, b) = (expm1(x), f64::exp_m1(x));
-            assert!((a - b).abs() <= 4.0 * f64::EPSILON * b.abs(), "x = {x}: {a} vs {b}");
+            assert!(
+                (a - b).abs() <= 4.0 * f64::EPSILON * b.abs(),
+                "x = {x}: {a} vs {b}"
+            );
         }
     }
 

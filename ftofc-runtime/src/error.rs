@@ -115,7 +115,10 @@ impl fmt::Display for DesignError {
                  use the `_allow_invalid` constructor to accept it anyway",
             ),
             DesignError::Syntax { line, column } => {
-                write!(f, "design JSON is malformed at line {line}, column {column}")
+                write!(
+                    f,
+                    "design JSON is malformed at line {line}, column {column}"
+                )
             }
             DesignError::Missing { field } => write!(f, "{field}: required field is missing"),
             DesignError::Type {

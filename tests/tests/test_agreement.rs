@@ -62,7 +62,11 @@ fn generated_observer_matches_dense_gains_to_1e12() {
             worst[i] = worst[i].max((e_gen - e_ref).abs());
             scale[i] = scale[i].max(e_ref.abs());
         }
-        let g = if *t < t_o { ftofc_design_core::gains::dense_gains(p, m, t_o, &l, *t) } else { l.clone() };
+        let g = if *t < t_o {
+            ftofc_design_core::gains::dense_gains(p, m, t_o, &l, *t)
+        } else {
+            l.clone()
+        };
         let e = xi[0] - xr[0];
         xr = [
             xr[0] + dt * (xr[1] + g[0] * e),
@@ -72,7 +76,10 @@ fn generated_observer_matches_dense_gains_to_1e12() {
     }
     for i in 0..3 {
         let rel = worst[i] / scale[i];
-        eprintln!("e_{}: max |e_gen - e_dense| / max |e_dense| = {rel:.3e}", i + 1);
+        eprintln!(
+            "e_{}: max |e_gen - e_dense| / max |e_dense| = {rel:.3e}",
+            i + 1
+        );
         assert!(rel <= 1e-12, "component {i}: {rel:e}");
     }
     // A comparison of two zero trajectories would prove nothing: the errors are O(1).
@@ -104,7 +111,8 @@ fn z_residual(dt: f64, t_end: f64) -> (f64, f64) {
         for i in 0..n {
             for j in 0..=i {
                 let sign = if (i - j) % 2 == 0 { 1.0 } else { -1.0 };
-                z[i] += sign * binom(n - 1 - j, i - j) * mu_o_deriv(k, t_o, t, (i - j) as i32) * e[j];
+                z[i] +=
+                    sign * binom(n - 1 - j, i - j) * mu_o_deriv(k, t_o, t, (i - j) as i32) * e[j];
             }
         }
         z
@@ -139,5 +147,8 @@ fn z_follows_the_linear_error_system_to_first_order() {
     eprintln!("residual dt=2e-4: {r1:.3e}, dt=1e-4: {r2:.3e}, |z'| up to {s1:.3e}");
     assert!(r2 < 1e-2 * s1, "residual {r2} against |z'| {s1}");
     let ratio = r1 / r2;
-    assert!((1.7..2.3).contains(&ratio), "first-order convergence, ratio {ratio}");
+    assert!(
+        (1.7..2.3).contains(&ratio),
+        "first-order convergence, ratio {ratio}"
+    );
 }

@@ -61,7 +61,10 @@ fn a_million_steps_allocate_nothing() {
     for k in 0..1_000_000u32 {
         let u = c.step(std::hint::black_box(x[0]));
         let t = f64::from(k) * 1e-4;
-        x = [x[0] + 1e-4 * x[1], x[1] + 1e-4 * (u + (t.sin() + t.cos()) / 2.0)];
+        x = [
+            x[0] + 1e-4 * x[1],
+            x[1] + 1e-4 * (u + (t.sin() + t.cos()) / 2.0),
+        ];
         std::hint::black_box(c4.step(std::hint::black_box(0.1)));
     }
     std::hint::black_box(c.estimates());

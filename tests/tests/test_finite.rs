@@ -16,7 +16,10 @@ fn run(x0: [f64; 2], steps: u32) -> (f64, [f64; 2]) {
         assert!(u.is_finite(), "u at k = {k}");
         peak = peak.max(u.abs());
         let t = f64::from(k) * dt;
-        x = [x[0] + dt * x[1], x[1] + dt * (u + (t.sin() + t.cos()) / 2.0)];
+        x = [
+            x[0] + dt * x[1],
+            x[1] + dt * (u + (t.sin() + t.cos()) / 2.0),
+        ];
     }
     assert!(c.estimates().iter().all(|v| v.is_finite()));
     assert_eq!(c.nonfinite_count(), 0);
@@ -28,7 +31,10 @@ fn ten_million_steps_stay_finite_and_regulate() {
     let (peak, x) = run([1.0, -1.0], 10_000_000);
     // 1000 s of simulated time: the state stays in the band the constant-gain observer's lag
     // on the sinusoidal disturbance allows (|x1| ~ 0.15 here), |u| <= theta + linear terms.
-    assert!(x[0].abs() < 0.5 && x[1].abs() < 0.5 && peak < 1e3, "x = {x:?}, peak |u| = {peak}");
+    assert!(
+        x[0].abs() < 0.5 && x[1].abs() < 0.5 && peak < 1e3,
+        "x = {x:?}, peak |u| = {peak}"
+    );
 }
 
 #[test]
@@ -40,7 +46,10 @@ fn large_initial_state_stays_finite() {
 #[test]
 fn embedded_design_is_example1() {
     let d = Loop::DESIGN;
-    assert_eq!((d.p(), d.dt(), d.t_o(), d.t_c(), d.k2(), d.theta()), (2, 1e-4, 5.0, 5.0, 2.0, 25.0));
+    assert_eq!(
+        (d.p(), d.dt(), d.t_o(), d.t_c(), d.k2(), d.theta()),
+        (2, 1e-4, 5.0, 5.0, 2.0, 25.0)
+    );
     // Poles -2, -3, -4: (s+2)(s+3)(s+4) = s^3 + 9 s^2 + 26 s + 24.
     assert_eq!(d.l(), &[9.0, 26.0, 24.0]);
     // SPEC: at t = 0 (x = 1) every polynomial is finite; after T_o the gains are L.

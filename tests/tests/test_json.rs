@@ -32,10 +32,16 @@ fn err(v: &Value) -> String {
 #[test]
 fn reads_the_contract_document() {
     let d = Design::from_json(&doc().to_string()).unwrap();
-    assert_eq!((d.p(), d.m(), d.dt(), d.t_o(), d.t_c()), (2, 0, 1e-4, 5.0, 5.0));
+    assert_eq!(
+        (d.p(), d.m(), d.dt(), d.t_o(), d.t_c()),
+        (2, 0, 1e-4, 5.0, 5.0)
+    );
     assert_eq!(d.l(), &[6.0, 11.0, 6.0]);
     assert_eq!(d.gain_polynomial(2), &[6.0, 0.1, 0.2, 0.3]);
-    assert_eq!((d.a(), d.k2(), d.theta(), d.b0(), d.u_min()), (&[1.0][..], 2.0, 25.0, 1.0, None));
+    assert_eq!(
+        (d.a(), d.k2(), d.theta(), d.b0(), d.u_min()),
+        (&[1.0][..], 2.0, 25.0, 1.0, None)
+    );
     // e^{dt/T} - 1 and the saturation sample, computed independently.
     assert!((d.growth_o() - (1e-4f64 / 5.0).exp_m1()).abs() < 1e-20);
     let k = d.observer_steps();
@@ -45,7 +51,11 @@ fn reads_the_contract_document() {
     // u = -(0.1 + 2)(0 + 1 * 0.5) - 0 - 0 - 25 = -26.05.
     assert!((c.step(0.5) + 26.05).abs() < 1e-12);
     let xh = c.estimates();
-    let want = [1e-4 * 6.6 * 0.5, 1e-4 * (-26.05 + 12.4 * 0.5), 1e-4 * 6.6 * 0.5];
+    let want = [
+        1e-4 * 6.6 * 0.5,
+        1e-4 * (-26.05 + 12.4 * 0.5),
+        1e-4 * 6.6 * 0.5,
+    ];
     for (g, w) in xh.iter().zip(want) {
         assert!((g - w).abs() < 1e-15, "{xh:?} vs {want:?}");
     }
@@ -77,15 +87,31 @@ fn errors_name_the_field() {
         ("/p", json!(-1), "p: expected a non-negative integer"),
         ("/dt", json!(0.0), "dt: must be > 0 (got 0)"),
         ("/dt", json!("fast"), "dt: expected a number"),
-        ("/observer/L", json!([1.0, 2.0]), "observer.L: expected 3 entries, found 2"),
+        (
+            "/observer/L",
+            json!([1.0, 2.0]),
+            "observer.L: expected 3 entries, found 2",
+        ),
         (
             "/observer/gain_polynomials/1",
             json!([1.0, 2.0]),
             "observer.gain_polynomials[1]: expected 3 entries, found 2",
         ),
-        ("/controller/theta", json!(-1.0), "controller.theta: must be >= 0 (got -1)"),
-        ("/controller/a", json!([1.0, 2.0]), "controller.a: expected 1 entries, found 2"),
-        ("/controller/T", json!(null), "controller.T: expected a number"),
+        (
+            "/controller/theta",
+            json!(-1.0),
+            "controller.theta: must be >= 0 (got -1)",
+        ),
+        (
+            "/controller/a",
+            json!([1.0, 2.0]),
+            "controller.a: expected 1 entries, found 2",
+        ),
+        (
+            "/controller/T",
+            json!(null),
+            "controller.T: expected a number",
+        ),
     ];
     for (ptr, val, want) in cases {
         let mut v = doc();

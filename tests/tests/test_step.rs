@@ -40,7 +40,10 @@ fn p1_first_two_steps_by_hand() {
     assert!((u0 - (-0.8)).abs() < 1e-15, "{u0}");
     // xih_1 = 0 + dt (0 + u + g1 e) = 1e-3 (-0.8 + 1.0); xih_2 = 1e-3 * 3.5 * 0.2
     let [a, b] = c.estimates();
-    assert!((a - 2e-4).abs() < 1e-18 && (b - 7e-4).abs() < 1e-18, "{a} {b}");
+    assert!(
+        (a - 2e-4).abs() < 1e-18 && (b - 7e-4).abs() < 1e-18,
+        "{a} {b}"
+    );
     // k = 1, t = 1e-3: mu = (1 + e^t)/2.
     let mu = (1.0 + 1e-3f64.exp()) / 2.0;
     let rho = 1.0 - 1.0 / (2.0 * mu);
@@ -58,7 +61,10 @@ fn p1_first_two_steps_by_hand() {
     assert!((c.time() - 2e-3).abs() < 1e-18);
     assert_eq!(c.samples(), 2);
     c.reset();
-    assert_eq!((c.time(), c.estimates(), c.samples(), c.last_u()), (0.0, [0.0; 2], 0, 0.0));
+    assert_eq!(
+        (c.time(), c.estimates(), c.samples(), c.last_u()),
+        (0.0, [0.0; 2], 0, 0.0)
+    );
     assert_eq!(c.step(0.2), u0, "reset restarts the time-varying gains");
 }
 
@@ -95,7 +101,10 @@ impl Reference {
             theta: d.theta,
             phi: d.phi,
             b0: d.b0,
-            lim: (d.u_min.unwrap_or(f64::NEG_INFINITY), d.u_max.unwrap_or(f64::INFINITY)),
+            lim: (
+                d.u_min.unwrap_or(f64::NEG_INFINITY),
+                d.u_max.unwrap_or(f64::INFINITY),
+            ),
             xh: vec![0.0; d.p + 1],
             k: 0,
         }
@@ -170,7 +179,11 @@ fn compare<const N: usize>(
         scale = scale.max(ur.abs());
         for (g, w) in xh.iter().zip(&r.xh) {
             scale = scale.max(w.abs());
-            assert!(rel_close(*g, *w, scale, 1e-12), "k {k}: {xh:?} vs {:?}", r.xh);
+            assert!(
+                rel_close(*g, *w, scale, 1e-12),
+                "k {k}: {xh:?} vs {:?}",
+                r.xh
+            );
         }
         assert!(rel_close(u, ur, scale, 1e-12), "k {k}: u {u} vs {ur}");
     }
@@ -262,12 +275,18 @@ fn f32_tracks_f64() {
     for k in 0..3000 {
         let y = signal(k);
         let (u64_, u32_) = (c64.step(y), c32.step(y as f32));
-        assert!((f64::from(u32_) - u64_).abs() < 1e-4 * (1.0 + u64_.abs()), "k {k}");
+        assert!(
+            (f64::from(u32_) - u64_).abs() < 1e-4 * (1.0 + u64_.abs()),
+            "k {k}"
+        );
     }
     // Over the transient the f32 time base (compensated mu recursion) stays on the f64 one.
     let (a, b) = (c64.estimates(), c32.estimates());
     for (x, y) in a.iter().zip(b) {
-        assert!((x - f64::from(y)).abs() < 1e-3 * (1.0 + x.abs()), "{a:?} {b:?}");
+        assert!(
+            (x - f64::from(y)).abs() < 1e-3 * (1.0 + x.abs()),
+            "{a:?} {b:?}"
+        );
     }
 }
 
@@ -299,41 +318,91 @@ fn wrong_p_and_bad_designs_are_refused() {
     let d = Design::from_parts(p2_parts()).unwrap();
     assert_eq!(
         P3::new(&d).err(),
-        Some(DesignError::WrongP { expected: 3, found: 2 })
+        Some(DesignError::WrongP {
+            expected: 3,
+            found: 2
+        })
     );
     let bad = |parts: DesignParts<'static>| Design::from_parts(parts).unwrap_err().to_string();
     assert_eq!(
-        bad(DesignParts { l: &[1.0, 2.0], ..p2_parts() }),
+        bad(DesignParts {
+            l: &[1.0, 2.0],
+            ..p2_parts()
+        }),
         "observer.L: expected 3 entries, found 2"
     );
     assert_eq!(
-        bad(DesignParts { gain_polynomials: &[&[1.0, 2.0], &[1.0, 2.0, 3.0], &[1.0]], ..p2_parts() }),
+        bad(DesignParts {
+            gain_polynomials: &[&[1.0, 2.0], &[1.0, 2.0, 3.0], &[1.0]],
+            ..p2_parts()
+        }),
         "observer.gain_polynomials[2]: expected 4 entries, found 1"
     );
     assert_eq!(
-        bad(DesignParts { a: &[f64::NAN], ..p2_parts() }),
+        bad(DesignParts {
+            a: &[f64::NAN],
+            ..p2_parts()
+        }),
         "controller.a[0]: must be a finite number (of the generated float type)"
     );
-    assert_eq!(bad(DesignParts { dt: 0.0, ..p2_parts() }), "dt: must be > 0 (got 0)");
     assert_eq!(
-        bad(DesignParts { dt: 2.0, ..p2_parts() }),
+        bad(DesignParts {
+            dt: 0.0,
+            ..p2_parts()
+        }),
+        "dt: must be > 0 (got 0)"
+    );
+    assert_eq!(
+        bad(DesignParts {
+            dt: 2.0,
+            ..p2_parts()
+        }),
         "dt: must be <= observer.T (got 2)"
     );
     assert_eq!(
-        bad(DesignParts { b0: 0.0, ..p2_parts() }),
+        bad(DesignParts {
+            b0: 0.0,
+            ..p2_parts()
+        }),
         "controller.b0: must be nonzero (got 0)"
     );
     assert_eq!(
-        bad(DesignParts { u_min: Some(1.0), u_max: Some(1.0), ..p2_parts() }),
+        bad(DesignParts {
+            u_min: Some(1.0),
+            u_max: Some(1.0),
+            ..p2_parts()
+        }),
         "controller.u_min: must be < controller.u_max (got 1)"
     );
-    assert_eq!(bad(DesignParts { p: 9, ..p2_parts() }), "p: must be in 1..=8 (got 9)");
-    assert_eq!(bad(DesignParts { valid: false, ..p2_parts() }).split(':').next(), Some("valid"));
-    assert!(Design::from_parts_allow_invalid(DesignParts { valid: false, ..p2_parts() }).is_ok());
+    assert_eq!(
+        bad(DesignParts { p: 9, ..p2_parts() }),
+        "p: must be in 1..=8 (got 9)"
+    );
+    assert_eq!(
+        bad(DesignParts {
+            valid: false,
+            ..p2_parts()
+        })
+        .split(':')
+        .next(),
+        Some("valid")
+    );
+    assert!(Design::from_parts_allow_invalid(DesignParts {
+        valid: false,
+        ..p2_parts()
+    })
+    .is_ok());
     // f32 overflow is caught when the f32 controller is built.
-    let huge = Design::from_parts(DesignParts { k2: 1e300, ..p2_parts() }).unwrap();
+    let huge = Design::from_parts(DesignParts {
+        k2: 1e300,
+        ..p2_parts()
+    })
+    .unwrap();
     assert_eq!(
         P2f::new(&huge).err(),
-        Some(DesignError::NonFinite { field: "controller.k2", index: None })
+        Some(DesignError::NonFinite {
+            field: "controller.k2",
+            index: None
+        })
     );
 }

@@ -20,7 +20,12 @@ pub const SINGLE_DESIGN: Design = match Design::from_parts(DesignParts {
     t_o: 1.0,
     t_c: 1.0,
     l: &[4.0, 6.0, 4.0, 1.0],
-    gain_polynomials: &[&[5.0, -1.0], &[6.0, 0.5, 0.1], &[4.0, 0.0, 0.2, 0.1], &[1.0, 0.1, 0.1, 0.1, 0.1]],
+    gain_polynomials: &[
+        &[5.0, -1.0],
+        &[6.0, 0.5, 0.1],
+        &[4.0, 0.0, 0.2, 0.1],
+        &[1.0, 0.1, 0.1, 0.1, 0.1],
+    ],
     a: &[1.0, 2.0],
     u_min: Some(-10.0),
     u_max: Some(10.0),
