@@ -14,6 +14,9 @@ Examples:
   ftofc-design design specs/example1.toml        readable report
   ftofc-design design specs/example1.toml --json --out gains.json
   ftofc-design check specs/                      one line per spec, for CI
+  ftofc-design simulate specs/example1.toml --csv run.csv --every 100
+  ftofc-design reproduce --out docs/reproduction
+  ftofc-design sweep specs/example1.toml --runs 1000 --seed 1 --csv sweep.csv
 
 Exit codes: 0 all valid, 1 a check failed, 2 a spec or argument could not be read/parsed/validated.";
 
@@ -49,6 +52,52 @@ enum Command {
         #[arg(required = true)]
         paths: Vec<PathBuf>,
     },
+    /// Simulate the spec's [plant] in closed loop with the macro-generated observer/controller.
+    #[command(after_help = EXAMPLES)]
+    Simulate {
+        /// The spec file (TOML) with a [plant] table.
+        spec: PathBuf,
+        /// Write the trajectory as CSV to FILE (atomically): t,y,u,x1..,xh1..,e1..
+        #[arg(long, value_name = "FILE")]
+        csv: Option<PathBuf>,
+        /// Write one CSV row every N steps.
+        #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+        every: u64,
+        /// Tolerance of the observer convergence time (|e_i| <= X for all later samples).
+        #[arg(long, value_name = "X", default_value_t = ftofc_runtime::sim::DEFAULT_TOL)]
+        tol: f64,
+        /// Run gains that fail a design check (they are reported, and the run goes ahead).
+        #[arg(long)]
+        allow_invalid: bool,
+    },
+    /// Regenerate the reproduction report of the paper's Examples 1-3 (report.md + SVG figures).
+    #[command(after_help = EXAMPLES)]
+    Reproduce {
+        /// Output folder (created if missing).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+    },
+    /// Monte Carlo sweep: random initial states, noise seeds and model uncertainty ([sweep] table).
+    #[command(after_help = EXAMPLES)]
+    Sweep {
+        /// The spec file (TOML) with [plant] and optionally [sweep].
+        spec: PathBuf,
+        /// Number of runs.
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+        runs: u64,
+        /// Master seed; run i draws from a stream derived from (S, i).
+        #[arg(long, value_name = "S", default_value_t = 0)]
+        seed: u64,
+        /// Write one CSV row per run to FILE (atomically).
+        #[arg(long, value_name = "FILE")]
+        csv: Option<PathBuf>,
+        /// Worker threads (default: rayon's, the number of cores).
+        #[arg(long, value_name = "T", value_parser = clap::value_parser!(u64).range(1..))]
+        threads: Option<u64>,
+        /// Run gains that fail a design check.
+        #[arg(long)]
+        allow_invalid: bool,
+    },
 }
 
 /// Parses `args` (including the program name) and runs; returns the process exit code.
@@ -74,6 +123,27 @@ where
         },
         Some(Command::Design { spec, json, out, allow_invalid }) => cmd_design(&spec, json, out.as_deref(), allow_invalid),
         Some(Command::Check { paths }) => cmd_check(&paths),
+        Some(Command::Simulate { spec, csv, every, tol, allow_invalid }) => {
+            cmd_simulate(&spec, csv.as_deref(), every as usize, tol, allow_invalid)
+        }
+        Some(Command::Reproduce { out }) => match crate::reproduce::reproduce(&out) {
+            Ok(files) => {
+                for f in files {
+                    println!("wrote {}", f.display());
+                }
+                0
+            }
+            Err(e) => fail(&e),
+        },
+        Some(Command::Sweep { spec, runs, seed, csv, threads, allow_invalid }) => {
+            let opts = crate::sweep::SweepOptions {
+                runs: runs as usize,
+                seed,
+                threads: threads.map(|t| t as usize),
+                allow_invalid,
+            };
+            crate::sweep::cmd_sweep(&spec, &opts, csv.as_deref())
+        }
     }
 }
 
@@ -176,4 +246,65 @@ fn cmd_check(paths: &[PathBuf]) -> u8 {
         }
     }
     code
+}
+
+/// Refuses (exit 1) a design that failed a check unless `allow_invalid`; prints a note otherwise.
+pub(crate) fn gate_invalid(r: &DesignReport, origin: &str, allow_invalid: bool) -> Result<(), u8> {
+    if r.valid {
+        return Ok(());
+    }
+    if allow_invalid {
+        eprintln!("warning: {origin}: running gains that fail {} (--allow-invalid)", failed_names(r));
+        Ok(())
+    } else {
+        eprint!("{}", render_text(r, origin));
+        eprintln!("error: {origin}: not simulated: the gain set fails {} (use --allow-invalid to run it anyway)", failed_names(r));
+        Err(EXIT_CHECK_FAILED)
+    }
+}
+
+fn cmd_simulate(spec_path: &Path, csv: Option<&Path>, every: usize, tol: f64, allow_invalid: bool) -> u8 {
+    use crate::simulate::{render_metrics, Overrides, Scenario};
+    if !(tol.is_finite() && tol > 0.0) {
+        eprintln!("error: --tol: must be a finite number > 0, got {tol}");
+        return EXIT_BAD_INPUT;
+    }
+    let spec = match ftofc_design_core::load_spec(spec_path) {
+        Ok(s) => s,
+        Err(e) => return fail(&e),
+    };
+    let origin = spec.origin.clone();
+    if let Err(e) = crate::simulate::plant_table(&spec) {
+        return fail(&e);
+    }
+    let mut sc = match Scenario::new(&spec, &Overrides::default()) {
+        Ok(s) => s,
+        Err(e) => return fail(&e),
+    };
+    if let Err(code) = gate_invalid(&sc.report, &origin, allow_invalid) {
+        return code;
+    }
+    sc.config.tol = tol;
+    sc.config.record_every = if csv.is_some() { every } else { usize::MAX };
+    let r = match sc.run(&origin) {
+        Ok(r) => r,
+        Err(e) => return fail(&e),
+    };
+    let pl = spec.plant.as_ref().map(|p| p.model.name()).unwrap_or("");
+    println!(
+        "simulated {} ({}): p = {}, plant {pl}, {:?} integration, dt = {}, t_final = {} s, {} samples",
+        spec.name, origin, spec.p, sc.config.integrator, sc.config.dt, sc.config.t_final, r.metrics.samples
+    );
+    print!("{}", render_metrics(&r.metrics));
+    if let Some(path) = csv {
+        let mut buf = Vec::new();
+        if let Err(source) = r.trajectory.write_csv(&mut buf) {
+            return fail(&Error::Write { path: path.to_path_buf(), source });
+        }
+        if let Err(e) = write_atomic(path, &buf) {
+            return fail(&e);
+        }
+        println!("wrote {} ({} rows)", path.display(), r.trajectory.len());
+    }
+    0
 }

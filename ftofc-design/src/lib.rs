@@ -4,6 +4,10 @@
 //! 2 = a spec (or an argument) could not be read, parsed or validated.
 
 pub mod cli;
+pub mod generated;
 pub mod output;
+pub mod reproduce;
+pub mod simulate;
+pub mod sweep;
 
 pub use cli::run;

@@ -209,6 +209,25 @@ pub struct Spec {
     pub controller: ControllerSpec,
     /// Optional plant for simulation.
     pub plant: Option<PlantSpec>,
+    /// Optional Monte Carlo ranges for `ftofc-design sweep` (requires `[plant]`).
+    pub sweep: Option<SweepSpec>,
+}
+
+/// `[sweep]`: what `ftofc-design sweep` randomises around the `[plant]` table, each run drawn
+/// from its own seed. Noise (if `plant.noise` is set) always gets a fresh seed per run.
+///
+/// ```toml
+/// [sweep]
+/// x0_spread = [0.5, 0.5]   # x0[i] uniform in [x0[i] - s[i], x0[i] + s[i]]
+/// gain_range = [0.8, 1.2]  # chain: true input gain b = b0 * U(lo, hi);
+///                          # manipulator: uncertainty factor r ~ U(lo, hi), within [0, 1]
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepSpec {
+    /// Half-widths of the uniform initial-state ranges (one per plant state; default zeros).
+    pub x0_spread: Vec<f64>,
+    /// Range of the model-uncertainty draw (see the type doc), if any.
+    pub gain_range: Option<(f64, f64)>,
 }
 
 #[derive(Deserialize)]
@@ -222,6 +241,14 @@ struct RawSpec {
     observer: RawObserver,
     controller: RawController,
     plant: Option<RawPlant>,
+    sweep: Option<RawSweep>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSweep {
+    x0_spread: Option<Vec<f64>>,
+    gain_range: Option<Vec<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -556,6 +583,13 @@ fn validate(raw: RawSpec, origin: &str) -> Result<Spec> {
         return cx.err("dt", format!("must be <= min(observer.T, controller.T) = {shortest} so the gain schedule is sampled, got {}", dt.value));
     }
     let plant = raw.plant.map(|pl| validate_plant(&cx, pl, p)).transpose()?;
+    let sweep = match raw.sweep {
+        None => None,
+        Some(sw) => match &plant {
+            None => return cx.err("sweep", "needs a [plant] table to randomise around"),
+            Some(pl) => Some(validate_sweep(&cx, sw, pl)?),
+        },
+    };
     let spec = Spec {
         origin: origin.to_string(),
         name: raw.name,
@@ -580,6 +614,7 @@ fn validate(raw: RawSpec, origin: &str) -> Result<Spec> {
             u_max: c.u_max,
         },
         plant,
+        sweep,
     };
     // Placed gains must stay in range: absurd poles overflow the coefficients.
     crate::place::observer_gains(&spec)?;
@@ -725,5 +760,64 @@ fn validate_plant(cx: &Ctx, pl: RawPlant, p: usize) -> Result<PlantSpec> {
         integrator,
         b0,
         seed,
+    })
+}
+
+fn validate_sweep(cx: &Ctx, sw: RawSweep, plant: &PlantSpec) -> Result<SweepSpec> {
+    let nx = plant.x0.len();
+    let x0_spread = match sw.x0_spread {
+        None => vec![0.0; nx],
+        Some(v) => {
+            if v.len() != nx {
+                return cx.err(
+                    "sweep.x0_spread",
+                    format!(
+                        "needs one half-width per plant state ({nx}, like plant.x0), got {}",
+                        v.len()
+                    ),
+                );
+            }
+            for (i, &s) in v.iter().enumerate() {
+                cx.non_negative(&format!("sweep.x0_spread[{i}]"), s, MAX_GAIN)?;
+            }
+            v
+        }
+    };
+    let gain_range = match sw.gain_range {
+        None => None,
+        Some(v) => {
+            if v.len() != 2 {
+                return cx.err(
+                    "sweep.gain_range",
+                    format!("must be [lo, hi], got {} values", v.len()),
+                );
+            }
+            let (lo, hi) = (v[0], v[1]);
+            cx.finite("sweep.gain_range[0]", lo)?;
+            cx.finite("sweep.gain_range[1]", hi)?;
+            if lo > hi {
+                return cx.err(
+                    "sweep.gain_range",
+                    format!("lo must be <= hi, got [{lo}, {hi}]"),
+                );
+            }
+            match plant.model {
+                PlantModel::Chain if lo <= 0.0 => {
+                    return cx.err("sweep.gain_range", format!("for `chain` it scales the input gain and must be > 0, got [{lo}, {hi}]"))
+                }
+                PlantModel::Manipulator if lo < 0.0 || hi > 1.0 => {
+                    return cx.err("sweep.gain_range", format!("for `manipulator` it is the uncertainty factor and must lie in [0, 1], got [{lo}, {hi}]"))
+                }
+                PlantModel::Example3 => {
+                    return cx.err("sweep.gain_range", "`example3` has no model-uncertainty parameter; remove it")
+                }
+                _ => {}
+            }
+            Some((lo, hi))
+        }
+    };
+    Ok(SweepSpec {
+        x0_spread,
+        gain_range,
     })
 }
