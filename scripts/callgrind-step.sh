@@ -5,7 +5,8 @@
 set -euo pipefail
 N=${1:-200000}
 cd "$(dirname "$0")/.."
-cargo build --release -q -p ftofc-runtime --example callgrind_step
+# No `spec` feature: the bench needs no compile-time design, so the design library is not built.
+cargo build --release -q -p ftofc-runtime --no-default-features --example callgrind_step --example step_probe
 BIN="${CARGO_TARGET_DIR:-target}/release/examples/callgrind_step"
 ir() {
   local out; out=$(mktemp)
@@ -13,6 +14,26 @@ ir() {
   callgrind_annotate "$out" 2>/dev/null | awk '/PROGRAM TOTALS/ {gsub(",", "", $1); print $1}'
   rm -f "$out"
 }
+# No panic path in the generated step: the release machine code of `Gen2::step`, `Gen4::step`
+# (p = 1, 2, 4, 8, f32; out-of-line copies in examples/step_probe.rs) contains no call or jump into a panic function (the
+# optimizer keeps every reachable panic as such a call).
+dis=$(mktemp)
+objdump -d --no-show-raw-insn -C "${BIN%/*}/step_probe" > "$dis"
+found=0
+while IFS= read -r name; do
+  found=$((found + 1))
+  body=$(awk -v h="$name" 'substr($0, length($0) - length(h) + 1) == h { on = 1; next }
+    on && /^$/ { exit } on { print }' "$dis")
+  calls=$(printf '%s\n' "$body" | grep -E '\s(call|jmp)\s.*<' | sed 's/.*</</' \
+    | grep -v -F "${name%>:}+" | sort -u || true)
+  if printf '%s\n' "$calls" | grep -qi panic; then
+    echo "panic path in $name:" >&2; printf '%s\n' "$calls" >&2; exit 1
+  fi
+  printf 'no panic: %s (%d instructions; calls/jumps out of it: %s)\n' "$name" \
+    "$(printf '%s\n' "$body" | grep -c .)" "$(printf '%s' "$calls" | tr '\n' ' ')"
+done < <(grep -E '^[0-9a-f]+ <(step_probe::generated_step_p[0-9f]+|.*step_probe::Probe[0-9f]+>::step)>:$' "$dis" | sed 's/^[0-9a-f]* //')
+rm -f "$dis"
+[ "$found" -ge 5 ] || { echo "step symbols not found" >&2; exit 1; }
 printf '%-10s %12s\n' variant "Ir/step"
 for v in gen2 scalar2 nalgebra2 gen4 scalar4 nalgebra4; do
   base=$(ir "$v" 0); full=$(ir "$v" "$N")

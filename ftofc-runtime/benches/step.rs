@@ -2,7 +2,7 @@
 //! p = 2 and p = 4. Run: `cargo bench -p ftofc-runtime --bench step`.
 #![allow(missing_docs)]
 
-#[path = "impls.rs"]
+#[path = "support/impls.rs"]
 mod impls;
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};

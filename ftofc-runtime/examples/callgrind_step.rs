@@ -3,7 +3,7 @@
 //! `scripts/callgrind-step.sh` subtracts a 0-step run to get instructions per step.
 #![allow(missing_docs)]
 
-#[path = "../benches/impls.rs"]
+#[path = "../benches/support/impls.rs"]
 mod impls;
 
 use impls::{design, Dense, Gen2, Gen4, Scalar};

@@ -188,8 +188,9 @@ macro_rules! tri {
     };
 }
 
-/// `e^x - 1` for `x >= 0`, accurate to a few ulp also for tiny `x` (where `exp(x) - 1` would
-/// cancel). `const` and `core`-only, because `f64::exp_m1` needs `std`.
+/// `e^x - 1` for `x >= 0`, accurate to a few ulp on `[0, 1]` (the domain used, `x = dt/T`),
+/// also for tiny `x` where `exp(x) - 1` would cancel; each halving above 1 costs about a
+/// factor 2 in relative error. `const` and `core`-only, because `f64::exp_m1` needs `std`.
 pub(crate) const fn expm1(x: f64) -> f64 {
     let mut r = x;
     let mut halvings = 0;
@@ -490,8 +491,9 @@ mod tests {
 
     #[test]
     fn expm1_matches_std() {
+        // The domain used: x = dt / T in (0, 1] (validated by `from_parts`).
         for &x in &[
-            0.0, 1e-300, 1e-12, 2e-5, 1e-3, 0.1, 0.49, 0.5, 0.51, 0.9, 1.0, 3.7, 20.0,
+            0.0, 1e-300, 1e-12, 2e-5, 1e-3, 0.1, 0.49, 0.5, 0.51, 0.9, 1.0,
         ] {
             let (a, b) = (expm1(x), f64::exp_m1(x));
             assert!(
