@@ -1,8 +1,8 @@
 //! `design` (spec parse + placement + exact checks + gain derivation + discretization check,
-//! without certificates) for p = 1, 2, 4, 8. Run: `cargo bench -p ftofc-design-core --bench design`.
+//! without certificates) for p = 1, 2, 4, 8, and with certificates for p = 2, 8. Run: `cargo bench -p ftofc-design-core --bench design`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use ftofc_design_core::{design, parse_spec};
+use ftofc_design_core::{design_with, parse_spec, DesignOptions};
 use std::hint::black_box;
 
 fn spec(p: usize) -> String {

@@ -53,30 +53,46 @@ pub enum Bound {
 }
 
 impl Bound {
-    /// Enclosures from coarse to tight: cheap short fractions first.
-    fn enclosures(&self) -> Vec<Enclosure> {
-        match self {
-            Bound::Rational(q) => vec![Enclosure {
+    /// Enclosures from coarse to tight, produced lazily: cheap short fractions first.
+    fn enclosures(&self) -> impl Iterator<Item = Enclosure> + '_ {
+        let levels: &[Enclosure] = match self {
+            Bound::Rational(_) => &[],
+            Bound::EFactor(_) => e_levels(),
+        };
+        let point = match self {
+            Bound::Rational(q) => Some(Enclosure {
                 lo: q.clone(),
                 hi: q.clone(),
-            }],
-            Bound::EFactor(f) => [Some(3), Some(9), None]
-                .into_iter()
-                .map(|d| match d {
-                    Some(d) => e_over_one_plus_e_coarse(d).scale(f),
-                    None => e_over_one_plus_e().scale(f),
-                })
-                .collect(),
-        }
+            }),
+            Bound::EFactor(_) => None,
+        };
+        point
+            .into_iter()
+            .chain(levels.iter().map(move |enc| match self {
+                Bound::EFactor(f) => enc.scale(f),
+                Bound::Rational(_) => enc.clone(),
+            }))
     }
 
-    /// Nearest `f64`.
+    /// Nearest `f64` (for reports and the floating cross-check).
     pub fn to_f64(&self) -> f64 {
         match self {
             Bound::Rational(q) => to_f64(q),
-            Bound::EFactor(f) => e_over_one_plus_e().scale(f).to_f64(),
+            Bound::EFactor(f) => to_f64(f) * (std::f64::consts::E / (1.0 + std::f64::consts::E)),
         }
     }
+}
+
+/// Enclosures of `e/(1+e)` 1e-3 and 1e-9 wide (short fractions) and the tight one, computed once.
+fn e_levels() -> &'static [Enclosure] {
+    static LEVELS: std::sync::OnceLock<Vec<Enclosure>> = std::sync::OnceLock::new();
+    LEVELS.get_or_init(|| {
+        vec![
+            e_over_one_plus_e_coarse(3),
+            e_over_one_plus_e_coarse(9),
+            e_over_one_plus_e(),
+        ]
+    })
 }
 
 /// Decides exactly whether all roots of `poly` are left of `-beta`: Routh-Hurwitz on

@@ -1,6 +1,10 @@
 //! The design pipeline: spec -> placed gains -> exact and floating checks -> a [`DesignReport`]
 //! (the JSON document of `ftofc-design design --json`, see `docs/DESIGN-JSON.md`).
 
+use crate::certificate::{
+    controller_certificate, observer_certificate, theta_bound, CertOptions, ControllerCertificate,
+    ObserverCertificate, ThetaBound,
+};
 use crate::checks::{bound_check, Bound, BoundCheck, Check};
 use crate::discretize::check_euler;
 use crate::discretize::observer_matrix;
@@ -99,8 +103,47 @@ pub struct DiscretizationReport {
     pub stable: bool,
 }
 
+/// The Lyapunov certificates (SDP by Clarabel, re-verified exactly).
+#[derive(Clone, Debug, Serialize)]
+pub struct CertificatesReport {
+    /// Theorem 1 / Corollary 1 certificate for `A_t(rho)`.
+    pub controller: ControllerCertificate,
+    /// Remark 4 certificate for `A_o` and the largest certified decay rate.
+    pub observer: ObserverCertificate,
+    /// Invariant-ellipsoid bound behind `theta`.
+    pub theta: ThetaBound,
+}
+
+/// What [`design_with`] computes beyond the exact checks.
+#[derive(Clone, Debug)]
+pub struct DesignOptions {
+    /// Search and exactly re-verify the Lyapunov certificates (SDP); default true.
+    pub certificates: bool,
+    /// Tuning of the certificate search.
+    pub cert: CertOptions,
+}
+
+impl Default for DesignOptions {
+    fn default() -> Self {
+        DesignOptions {
+            certificates: true,
+            cert: CertOptions::default(),
+        }
+    }
+}
+
+impl DesignOptions {
+    /// The exact checks only (no SDP): what the `design` benchmark measures.
+    pub fn checks_only() -> Self {
+        DesignOptions {
+            certificates: false,
+            ..DesignOptions::default()
+        }
+    }
+}
+
 /// The full design document.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, Serialize)]
 pub struct DesignReport {
     /// Spec name.
     pub name: String,
@@ -120,6 +163,9 @@ pub struct DesignReport {
     pub controller: ControllerReport,
     /// Discretization.
     pub discretization: DiscretizationReport,
+    /// Certificates (absent when not requested).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub certificates: Option<CertificatesReport>,
 }
 
 impl DesignReport {
@@ -163,8 +209,61 @@ fn verdict(bc: &BoundCheck) -> &'static str {
     }
 }
 
-/// Designs and checks a validated spec.
+/// Designs and checks a validated spec, certificates included.
 pub fn design(spec: &Spec) -> Result<DesignReport> {
+    design_with(spec, &DesignOptions::default())
+}
+
+/// The certificate checks: controller, observer and (with `sigma_S`) theta.
+fn certify(
+    spec: &Spec,
+    l: &[f64],
+    a: &[f64],
+    beta_o: f64,
+    rho_max: f64,
+    opts: &CertOptions,
+) -> (CertificatesReport, Vec<Check>) {
+    let c = &spec.controller;
+    let controller = controller_certificate(a, rho_max, opts);
+    let observer = observer_certificate(l, beta_o, opts);
+    let sigma_s = spec.observer.sigma_s.as_ref().map(|s| s.value);
+    let theta = theta_bound(l, a, c.k2.value, rho_max, sigma_s, c.theta.value, opts);
+    let mut checks = vec![
+        Check::new(
+            "Theorem 1 certificate",
+            controller.verified,
+            controller.detail.clone(),
+        ),
+        Check::new(
+            "Remark 4 certificate",
+            observer.verified,
+            observer.detail.clone(),
+        ),
+    ];
+    let theta_ok = match sigma_s {
+        Some(_) => theta.verified && theta.passes == Some(true),
+        None => true,
+    };
+    let theta_detail = match sigma_s {
+        Some(_) => theta.detail.clone(),
+        None => format!(
+            "observer.sigma_S not given, theta not checked; {}",
+            theta.detail
+        ),
+    };
+    checks.push(Check::new("theta bound", theta_ok, theta_detail));
+    (
+        CertificatesReport {
+            controller,
+            observer,
+            theta,
+        },
+        checks,
+    )
+}
+
+/// Designs and checks a validated spec with explicit options.
+pub fn design_with(spec: &Spec, opts: &DesignOptions) -> Result<DesignReport> {
     let p = spec.p;
     let n = p + 1;
     let k = observer_exponent(p, spec.m);
@@ -296,6 +395,13 @@ pub fn design(spec: &Spec) -> Result<DesignReport> {
         ),
     ));
 
+    let certificates = if opts.certificates {
+        let (report, cert_checks) = certify(spec, &l.values, &a.values, bx, rx, &opts.cert);
+        checks.extend(cert_checks);
+        Some(report)
+    } else {
+        None
+    };
     let valid = checks.iter().all(|c| c.passed);
     let c = &spec.controller;
     Ok(DesignReport {
@@ -342,6 +448,7 @@ pub fn design(spec: &Spec) -> Result<DesignReport> {
             samples: disc.samples,
             stable: disc.stable(),
         },
+        certificates,
     })
     .map(|r| {
         debug_assert_eq!(r.observer.l.len(), n);
@@ -349,9 +456,14 @@ pub fn design(spec: &Spec) -> Result<DesignReport> {
     })
 }
 
-/// Parses, validates and designs a spec given as TOML text.
+/// Parses, validates and designs a spec given as TOML text (certificates included).
 pub fn design_str(text: &str, origin: &str) -> Result<DesignReport> {
     design(&parse_spec(text, origin)?)
+}
+
+/// Parses, validates and designs a spec given as TOML text, with explicit options.
+pub fn design_str_with(text: &str, origin: &str, opts: &DesignOptions) -> Result<DesignReport> {
+    design_with(&parse_spec(text, origin)?, opts)
 }
 
 /// Reads, validates and designs a spec file.

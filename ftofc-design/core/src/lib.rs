@@ -23,7 +23,9 @@ pub mod routh;
 pub mod spec;
 
 pub use checks::Check;
-pub use design::{design, design_file, design_str, DesignReport};
+pub use design::{
+    design, design_file, design_str, design_str_with, design_with, DesignOptions, DesignReport,
+};
 pub use error::{Error, Result};
 pub use spec::{load_spec, parse_spec, Spec};
 

@@ -118,6 +118,41 @@ pub fn render_text(r: &DesignReport, origin: &str) -> String {
         d.max_spectral_radius,
         if d.stable { "stable" } else { "UNSTABLE" }
     );
+    if let Some(cert) = &r.certificates {
+        let _ = writeln!(
+            s,
+            "\ncertificates (Clarabel SDP, re-verified in exact rational arithmetic):"
+        );
+        let cc = &cert.controller;
+        let _ = writeln!(
+            s,
+            "  controller (Theorem 1): {} - {}",
+            status(cc.verified, cc.vacuous),
+            cc.detail
+        );
+        if let Some(p) = &cc.p {
+            let _ = writeln!(s, "    P = {}", matrix(p));
+        }
+        let oc = &cert.observer;
+        let _ = writeln!(
+            s,
+            "  observer (Remark 4): {} - {}",
+            status(oc.verified, false),
+            oc.detail
+        );
+        if let Some(p) = &oc.p {
+            let _ = writeln!(s, "    P = {}", matrix(p));
+        }
+        if let Some(bm) = oc.beta_max {
+            let _ = writeln!(
+                s,
+                "    largest certified decay rate beta* = {bm:.4} (margin beta* - beta_o = {:.4})",
+                bm - oc.beta
+            );
+        }
+        let th = &cert.theta;
+        let _ = writeln!(s, "  theta (eq. 45 bound): {}", th.detail);
+    }
     let _ = writeln!(s, "\nchecks:");
     for ch in &r.checks {
         let _ = writeln!(
@@ -142,6 +177,28 @@ pub fn render_text(r: &DesignReport, origin: &str) -> String {
         );
     }
     s
+}
+
+fn status(verified: bool, vacuous: bool) -> &'static str {
+    match (verified, vacuous) {
+        (_, true) => "vacuous",
+        (true, false) => "verified",
+        (false, false) => "NOT verified",
+    }
+}
+
+fn matrix(p: &[Vec<f64>]) -> String {
+    let rows: Vec<String> = p
+        .iter()
+        .map(|r| {
+            list(
+                &r.iter()
+                    .map(|v| (v * 1e6).round() / 1e6)
+                    .collect::<Vec<_>>(),
+            )
+        })
+        .collect();
+    format!("[{}]", rows.join(", "))
 }
 
 fn pass(b: bool) -> &'static str {

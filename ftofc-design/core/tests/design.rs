@@ -1,7 +1,13 @@
 //! Design results checked against values computed another way: Vieta's formulas, binomial
 //! coefficients, analytic bounds and hand-derived gains.
 
-use ftofc_design_core::{design_str, parse_spec};
+use ftofc_design_core::{design_str, design_str_with, parse_spec, DesignOptions, DesignReport};
+
+/// The exact checks only: these tests loop over many designs, the SDP certificates are tested
+/// in `certificates.rs` and once end to end below.
+fn checks_only(text: &str) -> DesignReport {
+    design_str_with(text, "t", &DesignOptions::checks_only()).unwrap()
+}
 
 fn spec(p: usize, observer: &str, controller: &str) -> String {
     format!(
@@ -11,7 +17,7 @@ fn spec(p: usize, observer: &str, controller: &str) -> String {
 
 #[test]
 fn printed_example1_eigenvalues_satisfy_vieta_and_fail_remark4() {
-    let r = design_str(&spec(2, "L = [0.5, 25.0, 5.0]", "a = [1.0]"), "t").unwrap();
+    let r = checks_only(&spec(2, "L = [0.5, 25.0, 5.0]", "a = [1.0]"));
     let ev = &r.observer.eigenvalues;
     // Sum of roots = -L_1, product = -L_3 for s^3 + L_1 s^2 + L_2 s + L_3.
     let sum: f64 = ev.iter().map(|z| z[0]).sum();
@@ -30,7 +36,7 @@ fn printed_example1_eigenvalues_satisfy_vieta_and_fail_remark4() {
 
 #[test]
 fn repeated_poles_give_binomial_gains_for_p_8() {
-    let r = design_str(&spec(8, "bandwidth = 2.0", "bandwidth = 2.0"), "t").unwrap();
+    let r = checks_only(&spec(8, "bandwidth = 2.0", "bandwidth = 2.0"));
     // (s + 2)^9: L_i = C(9, i) 2^i.
     let binom9 = [9.0, 36.0, 84.0, 126.0, 126.0, 84.0, 36.0, 9.0, 1.0];
     let l: Vec<f64> = (0..9)
@@ -48,11 +54,11 @@ fn repeated_poles_give_binomial_gains_for_p_8() {
 
 #[test]
 fn complex_pair_counts_twice() {
-    let r = design_str(
-        &spec(2, "poles = [-6.0, { re = -5.0, im = 2.0 }]", "a = [1.0]"),
-        "t",
-    )
-    .unwrap();
+    let r = checks_only(&spec(
+        2,
+        "poles = [-6.0, { re = -5.0, im = 2.0 }]",
+        "a = [1.0]",
+    ));
     // (s + 6)(s^2 + 10 s + 29) = s^3 + 16 s^2 + 89 s + 174
     assert_eq!(r.observer.l, vec![16.0, 89.0, 174.0]);
 }
@@ -62,7 +68,7 @@ fn decimal_marginal_case_is_decided_exactly() {
     // s^3 + 0.1 s^2 + 0.9 s + 0.09 = (s + 0.1)(s^2 + 0.9): roots on the imaginary axis.
     // In binary floating point 0.1 * 0.9 > 0.09, which would wrongly pass a float Routh test.
     assert!(0.1f64 * 0.9 > 0.09);
-    let r = design_str(&spec(2, "L = [0.1, 0.9, 0.09]", "a = [1.0]"), "t").unwrap();
+    let r = checks_only(&spec(2, "L = [0.1, 0.9, 0.09]", "a = [1.0]"));
     let hurwitz = r.checks.iter().find(|c| c.name == "A_o Hurwitz").unwrap();
     assert!(!hurwitz.passed, "{}", hurwitz.detail);
     assert!(hurwitz.detail.contains("zero pivot"), "{}", hurwitz.detail);
@@ -73,7 +79,7 @@ fn decimal_marginal_case_is_decided_exactly() {
 fn p1_gain_matches_hand_derivation_and_corollary_is_vacuous() {
     for m in [0usize, 3] {
         let text = spec(1, "L = [3.0, 2.0]", "").replace("p = 1\n", &format!("p = 1\nm = {m}\n"));
-        let r = design_str(&text, "t").unwrap();
+        let r = checks_only(&text);
         let k = (1 + m + 1) as f64;
         // g_1 = L_1 + (2 - x) k / T_o
         assert!((r.observer.gain_polynomials[0][0] - (3.0 + 2.0 * k / 5.0)).abs() < 1e-12);
@@ -112,11 +118,7 @@ fn random_stable_pole_sets_are_valid_for_p_1_to_8() {
                 }
             }
             let obs = format!("poles = [{}]", poles.join(", "));
-            let r = design_str(
-                &spec(p, &obs, if p > 1 { "bandwidth = 1.5" } else { "" }),
-                "t",
-            )
-            .unwrap();
+            let r = checks_only(&spec(p, &obs, if p > 1 { "bandwidth = 1.5" } else { "" }));
             assert!(r.valid, "p = {p}, {obs}: {:#?}", r.failed());
             // The exact Hurwitz decision agrees with the placed poles (all negative).
             assert!(r.observer.eigenvalues.iter().all(|z| z[0] < 0.0));
@@ -131,4 +133,30 @@ fn spec_numbers_keep_their_exact_decimal() {
         s.dt.exact,
         num_rational::BigRational::new(1.into(), 10_000.into())
     );
+}
+
+#[test]
+fn certificates_run_end_to_end_and_fail_for_the_printed_gains() {
+    let good = design_str(&spec(2, "poles = [-2.0, -3.0, -4.0]", "a = [1.0]"), "t").unwrap();
+    let cert = good
+        .certificates
+        .as_ref()
+        .expect("certificates are on by default");
+    assert!(
+        cert.controller.verified && cert.observer.verified,
+        "{:#?}",
+        good.failed()
+    );
+    assert!(good.valid);
+    // beta* is at most the true decay rate 2 (slowest pole) and above beta_o.
+    let bm = cert.observer.beta_max.unwrap();
+    assert!(bm > good.observer.beta_exact && bm <= 2.0 + 1e-9, "{bm}");
+    // Printed gains violate Remark 4: no observer certificate can exist.
+    let bad = design_str(&spec(2, "L = [0.5, 25.0, 5.0]", "a = [1.0]"), "t").unwrap();
+    let oc = &bad.certificates.as_ref().unwrap().observer;
+    assert!(!oc.verified);
+    assert!(bad
+        .failed()
+        .iter()
+        .any(|c| c.name == "Remark 4 certificate"));
 }
