@@ -9,29 +9,51 @@ use crate::output::write_atomic;
 use crate::simulate::{fmt_time, Overrides, Scenario};
 use ftofc_design_core::spec::NoiseSpec;
 use ftofc_design_core::{parse_spec, Error, Spec};
-use ftofc_runtime::sim::baseline::{adrc, fixed_time_eso_sliding, linear_eso_sliding, matched_bandwidth, QuasiContinuous3Smc, SlidingLaw, SmcParams};
+use ftofc_runtime::sim::baseline::{
+    adrc, fixed_time_eso_sliding, linear_eso_sliding, matched_bandwidth, QuasiContinuous3Smc,
+    SlidingLaw, SmcParams,
+};
 use ftofc_runtime::sim::{simulate, Example3 as Ex3, Metrics, OutputFeedback, SimResult};
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-const EX1: (&str, &str) = ("specs/example1.toml", include_str!("../../specs/example1.toml"));
-const EX1_PRINTED: (&str, &str) = ("specs/paper/example1-printed.toml", include_str!("../../specs/paper/example1-printed.toml"));
-const EX2: (&str, &str) = ("specs/example2.toml", include_str!("../../specs/example2.toml"));
-const EX3: (&str, &str) = ("specs/example3.toml", include_str!("../../specs/example3.toml"));
+const EX1: (&str, &str) = (
+    "specs/example1.toml",
+    include_str!("../../specs/example1.toml"),
+);
+const EX1_PRINTED: (&str, &str) = (
+    "specs/paper/example1-printed.toml",
+    include_str!("../../specs/paper/example1-printed.toml"),
+);
+const EX2: (&str, &str) = (
+    "specs/example2.toml",
+    include_str!("../../specs/example2.toml"),
+);
+const EX3: (&str, &str) = (
+    "specs/example3.toml",
+    include_str!("../../specs/example3.toml"),
+);
 
 /// Rows recorded per run (every `N / ROWS` steps) for the figures.
 const ROWS: usize = 1000;
 /// Measurement noise of Section 6.1 (the paper does not state its power): variance
 /// `power / sample_time = 1e-6`, i.e. a standard deviation of 1e-3 on `y`.
-const NOISE: NoiseSpec = NoiseSpec { power: 1e-9, sample_time: 1e-3, seed: 2024 };
+const NOISE: NoiseSpec = NoiseSpec {
+    power: 1e-9,
+    sample_time: 1e-3,
+    seed: 2024,
+};
 
 fn load(s: (&str, &str)) -> Result<Spec, Error> {
     parse_spec(s.1, s.0)
 }
 
 fn draw_err(path: &Path, e: impl std::fmt::Debug) -> Error {
-    Error::Numeric { origin: path.display().to_string(), what: format!("plotting failed: {e:?}") }
+    Error::Numeric {
+        origin: path.display().to_string(),
+        what: format!("plotting failed: {e:?}"),
+    }
 }
 
 /// One curve: a label, `(t, value)` points and a colour.
@@ -60,7 +82,11 @@ const PALETTE: [RGBColor; 6] = [
 ];
 
 fn curve(label: &str, points: Vec<(f64, f64)>, i: usize) -> Curve {
-    Curve { label: label.to_string(), points, color: PALETTE[i % PALETTE.len()] }
+    Curve {
+        label: label.to_string(),
+        points,
+        color: PALETTE[i % PALETTE.len()],
+    }
 }
 
 fn col(r: &SimResult, j: usize) -> Vec<(f64, f64)> {
@@ -69,7 +95,10 @@ fn col(r: &SimResult, j: usize) -> Vec<(f64, f64)> {
 
 /// `log10 max(|v|, 1e-12)` of column `j`.
 fn log_col(r: &SimResult, j: usize) -> Vec<(f64, f64)> {
-    r.trajectory.rows().map(|row| (row[0], row[j].abs().max(1e-12).log10())).collect()
+    r.trajectory
+        .rows()
+        .map(|row| (row[0], row[j].abs().max(1e-12).log10()))
+        .collect()
 }
 
 fn x_col(_r: &SimResult, i: usize) -> usize {
@@ -83,7 +112,12 @@ fn e_col(r: &SimResult, i: usize) -> usize {
 }
 
 fn bounds(pts: impl Iterator<Item = (f64, f64)>) -> (f64, f64, f64, f64) {
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
     for (x, y) in pts {
         x0 = x0.min(x);
         x1 = x1.max(x);
@@ -106,10 +140,13 @@ fn figure(path: &Path, title: &str, panels: &[Panel]) -> Result<(), Error> {
         let h = 280 * panels.len() as u32 + 40;
         let root = SVGBackend::with_string(&mut svg, (900, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| draw_err(path, e))?;
-        let root = root.titled(title, ("sans-serif", 20)).map_err(|e| draw_err(path, e))?;
+        let root = root
+            .titled(title, ("sans-serif", 20))
+            .map_err(|e| draw_err(path, e))?;
         let areas = root.split_evenly((panels.len(), 1));
         for (area, panel) in areas.iter().zip(panels) {
-            let (x0, x1, y0, y1) = bounds(panel.curves.iter().flat_map(|c| c.points.iter().copied()));
+            let (x0, x1, y0, y1) =
+                bounds(panel.curves.iter().flat_map(|c| c.points.iter().copied()));
             let mut chart = ChartBuilder::on(area)
                 .margin(8)
                 .x_label_area_size(32)
@@ -126,10 +163,15 @@ fn figure(path: &Path, title: &str, panels: &[Panel]) -> Result<(), Error> {
             for c in &panel.curves {
                 let color = c.color;
                 chart
-                    .draw_series(LineSeries::new(c.points.iter().copied(), color.stroke_width(2)))
+                    .draw_series(LineSeries::new(
+                        c.points.iter().copied(),
+                        color.stroke_width(2),
+                    ))
                     .map_err(|e| draw_err(path, e))?
                     .label(c.label.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                    });
             }
             chart
                 .configure_series_labels()
@@ -146,7 +188,11 @@ fn figure(path: &Path, title: &str, panels: &[Panel]) -> Result<(), Error> {
 }
 
 fn panel(ylabel: &str, curves: Vec<Curve>) -> Panel {
-    Panel { ylabel: ylabel.to_string(), xlabel: "t [s]".to_string(), curves }
+    Panel {
+        ylabel: ylabel.to_string(),
+        xlabel: "t [s]".to_string(),
+        curves,
+    }
 }
 
 /// A labelled closed-loop result for the tables.
@@ -183,7 +229,10 @@ fn table(rows: &[Row]) -> String {
 }
 
 /// Paper values beside ours: the paper's proposed/fixed-time, ours FT-OFC/FxT-ESO (sums).
-fn paper_table(paper: [(Option<f64>, Option<f64>); 3], ours: &[(&str, &Metrics, &Metrics)]) -> String {
+fn paper_table(
+    paper: [(Option<f64>, Option<f64>); 3],
+    ours: &[(&str, &Metrics, &Metrics)],
+) -> String {
     let mut s = String::from("| index | paper: proposed | paper: fixed-time | paper ratio |");
     for (label, _, _) in ours {
         let _ = write!(s, " ours {label}: FT-OFC Σ | FxT-ESO Σ | ratio |");
@@ -204,15 +253,28 @@ fn paper_table(paper: [(Option<f64>, Option<f64>); 3], ours: &[(&str, &Metrics, 
         let _ = write!(s, "| {name} | {} | {} | {ratio} |", f(a), f(b));
         for (_, ft, fx) in ours {
             let get = |m: &Metrics| [m.sum_x, m.sum_u, m.sum_e][i];
-            let _ = write!(s, " {} | {} | {:.3} |", e(get(ft)), e(get(fx)), get(ft) / get(fx));
+            let _ = write!(
+                s,
+                " {} | {} | {:.3} |",
+                e(get(ft)),
+                e(get(fx)),
+                get(ft) / get(fx)
+            );
         }
         s.push('\n');
     }
     s
 }
 
-fn run_ctl<C: OutputFeedback>(sc: &Scenario, ctl: &mut C, origin: &str) -> Result<SimResult, Error> {
-    simulate(&sc.plant, ctl, &sc.disturbance, &sc.x0, &sc.config).map_err(|e| Error::Numeric { origin: origin.into(), what: e.to_string() })
+fn run_ctl<C: OutputFeedback>(
+    sc: &Scenario,
+    ctl: &mut C,
+    origin: &str,
+) -> Result<SimResult, Error> {
+    simulate(&sc.plant, ctl, &sc.disturbance, &sc.x0, &sc.config).map_err(|e| Error::Numeric {
+        origin: origin.into(),
+        what: e.to_string(),
+    })
 }
 
 fn scenario(spec: &Spec, x0: Option<[f64; 2]>, noise: bool) -> Result<Scenario, Error> {
@@ -249,35 +311,91 @@ struct Ex1Params {
 
 fn law(spec: &Spec, report: &ftofc_design_core::DesignReport) -> Result<SlidingLaw, Error> {
     let c = &report.controller;
-    SlidingLaw::new(c.a.clone(), spec.controller.k2.value, c.theta, c.phi)
-        .map_err(|e| Error::Numeric { origin: spec.origin.clone(), what: e.to_string() })
+    SlidingLaw::new(c.a.clone(), spec.controller.k2.value, c.theta, c.phi).map_err(|e| {
+        Error::Numeric {
+            origin: spec.origin.clone(),
+            what: e.to_string(),
+        }
+    })
 }
 
-fn ex1_runs(designed: &Spec, printed: &Spec, x0: Option<[f64; 2]>, noise: bool, prm: &Ex1Params) -> Result<Ex1Runs, Error> {
+fn ex1_runs(
+    designed: &Spec,
+    printed: &Spec,
+    x0: Option<[f64; 2]>,
+    noise: bool,
+    prm: &Ex1Params,
+) -> Result<Ex1Runs, Error> {
     let scp = scenario(printed, x0, noise)?;
     let scd = scenario(designed, x0, noise)?;
     let o = designed.origin.as_str();
-    let num = |e: ftofc_runtime::sim::SimError| Error::Numeric { origin: o.into(), what: e.to_string() };
+    let num = |e: ftofc_runtime::sim::SimError| Error::Numeric {
+        origin: o.into(),
+        what: e.to_string(),
+    };
     let dt = scd.config.dt;
     let lw = law(designed, &scd.report)?;
     Ok(Ex1Runs {
         printed: scp.run(&printed.origin)?,
         designed: scd.run(o)?,
-        fxt_printed: run_ctl(&scd, &mut fixed_time_eso_sliding(prm.w0_printed, dt, lw.clone()).map_err(num)?, o)?,
-        fxt: run_ctl(&scd, &mut fixed_time_eso_sliding(prm.w0_designed, dt, lw.clone()).map_err(num)?, o)?,
-        leso: run_ctl(&scd, &mut linear_eso_sliding(prm.w0_designed, dt, lw).map_err(num)?, o)?,
-        adrc: run_ctl(&scd, &mut adrc(2, prm.w0_designed, prm.wc, dt).map_err(num)?, o)?,
+        fxt_printed: run_ctl(
+            &scd,
+            &mut fixed_time_eso_sliding(prm.w0_printed, dt, lw.clone()).map_err(num)?,
+            o,
+        )?,
+        fxt: run_ctl(
+            &scd,
+            &mut fixed_time_eso_sliding(prm.w0_designed, dt, lw.clone()).map_err(num)?,
+            o,
+        )?,
+        leso: run_ctl(
+            &scd,
+            &mut linear_eso_sliding(prm.w0_designed, dt, lw).map_err(num)?,
+            o,
+        )?,
+        adrc: run_ctl(
+            &scd,
+            &mut adrc(2, prm.w0_designed, prm.wc, dt).map_err(num)?,
+            o,
+        )?,
     })
 }
 
 fn ex1_rows(r: &Ex1Runs, prm: &Ex1Params) -> Vec<Row> {
     vec![
-        Row { label: "FT-OFC, printed gains L = (0.5, 25, 5)".into(), m: r.printed.metrics },
-        Row { label: format!("FxT-ESO + same law, w0 = {:.4} (matched to printed L)", prm.w0_printed), m: r.fxt_printed.metrics },
-        Row { label: "FT-OFC, designed gains L = (9, 26, 24)".into(), m: r.designed.metrics },
-        Row { label: format!("FxT-ESO + same law, w0 = {:.4} (matched to designed L)", prm.w0_designed), m: r.fxt.metrics },
-        Row { label: format!("linear ESO + same law, w0 = {:.4}", prm.w0_designed), m: r.leso.metrics },
-        Row { label: format!("ADRC (LESO w0 = {:.4} + PD wc = {})", prm.w0_designed, prm.wc), m: r.adrc.metrics },
+        Row {
+            label: "FT-OFC, printed gains L = (0.5, 25, 5)".into(),
+            m: r.printed.metrics,
+        },
+        Row {
+            label: format!(
+                "FxT-ESO + same law, w0 = {:.4} (matched to printed L)",
+                prm.w0_printed
+            ),
+            m: r.fxt_printed.metrics,
+        },
+        Row {
+            label: "FT-OFC, designed gains L = (9, 26, 24)".into(),
+            m: r.designed.metrics,
+        },
+        Row {
+            label: format!(
+                "FxT-ESO + same law, w0 = {:.4} (matched to designed L)",
+                prm.w0_designed
+            ),
+            m: r.fxt.metrics,
+        },
+        Row {
+            label: format!("linear ESO + same law, w0 = {:.4}", prm.w0_designed),
+            m: r.leso.metrics,
+        },
+        Row {
+            label: format!(
+                "ADRC (LESO w0 = {:.4} + PD wc = {})",
+                prm.w0_designed, prm.wc
+            ),
+            m: r.adrc.metrics,
+        },
     ]
 }
 
@@ -288,11 +406,22 @@ fn states_panels(runs: &[(&str, &SimResult)]) -> Vec<Panel> {
         .map(|i| {
             let mut curves = Vec::new();
             for (k, (label, r)) in runs.iter().enumerate() {
-                let truth = if i < 2 { col(r, x_col(r, i)) } else { r.trajectory.rows().map(|row| (row[0], row[xh_col(r, 2)] + row[e_col(r, 2)])).collect() };
+                let truth = if i < 2 {
+                    col(r, x_col(r, i))
+                } else {
+                    r.trajectory
+                        .rows()
+                        .map(|row| (row[0], row[xh_col(r, 2)] + row[e_col(r, 2)]))
+                        .collect()
+                };
                 if k == 0 {
                     curves.push(curve(&format!("{} (true)", names[i]), truth, 5));
                 }
-                curves.push(curve(&format!("{} estimate, {label}", names[i]), col(r, xh_col(r, i)), k));
+                curves.push(curve(
+                    &format!("{} estimate, {label}", names[i]),
+                    col(r, xh_col(r, i)),
+                    k,
+                ));
             }
             panel(names[i], curves)
         })
@@ -302,14 +431,24 @@ fn states_panels(runs: &[(&str, &SimResult)]) -> Vec<Panel> {
 fn error_panels(runs: &[(&str, &SimResult)], n: usize) -> Vec<Panel> {
     (0..n)
         .map(|i| {
-            let curves = runs.iter().enumerate().map(|(k, (label, r))| curve(label, log_col(r, e_col(r, i)), k)).collect();
+            let curves = runs
+                .iter()
+                .enumerate()
+                .map(|(k, (label, r))| curve(label, log_col(r, e_col(r, i)), k))
+                .collect();
             panel(&format!("log10 abs(e{})", i + 1), curves)
         })
         .collect()
 }
 
 fn u_panel(runs: &[(&str, &SimResult)], ylabel: &str) -> Panel {
-    panel(ylabel, runs.iter().enumerate().map(|(k, (label, r))| curve(label, col(r, 2), k)).collect())
+    panel(
+        ylabel,
+        runs.iter()
+            .enumerate()
+            .map(|(k, (label, r))| curve(label, col(r, 2), k))
+            .collect(),
+    )
 }
 
 /// `1 / mu_o(t)` with `mu_o = mu_1^k`, `mu_1 = (1 + e^{t/T})/2`: the decay the time-varying
@@ -321,7 +460,10 @@ fn inv_mu_o(t: f64, t_o: f64, k: usize) -> f64 {
 
 /// Writes `out/report.md` and the figures; returns the files written.
 pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
-    std::fs::create_dir_all(out).map_err(|source| Error::Write { path: out.to_path_buf(), source })?;
+    std::fs::create_dir_all(out).map_err(|source| Error::Write {
+        path: out.to_path_buf(),
+        source,
+    })?;
     let mut files = Vec::new();
     let mut fig = |name: &str, title: &str, panels: Vec<Panel>| -> Result<String, Error> {
         let path = out.join(name);
@@ -333,7 +475,10 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
     let printed = load(EX1_PRINTED)?;
     let rep_d = ftofc_design_core::design(&designed)?;
     let rep_p = ftofc_design_core::design(&printed)?;
-    let num = |e: ftofc_runtime::sim::SimError| Error::Numeric { origin: "reproduce".into(), what: e.to_string() };
+    let num = |e: ftofc_runtime::sim::SimError| Error::Numeric {
+        origin: "reproduce".into(),
+        what: e.to_string(),
+    };
     let prm = Ex1Params {
         w0_printed: matched_bandwidth(&rep_p.observer.l).map_err(num)?,
         w0_designed: matched_bandwidth(&rep_d.observer.l).map_err(num)?,
@@ -357,11 +502,21 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
     let f1 = fig(
         "fig01-ex1-open-loop-observer.svg",
         "Fig. 1 analog: Example 1 open loop (u = 0), FT-ESO estimates",
-        [states_panels(&[("designed L", &o1d), ("printed L", &o1p)]), error_panels(&[("designed L", &o1d), ("printed L", &o1p)], 3)].concat(),
+        [
+            states_panels(&[("designed L", &o1d), ("printed L", &o1p)]),
+            error_panels(&[("designed L", &o1d), ("printed L", &o1p)], 3),
+        ]
+        .concat(),
     )?;
     let t_o = rep_p.observer.t;
     let k = rep_p.observer.k;
-    let max_re = |r: &ftofc_design_core::DesignReport| r.observer.eigenvalues.iter().map(|e| e[0]).fold(f64::NEG_INFINITY, f64::max);
+    let max_re = |r: &ftofc_design_core::DesignReport| {
+        r.observer
+            .eigenvalues
+            .iter()
+            .map(|e| e[0])
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
     let _ = writeln!(
         md,
         "## Example 1: observer alone (Fig. 1)\n\n\
@@ -382,16 +537,32 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
 
     // ---- Example 1 closed loop, x0 = (1, -1)
     let r1 = ex1_runs(&designed, &printed, None, false, &prm)?;
-    let runs1: Vec<(&str, &SimResult)> = vec![("FT-OFC printed L", &r1.printed), ("FT-OFC designed L", &r1.designed), ("FxT-ESO (matched designed)", &r1.fxt)];
-    let f2 = fig("fig02-ex1-states.svg", "Fig. 2 analog: Example 1 closed loop, states and estimates, x0 = (1, -1)", states_panels(&runs1))?;
-    let f3 = fig("fig03-ex1-control.svg", "Fig. 3 analog: Example 1 control input u", vec![u_panel(&runs1, "u")])?;
+    let runs1: Vec<(&str, &SimResult)> = vec![
+        ("FT-OFC printed L", &r1.printed),
+        ("FT-OFC designed L", &r1.designed),
+        ("FxT-ESO (matched designed)", &r1.fxt),
+    ];
+    let f2 = fig(
+        "fig02-ex1-states.svg",
+        "Fig. 2 analog: Example 1 closed loop, states and estimates, x0 = (1, -1)",
+        states_panels(&runs1),
+    )?;
+    let f3 = fig(
+        "fig03-ex1-control.svg",
+        "Fig. 3 analog: Example 1 control input u",
+        vec![u_panel(&runs1, "u")],
+    )?;
     let runs_e: Vec<(&str, &SimResult)> = vec![
         ("FT-OFC printed L", &r1.printed),
         ("FT-OFC designed L", &r1.designed),
         ("FxT-ESO (matched designed)", &r1.fxt),
         ("linear ESO (matched designed)", &r1.leso),
     ];
-    let f4 = fig("fig04-ex1-errors.svg", "Fig. 4 analog: Example 1 estimation errors (log10 |e_i|)", error_panels(&runs_e, 3))?;
+    let f4 = fig(
+        "fig04-ex1-errors.svg",
+        "Fig. 4 analog: Example 1 estimation errors (log10 |e_i|)",
+        error_panels(&runs_e, 3),
+    )?;
     let _ = writeln!(
         md,
         "## Example 1: closed loop (Figs. 2-4, Table 1)\n\n\
@@ -428,7 +599,10 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
          eigenvalue is at Re = {:.4} for the printed `L = (0.5, 25, 5)` (time constant {:.1} s) and {:.4} for the designed\n\
          gains. Moreover `Delta = d(t)` never stops moving (`|S| = |d'| <= 0.71`), so `e_3` keeps a steady residue of\n\
          order `|S| / L_3`, not zero: \"finite time\" here means convergence of `z` up to the `S` term, which the\n\
-         paper's tolerance-free claim glosses over. Fig. 4 shows the errors on a log scale.\n",
+         paper's tolerance-free claim glosses over. Fig. 4 shows the errors on a log scale. For the designed `L` the\n\
+         steady residue is about `|E3/S| |S| = (L_2 / L_3) 0.71 = 0.77` at 1 rad/s, far above the 0.05 tolerance, which is\n\
+         why no observer here (ours or a baseline) is ever \"converged\" by that definition.\n\n\
+         `J_u` of every run with the sliding law is dominated by the `sgn` chattering: `theta^2 t_f = 25^2 * 10 = 6250`.\n",
         conv(&r1.printed),
         conv(&r1.designed),
         conv(&r1.fxt_printed),
@@ -446,13 +620,33 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
         "fig05-ex1-initial-conditions.svg",
         "Fig. 5 analog: Example 1, both initial conditions (designed gains)",
         vec![
-            panel("x1", vec![curve("x0 = (1, -1)", col(&r1.designed, 3), 0), curve("x0 = (10, -10)", col(&r2.designed, 3), 1)]),
-            panel("x2", vec![curve("x0 = (1, -1)", col(&r1.designed, 4), 0), curve("x0 = (10, -10)", col(&r2.designed, 4), 1)]),
+            panel(
+                "x1",
+                vec![
+                    curve("x0 = (1, -1)", col(&r1.designed, 3), 0),
+                    curve("x0 = (10, -10)", col(&r2.designed, 3), 1),
+                ],
+            ),
+            panel(
+                "x2",
+                vec![
+                    curve("x0 = (1, -1)", col(&r1.designed, 4), 0),
+                    curve("x0 = (10, -10)", col(&r2.designed, 4), 1),
+                ],
+            ),
             panel(
                 "log10 abs(e3)",
                 vec![
-                    curve("x0 = (1, -1)", log_col(&r1.designed, e_col(&r1.designed, 2)), 0),
-                    curve("x0 = (10, -10)", log_col(&r2.designed, e_col(&r2.designed, 2)), 1),
+                    curve(
+                        "x0 = (1, -1)",
+                        log_col(&r1.designed, e_col(&r1.designed, 2)),
+                        0,
+                    ),
+                    curve(
+                        "x0 = (10, -10)",
+                        log_col(&r2.designed, e_col(&r2.designed, 2)),
+                        1,
+                    ),
                 ],
             ),
         ],
@@ -462,16 +656,35 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
         "## Example 1: x0 = (10, -10) (Fig. 5, Table 2)\n\n{}\n{}\n![Fig. 5]({f5})\n",
         table(&ex1_rows(&r2, &prm)),
         paper_table(
-            [(None, None), (Some(3.83e6), Some(3.15e7)), (Some(9.2e11), Some(1.4e12))],
-            &[("printed", &r2.printed.metrics, &r2.fxt_printed.metrics), ("designed", &r2.designed.metrics, &r2.fxt.metrics)]
+            [
+                (None, None),
+                (Some(3.83e6), Some(3.15e7)),
+                (Some(9.2e11), Some(1.4e12))
+            ],
+            &[
+                ("printed", &r2.printed.metrics, &r2.fxt_printed.metrics),
+                ("designed", &r2.designed.metrics, &r2.fxt.metrics)
+            ]
         ),
     );
 
     // ---- noise: Figs. 6-7, Table 3
     let r3 = ex1_runs(&designed, &printed, None, true, &prm)?;
-    let runs3: Vec<(&str, &SimResult)> = vec![("FT-OFC printed L", &r3.printed), ("FT-OFC designed L", &r3.designed), ("FxT-ESO (matched designed)", &r3.fxt)];
-    let f6 = fig("fig06-ex1-noise-states.svg", "Fig. 6 analog: Example 1 with measurement noise, states and estimates", states_panels(&runs3))?;
-    let f7 = fig("fig07-ex1-noise-control.svg", "Fig. 7 analog: Example 1 with measurement noise, control input", vec![u_panel(&runs3, "u")])?;
+    let runs3: Vec<(&str, &SimResult)> = vec![
+        ("FT-OFC printed L", &r3.printed),
+        ("FT-OFC designed L", &r3.designed),
+        ("FxT-ESO (matched designed)", &r3.fxt),
+    ];
+    let f6 = fig(
+        "fig06-ex1-noise-states.svg",
+        "Fig. 6 analog: Example 1 with measurement noise, states and estimates",
+        states_panels(&runs3),
+    )?;
+    let f7 = fig(
+        "fig07-ex1-noise-control.svg",
+        "Fig. 7 analog: Example 1 with measurement noise, control input",
+        vec![u_panel(&runs3, "u")],
+    )?;
     let _ = writeln!(
         md,
         "## Example 1 with measurement noise (Section 6.1: Figs. 6-7, Table 3)\n\n\
@@ -489,25 +702,64 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
     let ex2 = load(EX2)?;
     let sc2 = scenario(&ex2, None, false)?;
     let ft2 = sc2.run(&ex2.origin)?;
-    let smc_params = SmcParams { dt: sc2.config.dt, ..SmcParams::default() };
-    let smc2 = run_ctl(&sc2, &mut QuasiContinuous3Smc::new(smc_params).map_err(num)?, &ex2.origin)?;
-    let tracking = |r: &SimResult| -> Vec<(f64, f64)> { r.trajectory.rows().map(|row| (row[0], row[3])).collect() };
-    let reference: Vec<(f64, f64)> = ft2.trajectory.rows().map(|row| (row[0], row[0].cos())).collect();
-    let torque = |r: &SimResult| -> Vec<(f64, f64)> { r.trajectory.rows().map(|row| (row[0], row[2] / ex2.controller.b0.value)).collect() };
+    let smc_params = SmcParams {
+        dt: sc2.config.dt,
+        ..SmcParams::default()
+    };
+    let smc2 = run_ctl(
+        &sc2,
+        &mut QuasiContinuous3Smc::new(smc_params).map_err(num)?,
+        &ex2.origin,
+    )?;
+    let tracking = |r: &SimResult| -> Vec<(f64, f64)> {
+        r.trajectory.rows().map(|row| (row[0], row[3])).collect()
+    };
+    let reference: Vec<(f64, f64)> = ft2
+        .trajectory
+        .rows()
+        .map(|row| (row[0], row[0].cos()))
+        .collect();
+    let torque = |r: &SimResult| -> Vec<(f64, f64)> {
+        r.trajectory
+            .rows()
+            .map(|row| (row[0], row[2] / ex2.controller.b0.value))
+            .collect()
+    };
     let f8 = fig(
         "fig08-ex2-tracking.svg",
         "Fig. 8 analog: Example 2 manipulator tracking y_r = cos t",
         vec![
-            panel("angle a [rad]", vec![curve("y_r = cos t", reference, 5), curve("FT-OFC", tracking(&ft2), 0), curve("3-SMC + Levant", tracking(&smc2), 1)]),
-            panel("tracking error y - y_r", vec![curve("FT-OFC", col(&ft2, 1), 0), curve("3-SMC + Levant", col(&smc2, 1), 1)]),
+            panel(
+                "angle a [rad]",
+                vec![
+                    curve("y_r = cos t", reference, 5),
+                    curve("FT-OFC", tracking(&ft2), 0),
+                    curve("3-SMC + Levant", tracking(&smc2), 1),
+                ],
+            ),
+            panel(
+                "tracking error y - y_r",
+                vec![
+                    curve("FT-OFC", col(&ft2, 1), 0),
+                    curve("3-SMC + Levant", col(&smc2, 1), 1),
+                ],
+            ),
         ],
     )?;
     let f9 = fig(
         "fig09-ex2-torque.svg",
         "Fig. 9 analog: Example 2 torque tau = M u",
-        vec![panel("tau [N m]", vec![curve("FT-OFC", torque(&ft2), 0), curve("3-SMC + Levant", torque(&smc2), 1)])],
+        vec![panel(
+            "tau [N m]",
+            vec![
+                curve("FT-OFC", torque(&ft2), 0),
+                curve("3-SMC + Levant", torque(&smc2), 1),
+            ],
+        )],
     )?;
-    let unc = ftofc_runtime::sim::ManipulatorParams::default().with_seeded_uncertainty(ex2.plant.as_ref().map(|p| p.seed).unwrap_or(0)).uncertainty;
+    let unc = ftofc_runtime::sim::ManipulatorParams::default()
+        .with_seeded_uncertainty(ex2.plant.as_ref().map(|p| p.seed).unwrap_or(0))
+        .uncertainty;
     let _ = writeln!(
         md,
         "## Example 2: manipulator tracking (Figs. 8-9)\n\n\
@@ -529,20 +781,44 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
     let ex3 = load(EX3)?;
     let sc3 = scenario(&ex3, None, false)?;
     let ft3 = sc3.run(&ex3.origin)?;
-    let eta: Vec<(f64, f64)> = ft3.trajectory.rows().map(|row| {
-        let h = Ex3::eta(&row[3..6]);
-        (h[0], h[1])
-    }).collect();
+    let eta: Vec<(f64, f64)> = ft3
+        .trajectory
+        .rows()
+        .map(|row| {
+            let h = Ex3::eta(&row[3..6]);
+            (h[0], h[1])
+        })
+        .collect();
     let f10 = fig(
         "fig10-ex3-states.svg",
         "Fig. 10 analog: Example 3 states and FT-ESO estimates",
         vec![
-            panel("x", vec![curve("x1", col(&ft3, 3), 0), curve("x2", col(&ft3, 4), 1), curve("x3 = y", col(&ft3, 5), 2)]),
-            panel("xi = x3", vec![curve("x3", col(&ft3, 5), 5), curve("xih1", col(&ft3, xh_col(&ft3, 0)), 0)]),
+            panel(
+                "x",
+                vec![
+                    curve("x1", col(&ft3, 3), 0),
+                    curve("x2", col(&ft3, 4), 1),
+                    curve("x3 = y", col(&ft3, 5), 2),
+                ],
+            ),
+            panel(
+                "xi = x3",
+                vec![
+                    curve("x3", col(&ft3, 5), 5),
+                    curve("xih1", col(&ft3, xh_col(&ft3, 0)), 0),
+                ],
+            ),
             panel(
                 "Delta = -x1 + d",
                 vec![
-                    curve("Delta", ft3.trajectory.rows().map(|row| (row[0], row[xh_col(&ft3, 1)] + row[e_col(&ft3, 1)])).collect(), 5),
+                    curve(
+                        "Delta",
+                        ft3.trajectory
+                            .rows()
+                            .map(|row| (row[0], row[xh_col(&ft3, 1)] + row[e_col(&ft3, 1)]))
+                            .collect(),
+                        5,
+                    ),
                     curve("xih2", col(&ft3, xh_col(&ft3, 1)), 0),
                 ],
             ),
@@ -553,7 +829,11 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
         "Fig. 11 analog: Example 3 control and zero-dynamics phase plane",
         vec![
             panel("u", vec![curve("u", col(&ft3, 2), 0)]),
-            Panel { ylabel: "eta2 = x2 - x3".into(), xlabel: "eta1 = x1".into(), curves: vec![curve("eta(t)", eta, 1)] },
+            Panel {
+                ylabel: "eta2 = x2 - x3".into(),
+                xlabel: "eta1 = x1".into(),
+                curves: vec![curve("eta(t)", eta, 1)],
+            },
         ],
     )?;
     let _ = writeln!(
