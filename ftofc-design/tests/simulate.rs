@@ -278,10 +278,8 @@ fn seeded_noise_is_deterministic_and_the_seed_matters() {
     let (a, out_a) = go(&s1, "a.csv");
     let (b, out_b) = go(&s1, "b.csv");
     assert_eq!(a, b);
-    assert_eq!(
-        out_a.replace(&s1.display().to_string(), ""),
-        out_b.replace(&s1.display().to_string(), "")
-    );
+    let metrics = |o: &str| o.lines().filter(|l| !l.starts_with("wrote")).collect::<Vec<_>>().join("\n");
+    assert_eq!(metrics(&out_a), metrics(&out_b));
     let (c, _) = go(&mk(2), "c.csv");
     assert_ne!(a, c);
     // y = x1 + n: the noise is visible in y - x1, held for 10 samples, variance power / Ts = 1e-4.

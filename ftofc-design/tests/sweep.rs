@@ -5,11 +5,18 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ftofc-design")).args(args).current_dir(root()).output().unwrap()
+    Command::new(env!("CARGO_BIN_EXE_ftofc-design"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap()
 }
 
 const SPEC: &str = "name = \"sw\"\np = 2\ndt = 1e-3\n[observer]\nT = 1.0\nbandwidth = 3.0\n[controller]\nT = 1.0\na = [1.0]\n\
@@ -26,27 +33,74 @@ fn rows(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
     let s = std::fs::read_to_string(path).unwrap();
     let mut l = s.lines();
     let h = l.next().unwrap().split(',').map(String::from).collect();
-    (h, l.map(|r| r.split(',').map(String::from).collect()).collect())
+    (
+        h,
+        l.map(|r| r.split(',').map(String::from).collect())
+            .collect(),
+    )
 }
 
 #[test]
 fn sweep_is_deterministic_across_threads_and_draws_inside_the_ranges() {
     let dir = tempfile::tempdir().unwrap();
-    let s = spec(dir.path(), "[sweep]\nx0_spread = [0.5, 0.0]\ngain_range = [0.8, 1.2]\n");
+    let s = spec(
+        dir.path(),
+        "[sweep]\nx0_spread = [0.5, 0.0]\ngain_range = [0.8, 1.2]\n",
+    );
     let a = dir.path().join("a.csv");
     let b = dir.path().join("b.csv");
     let c = dir.path().join("c.csv");
     let sp = s.to_str().unwrap();
-    let oa = run(&["sweep", sp, "--runs", "24", "--seed", "7", "--threads", "1", "--csv", a.to_str().unwrap()]);
-    assert_eq!(oa.status.code(), Some(0), "{}", String::from_utf8_lossy(&oa.stderr));
-    let ob = run(&["sweep", sp, "--runs", "24", "--seed", "7", "--threads", "2", "--csv", b.to_str().unwrap()]);
+    let oa = run(&[
+        "sweep",
+        sp,
+        "--runs",
+        "24",
+        "--seed",
+        "7",
+        "--threads",
+        "1",
+        "--csv",
+        a.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        oa.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&oa.stderr)
+    );
+    let ob = run(&[
+        "sweep",
+        sp,
+        "--runs",
+        "24",
+        "--seed",
+        "7",
+        "--threads",
+        "2",
+        "--csv",
+        b.to_str().unwrap(),
+    ]);
     assert_eq!(ob.status.code(), Some(0));
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
-    assert_eq!(oa.stdout, ob.stdout);
-    run(&["sweep", sp, "--runs", "24", "--seed", "8", "--csv", c.to_str().unwrap()]);
+    let summary = |o: &[u8]| String::from_utf8_lossy(o).lines().filter(|l| !l.starts_with("wrote")).collect::<Vec<_>>().join("\n");
+    assert_eq!(summary(&oa.stdout), summary(&ob.stdout));
+    run(&[
+        "sweep",
+        sp,
+        "--runs",
+        "24",
+        "--seed",
+        "8",
+        "--csv",
+        c.to_str().unwrap(),
+    ]);
     assert_ne!(std::fs::read(&a).unwrap(), std::fs::read(&c).unwrap());
     let (h, r) = rows(&a);
-    assert_eq!(&h[..5], &["run", "x0_1", "x0_2", "uncertainty", "noise_seed"]);
+    assert_eq!(
+        &h[..5],
+        &["run", "x0_1", "x0_2", "uncertainty", "noise_seed"]
+    );
     assert_eq!(r.len(), 24);
     let ix = |name: &str| h.iter().position(|x| x == name).unwrap();
     let mut seeds = std::collections::BTreeSet::new();
@@ -61,14 +115,28 @@ fn sweep_is_deterministic_across_threads_and_draws_inside_the_ranges() {
     }
     assert_eq!(seeds.len(), 24, "a fresh noise seed per run");
     // The printed median of J_x is the nearest-rank median of the CSV column.
-    let mut jx: Vec<f64> = r.iter().map(|row| row[ix("J_x")].parse().unwrap()).collect();
+    let mut jx: Vec<f64> = r
+        .iter()
+        .map(|row| row[ix("J_x")].parse().unwrap())
+        .collect();
     jx.sort_by(f64::total_cmp);
     let out = String::from_utf8(oa.stdout).unwrap();
     let line = out.lines().find(|l| l.starts_with("J_x ")).unwrap();
-    let vals: Vec<f64> = line.split_whitespace().skip(1).map(|v| v.parse().unwrap()).collect();
+    let vals: Vec<f64> = line
+        .split_whitespace()
+        .skip(1)
+        .map(|v| v.parse().unwrap())
+        .collect();
     assert_eq!(vals.len(), 5);
-    assert!((vals[2] - jx[11]).abs() <= 1e-5 * jx[11].abs(), "{line} vs {}", jx[11]);
-    assert!((vals[0] - jx[0]).abs() <= 1e-5 * jx[0].abs() && (vals[4] - jx[23]).abs() <= 1e-5 * jx[23].abs());
+    assert!(
+        (vals[2] - jx[11]).abs() <= 1e-5 * jx[11].abs(),
+        "{line} vs {}",
+        jx[11]
+    );
+    assert!(
+        (vals[0] - jx[0]).abs() <= 1e-5 * jx[0].abs()
+            && (vals[4] - jx[23]).abs() <= 1e-5 * jx[23].abs()
+    );
     assert!(out.contains("24 runs, 0 diverged"), "{out}");
 }
 
@@ -84,7 +152,14 @@ fn sweep_table_errors_name_the_field() {
     ] {
         let s = spec(dir.path(), sweep);
         let csv = dir.path().join("x.csv");
-        let o = run(&["sweep", s.to_str().unwrap(), "--runs", "2", "--csv", csv.to_str().unwrap()]);
+        let o = run(&[
+            "sweep",
+            s.to_str().unwrap(),
+            "--runs",
+            "2",
+            "--csv",
+            csv.to_str().unwrap(),
+        ]);
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{sweep}: {err}");
         assert!(err.contains(field), "{sweep}: expected {field} in {err}");
