@@ -278,7 +278,12 @@ fn seeded_noise_is_deterministic_and_the_seed_matters() {
     let (a, out_a) = go(&s1, "a.csv");
     let (b, out_b) = go(&s1, "b.csv");
     assert_eq!(a, b);
-    let metrics = |o: &str| o.lines().filter(|l| !l.starts_with("wrote")).collect::<Vec<_>>().join("\n");
+    let metrics = |o: &str| {
+        o.lines()
+            .filter(|l| !l.starts_with("wrote"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
     assert_eq!(metrics(&out_a), metrics(&out_b));
     let (c, _) = go(&mk(2), "c.csv");
     assert_ne!(a, c);

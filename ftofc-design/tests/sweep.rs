@@ -83,7 +83,13 @@ fn sweep_is_deterministic_across_threads_and_draws_inside_the_ranges() {
     ]);
     assert_eq!(ob.status.code(), Some(0));
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
-    let summary = |o: &[u8]| String::from_utf8_lossy(o).lines().filter(|l| !l.starts_with("wrote")).collect::<Vec<_>>().join("\n");
+    let summary = |o: &[u8]| {
+        String::from_utf8_lossy(o)
+            .lines()
+            .filter(|l| !l.starts_with("wrote"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
     assert_eq!(summary(&oa.stdout), summary(&ob.stdout));
     run(&[
         "sweep",
