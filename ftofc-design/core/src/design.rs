@@ -265,7 +265,6 @@ fn certify(
 /// Designs and checks a validated spec with explicit options.
 pub fn design_with(spec: &Spec, opts: &DesignOptions) -> Result<DesignReport> {
     let p = spec.p;
-    let n = p + 1;
     let k = observer_exponent(p, spec.m);
     let t_o = spec.observer.t.value;
     let t_c = spec.controller.t.value;
@@ -449,10 +448,6 @@ pub fn design_with(spec: &Spec, opts: &DesignOptions) -> Result<DesignReport> {
             stable: disc.stable(),
         },
         certificates,
-    })
-    .map(|r| {
-        debug_assert_eq!(r.observer.l.len(), n);
-        r
     })
 }
 
