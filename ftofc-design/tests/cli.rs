@@ -4,7 +4,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 fn run(args: &[&str]) -> Output {
@@ -16,7 +19,10 @@ fn run(args: &[&str]) -> Output {
 }
 
 fn text(o: &Output) -> (String, String) {
-    (String::from_utf8_lossy(&o.stdout).into_owned(), String::from_utf8_lossy(&o.stderr).into_owned())
+    (
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
 }
 
 #[test]
@@ -48,44 +54,77 @@ fn printed_paper_gains_fail_remark4() {
     let (out, _) = text(&o);
     assert_eq!(o.status.code(), Some(1));
     assert!(out.contains("[FAIL] Remark 4"), "{out}");
-    assert!(out.contains("verdict: INVALID - 1 of"), "{out}");
+    // Both the exact bound check and its certificate fail; nothing else does.
+    assert!(out.contains("verdict: INVALID - 2 of"), "{out}");
+    assert!(out.contains("[FAIL] Remark 4 certificate"), "{out}");
+    assert_eq!(out.matches("[FAIL]").count(), 2, "{out}");
 }
 
 /// Every file in specs/invalid/ starts with `# expect: exit N, "reason"`.
 #[test]
 fn every_invalid_spec_fails_with_its_stated_reason() {
     let dir = root().join("specs/invalid");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
     files.sort();
-    assert!(files.len() >= 25, "expected the invalid-spec corpus, found {}", files.len());
+    assert!(
+        files.len() >= 25,
+        "expected the invalid-spec corpus, found {}",
+        files.len()
+    );
     for f in files {
         let src = std::fs::read_to_string(&f).unwrap();
         let first = src.lines().next().unwrap();
-        let rest = first.strip_prefix("# expect: exit ").unwrap_or_else(|| panic!("{}: no expect line", f.display()));
+        let rest = first
+            .strip_prefix("# expect: exit ")
+            .unwrap_or_else(|| panic!("{}: no expect line", f.display()));
         let (code, reason) = rest.split_once(", ").unwrap();
         let reason = reason.trim().trim_matches('"');
         let code: i32 = code.parse().unwrap();
-        let rel = f.strip_prefix(root()).unwrap().to_str().unwrap().to_string();
+        let rel = f
+            .strip_prefix(root())
+            .unwrap()
+            .to_str()
+            .unwrap()
+            .to_string();
         let o = run(&["design", &rel]);
         let (out, err) = text(&o);
         assert_eq!(o.status.code(), Some(code), "{rel}: {out}{err}");
-        assert!(!err.contains("panicked") && !out.contains("panicked"), "{rel}: {err}");
+        assert!(
+            !err.contains("panicked") && !out.contains("panicked"),
+            "{rel}: {err}"
+        );
         let all = format!("{out}{err}");
         assert!(all.contains(reason), "{rel}: expected {reason:?} in\n{all}");
         if code == 2 {
             assert!(err.starts_with("error: "), "{rel}: {err}");
         }
         // `check` gives the same exit code.
-        assert_eq!(run(&["check", &rel]).status.code(), Some(code), "{rel} via check");
+        assert_eq!(
+            run(&["check", &rel]).status.code(),
+            Some(code),
+            "{rel} via check"
+        );
     }
 }
 
 #[test]
 fn check_mixes_exit_codes_by_severity() {
-    let o = run(&["check", "specs/example1.toml", "specs/invalid/check-remark4.toml", "specs/invalid/p-zero.toml"]);
+    let o = run(&[
+        "check",
+        "specs/example1.toml",
+        "specs/invalid/check-remark4.toml",
+        "specs/invalid/p-zero.toml",
+    ]);
     assert_eq!(o.status.code(), Some(2));
     let (out, _) = text(&o);
-    assert_eq!(out.lines().filter(|l| !l.starts_with("          ")).count(), 3, "{out}");
+    assert_eq!(
+        out.lines().filter(|l| !l.starts_with("          ")).count(),
+        3,
+        "{out}"
+    );
     assert_eq!(run(&["check", "no/such/file.toml"]).status.code(), Some(2));
 }
 
@@ -94,18 +133,54 @@ fn json_document_has_the_documented_fields() {
     let o = run(&["design", "specs/example1.toml", "--json"]);
     assert_eq!(o.status.code(), Some(0));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    for key in ["name", "p", "m", "dt", "valid", "checks", "observer", "controller", "discretization"] {
+    for key in [
+        "name",
+        "p",
+        "m",
+        "dt",
+        "valid",
+        "checks",
+        "observer",
+        "controller",
+        "discretization",
+    ] {
         assert!(v.get(key).is_some(), "missing {key}");
     }
     let obs = &v["observer"];
-    for key in ["T", "w", "L", "eigenvalues", "beta_printed", "beta_exact", "remark4_printed", "remark4_exact", "gain_polynomials"] {
+    for key in [
+        "T",
+        "w",
+        "L",
+        "eigenvalues",
+        "beta_printed",
+        "beta_exact",
+        "remark4_printed",
+        "remark4_exact",
+        "gain_polynomials",
+    ] {
         assert!(obs.get(key).is_some(), "missing observer.{key}");
     }
-    for key in ["T", "w", "a", "k2", "theta", "phi", "rho_max_printed", "rho_max_exact", "corollary1"] {
-        assert!(v["controller"].get(key).is_some(), "missing controller.{key}");
+    for key in [
+        "T",
+        "w",
+        "a",
+        "k2",
+        "theta",
+        "phi",
+        "rho_max_printed",
+        "rho_max_exact",
+        "corollary1",
+    ] {
+        assert!(
+            v["controller"].get(key).is_some(),
+            "missing controller.{key}"
+        );
     }
     for key in ["method", "dt", "max_spectral_radius", "stable"] {
-        assert!(v["discretization"].get(key).is_some(), "missing discretization.{key}");
+        assert!(
+            v["discretization"].get(key).is_some(),
+            "missing discretization.{key}"
+        );
     }
     // poles -2, -3, -4 -> s^3 + 9 s^2 + 26 s + 24.
     assert_eq!(obs["L"], serde_json::json!([9.0, 26.0, 24.0]));
@@ -124,31 +199,61 @@ fn json_document_has_the_documented_fields() {
 fn out_is_atomic_and_refuses_invalid_gain_sets() {
     let dir = tempfile::tempdir().unwrap();
     let good = dir.path().join("gains.json");
-    let o = run(&["design", "specs/example1.toml", "--out", good.to_str().unwrap()]);
+    let o = run(&[
+        "design",
+        "specs/example1.toml",
+        "--out",
+        good.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(0), "{:?}", text(&o));
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&good).unwrap()).unwrap();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&good).unwrap()).unwrap();
     assert_eq!(v["valid"], serde_json::json!(true));
 
     let bad = dir.path().join("bad.json");
-    let o = run(&["design", "specs/paper/example1-printed.toml", "--out", bad.to_str().unwrap()]);
+    let o = run(&[
+        "design",
+        "specs/paper/example1-printed.toml",
+        "--out",
+        bad.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(1));
     assert!(!bad.exists(), "an invalid gain set must not be written");
     assert!(text(&o).1.contains("--allow-invalid"));
 
-    let o = run(&["design", "specs/paper/example1-printed.toml", "--out", bad.to_str().unwrap(), "--allow-invalid"]);
+    let o = run(&[
+        "design",
+        "specs/paper/example1-printed.toml",
+        "--out",
+        bad.to_str().unwrap(),
+        "--allow-invalid",
+    ]);
     assert_eq!(o.status.code(), Some(1));
     assert!(bad.exists());
 
     // A spec that cannot be parsed leaves nothing behind either.
     let none = dir.path().join("none.json");
-    let o = run(&["design", "specs/invalid/p-zero.toml", "--out", none.to_str().unwrap()]);
+    let o = run(&[
+        "design",
+        "specs/invalid/p-zero.toml",
+        "--out",
+        none.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(!none.exists());
     // No temporary files remain.
-    let leftovers: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(leftovers.len(), 2, "{leftovers:?}");
     // Unwritable destination: clear error, exit 2.
-    let o = run(&["design", "specs/example1.toml", "--out", "/nonexistent-dir/gains.json"]);
+    let o = run(&[
+        "design",
+        "specs/example1.toml",
+        "--out",
+        "/nonexistent-dir/gains.json",
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o).1.contains("cannot write"));
 }
@@ -157,7 +262,9 @@ fn out_is_atomic_and_refuses_invalid_gain_sets() {
 fn help_shows_an_example_and_bad_arguments_exit_2() {
     let o = run(&["--help"]);
     assert_eq!(o.status.code(), Some(0));
-    assert!(text(&o).0.contains("ftofc-design design specs/example1.toml"));
+    assert!(text(&o)
+        .0
+        .contains("ftofc-design design specs/example1.toml"));
     let o = run(&["design", "--help"]);
     assert!(text(&o).0.contains("Exit codes"));
     assert_eq!(run(&["frobnicate"]).status.code(), Some(2));
