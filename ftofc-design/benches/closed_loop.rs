@@ -3,6 +3,9 @@
 //!
 //! `cargo bench -p ftofc-design --bench closed_loop`
 
+// `criterion_group!` defines an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use ftofc_design::simulate::{Overrides, Scenario};
 use ftofc_design::sweep::{run_sweep, SweepOptions};
@@ -30,13 +33,27 @@ fn scalar_loop(l: [f64; 3], polys: &[Vec<f64>], dt: f64, t_o: f64, t_c: f64, ste
         let e = y - h1;
         let (g1, g2, g3) = if k < n_o {
             let x = 1.0 / (q_o + 0.5);
-            (p1[0] + x * p1[1], p2[0] + x * (p2[1] + x * p2[2]), p3[0] + x * (p3[1] + x * (p3[2] + x * p3[3])))
+            (
+                p1[0] + x * p1[1],
+                p2[0] + x * (p2[1] + x * p2[2]),
+                p3[0] + x * (p3[1] + x * (p3[2] + x * p3[3])),
+            )
         } else {
             (l[0], l[1], l[2])
         };
-        let rho = if k < n_c { (1.0 - 0.5 / (q_c + 0.5)) / t_c } else { 0.0 };
+        let rho = if k < n_c {
+            (1.0 - 0.5 / (q_c + 0.5)) / t_c
+        } else {
+            0.0
+        };
         let sg = h2 + a1 * y;
-        let sw = if sg > 0.0 { 1.0 } else if sg < 0.0 { -1.0 } else { 0.0 };
+        let sw = if sg > 0.0 {
+            1.0
+        } else if sg < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
         let u = -(rho + k2) * sg - a1 * h2 - h3 - theta * sw;
         sum_x += x1 * x1 + x2 * x2;
         let n1 = h1 + dt * (h2 + g1 * e);
@@ -68,10 +85,17 @@ fn closed_loop(c: &mut Criterion) {
     let jx_hand = scalar_loop(l, &polys, 1e-4, 5.0, 5.0, 100_000);
     // sgn chattering turns last-bit differences (mu recursion without compensation) into small
     // trajectory differences, so agreement is to 1e-3, not to rounding.
-    assert!((jx_gen - jx_hand).abs() < 1e-3 * jx_hand, "{jx_gen} vs {jx_hand}");
+    assert!(
+        (jx_gen - jx_hand).abs() < 1e-3 * jx_hand,
+        "{jx_gen} vs {jx_hand}"
+    );
     let mut g = c.benchmark_group("example1_closed_loop_1e5_steps");
-    g.bench_function("generated_in_harness", |b| b.iter(|| black_box(sc.run("bench").unwrap().metrics.j_x)));
-    g.bench_function("hand_written_scalar", |b| b.iter(|| black_box(scalar_loop(black_box(l), &polys, 1e-4, 5.0, 5.0, 100_000))));
+    g.bench_function("generated_in_harness", |b| {
+        b.iter(|| black_box(sc.run("bench").unwrap().metrics.j_x))
+    });
+    g.bench_function("hand_written_scalar", |b| {
+        b.iter(|| black_box(scalar_loop(black_box(l), &polys, 1e-4, 5.0, 5.0, 100_000)))
+    });
     g.finish();
 }
 
@@ -80,9 +104,20 @@ fn sweep(c: &mut Criterion) {
     let mut g = c.benchmark_group("sweep_example1_200_runs");
     g.sample_size(10);
     for threads in [1usize, 2] {
-        let opts = SweepOptions { runs: 200, seed: 1, threads: Some(threads), allow_invalid: false };
+        let opts = SweepOptions {
+            runs: 200,
+            seed: 1,
+            threads: Some(threads),
+            allow_invalid: false,
+        };
         g.bench_function(format!("threads_{threads}"), |b| {
-            b.iter(|| black_box(run_sweep(&spec, &opts, &indicatif::ProgressBar::hidden()).unwrap().len()))
+            b.iter(|| {
+                black_box(
+                    run_sweep(&spec, &opts, &indicatif::ProgressBar::hidden())
+                        .unwrap()
+                        .len(),
+                )
+            })
         });
     }
     g.finish();
