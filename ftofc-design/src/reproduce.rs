@@ -126,7 +126,8 @@ fn bounds(pts: impl Iterator<Item = (f64, f64)>) -> (f64, f64, f64, f64) {
             y1 = y1.max(y);
         }
     }
-    if !(y1 > y0) {
+    // No finite value, or a constant curve: give the axis some height.
+    if y1.partial_cmp(&y0) != Some(std::cmp::Ordering::Greater) {
         y0 -= 1.0;
         y1 += 1.0;
     }
