@@ -32,7 +32,7 @@ fn main() {
         std::hint::black_box(ftofc_design_core::checks::roots_left_of(&poly, &enc));
     }
     println!("roots_left_of p=8: {:?}", t.elapsed() / 10);
-    let l: Vec<_> = poly.coeffs().iter().rev().skip(1).cloned().collect();
+    let l: Vec<_> = poly.coeffs().into_iter().rev().skip(1).collect();
     let t = Instant::now();
     for _ in 0..10 {
         std::hint::black_box(ftofc_design_core::gains::derive(8, 9, &q_int(5), &l));

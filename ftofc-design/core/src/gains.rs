@@ -141,21 +141,24 @@ impl GainDerivation {
         });
         // (M' + M A - A M)/mu_o = P_1 N + D N + N A - A N; A is the shift (A_{i,i+1} = 1):
         // (N A)_{ij} = N_{i,j-1}, (A N)_{ij} = N_{i+1,j}.
-        let lyapunov_identity = (0..n).all(|i| {
-            (0..n).all(|j| {
-                let mut lhs = &(p1 * entry(i, j)) + &d_dt(entry(i, j), t_o);
-                if j >= 1 {
-                    lhs = &lhs + entry(i, j - 1);
-                }
-                lhs = &lhs - entry(i + 1, j);
-                let rhs = if j == 0 {
-                    self.w_vector[i].clone()
-                } else {
-                    Poly::zero()
-                };
-                lhs == rhs
-            })
-        });
+        // Entries with j > i + 1 vanish identically when N is lower triangular (checked first).
+        let lower = (0..n).all(|i| (i + 1..n).all(|j| entry(i, j).is_zero()));
+        let lyapunov_identity = lower
+            && (0..n).all(|i| {
+                (0..n.min(i + 2)).all(|j| {
+                    let mut lhs = &(p1 * entry(i, j)) + &d_dt(entry(i, j), t_o);
+                    if j >= 1 {
+                        lhs = &lhs + entry(i, j - 1);
+                    }
+                    lhs = &lhs - entry(i + 1, j);
+                    let rhs = if j == 0 {
+                        self.w_vector[i].clone()
+                    } else {
+                        Poly::zero()
+                    };
+                    lhs == rhs
+                })
+            });
         let gains_solve = (0..n).all(|i| {
             let mut s = Poly::zero();
             for j in 0..=i {

@@ -2,27 +2,65 @@
 //! placement, Routh-Hurwitz, shifted stability bounds and the time-varying observer gains.
 
 use crate::rational::{q_int, to_f64, Q};
-use num_traits::{One, Zero};
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_traits::{One, Signed, Zero};
 use std::ops::{Add, Mul, Neg, Sub};
 
-/// A polynomial `sum_j c[j] v^j` with exact rational coefficients; trailing zeros are trimmed,
-/// so the zero polynomial has no coefficients.
+/// A polynomial `sum_j c[j] v^j` with exact rational coefficients, stored as integer numerators
+/// over one common denominator (`c[j] = num[j] / den`), kept in lowest terms with `den > 0` and
+/// trailing zeros trimmed: the representation is canonical, so `==` is exact equality. One gcd
+/// per polynomial operation instead of one per coefficient operation keeps the exact gain
+/// derivation and its symbolic verification cheap.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Poly {
-    coeffs: Vec<Q>,
+    num: Vec<BigInt>,
+    den: BigInt,
 }
 
 impl Poly {
     /// From ascending coefficients `c0, c1, ...`.
     pub fn new(coeffs: Vec<Q>) -> Poly {
-        let mut p = Poly { coeffs };
-        p.trim();
-        p
+        let den = coeffs
+            .iter()
+            .fold(BigInt::one(), |acc, c| acc.lcm(c.denom()));
+        let num = coeffs
+            .iter()
+            .map(|c| c.numer() * (&den / c.denom()))
+            .collect();
+        Poly::from_parts(num, den)
+    }
+
+    /// Normalises `num / den` (any sign of `den`, any common factor).
+    fn from_parts(mut num: Vec<BigInt>, mut den: BigInt) -> Poly {
+        while num.last().is_some_and(Zero::is_zero) {
+            num.pop();
+        }
+        if num.is_empty() {
+            return Poly::zero();
+        }
+        if den.is_negative() {
+            den = -den;
+            for v in &mut num {
+                *v = -std::mem::take(v);
+            }
+        }
+        let g = num.iter().fold(den.clone(), |acc, v| acc.gcd(v));
+        if !g.is_one() {
+            for v in &mut num {
+                *v /= &g;
+            }
+            den /= &g;
+        }
+        Poly { num, den }
     }
 
     /// The zero polynomial.
     pub fn zero() -> Poly {
-        Poly { coeffs: Vec::new() }
+        Poly {
+            num: Vec::new(),
+            den: BigInt::one(),
+        }
     }
 
     /// The constant `c`.
@@ -37,55 +75,68 @@ impl Poly {
         Poly::new(coeffs)
     }
 
-    fn trim(&mut self) {
-        while self.coeffs.last().is_some_and(Zero::is_zero) {
-            self.coeffs.pop();
-        }
+    /// Ascending coefficients (empty for the zero polynomial).
+    pub fn coeffs(&self) -> Vec<Q> {
+        (0..self.num.len()).map(|k| self.coeff(k)).collect()
     }
 
-    /// Ascending coefficients (empty for the zero polynomial).
-    pub fn coeffs(&self) -> &[Q] {
-        &self.coeffs
+    /// Integer numerators over [`Poly::denominator`], ascending.
+    pub fn numerators(&self) -> &[BigInt] {
+        &self.num
+    }
+
+    /// The common (positive, lowest-terms) denominator.
+    pub fn denominator(&self) -> &BigInt {
+        &self.den
     }
 
     /// Coefficient of `v^k` (zero beyond the degree).
     pub fn coeff(&self, k: usize) -> Q {
-        self.coeffs.get(k).cloned().unwrap_or_else(Q::zero)
+        match self.num.get(k) {
+            Some(v) => Q::new(v.clone(), self.den.clone()),
+            None => Q::zero(),
+        }
     }
 
     /// Degree; `None` for the zero polynomial.
     pub fn degree(&self) -> Option<usize> {
-        self.coeffs.len().checked_sub(1)
+        self.num.len().checked_sub(1)
     }
 
     /// True for the zero polynomial.
     pub fn is_zero(&self) -> bool {
-        self.coeffs.is_empty()
+        self.num.is_empty()
     }
 
     /// Multiplies every coefficient by `c`.
     pub fn scale(&self, c: &Q) -> Poly {
-        Poly::new(self.coeffs.iter().map(|a| a * c).collect())
+        Poly::from_parts(
+            self.num.iter().map(|a| a * c.numer()).collect(),
+            &self.den * c.denom(),
+        )
     }
 
     /// Formal derivative.
     pub fn derivative(&self) -> Poly {
-        Poly::new(
-            self.coeffs
+        Poly::from_parts(
+            self.num
                 .iter()
                 .enumerate()
                 .skip(1)
-                .map(|(k, a)| a * q_int(k as i64))
+                .map(|(k, a)| a * BigInt::from(k))
                 .collect(),
+            self.den.clone(),
         )
     }
 
     /// Exact value at `v`.
     pub fn eval(&self, v: &Q) -> Q {
-        self.coeffs
+        let n = self
+            .num
             .iter()
             .rev()
-            .fold(Q::zero(), |acc, c| acc * v + c)
+            .fold(Q::zero(), |acc, c| acc * v + Q::from_integer(c.clone()));
+        n / Q::from_integer(self.den.clone())
     }
 
     /// `q(s) = self(s - beta)`: the roots move right by `beta`, so `self` has all roots left of
@@ -93,7 +144,8 @@ impl Poly {
     pub fn shift(&self, beta: &Q) -> Poly {
         // Horner in polynomials: q = (((c_n)(s - beta) + c_{n-1})(s - beta) + ...).
         let linear = Poly::new(vec![-beta.clone(), Q::one()]);
-        self.coeffs.iter().rev().fold(Poly::zero(), |acc, c| {
+        let coeffs = self.coeffs();
+        coeffs.iter().rev().fold(Poly::zero(), |acc, c| {
             &(&acc * &linear) + &Poly::constant(c.clone())
         })
     }
@@ -114,7 +166,7 @@ impl Poly {
 
     /// Leading coefficient (zero for the zero polynomial).
     pub fn leading(&self) -> Q {
-        self.coeffs.last().cloned().unwrap_or_else(Q::zero)
+        self.degree().map(|d| self.coeff(d)).unwrap_or_else(Q::zero)
     }
 
     /// Remainder of the division by a non-zero `divisor`.
@@ -123,12 +175,13 @@ impl Poly {
             return self.clone();
         };
         let lead = divisor.leading();
-        let mut r = self.coeffs.clone();
+        let dcoeffs = divisor.coeffs();
+        let mut r = self.coeffs();
         while r.len() > dd && !r.is_empty() {
             let k = r.len() - 1;
             let factor = &r[k] / &lead;
             if !factor.is_zero() {
-                for (j, d) in divisor.coeffs.iter().enumerate() {
+                for (j, d) in dcoeffs.iter().enumerate() {
                     r[k - dd + j] -= &factor * d;
                 }
             }
@@ -169,30 +222,51 @@ impl Poly {
 
     /// Coefficients as `f64`, ascending.
     pub fn to_f64(&self) -> Vec<f64> {
-        self.coeffs.iter().map(to_f64).collect()
+        self.coeffs().iter().map(to_f64).collect()
+    }
+
+    /// `self + sign * rhs` over the common denominator.
+    fn add_signed(&self, rhs: &Poly, negate: bool) -> Poly {
+        let den = self.den.lcm(&rhs.den);
+        let (fa, fb) = (&den / &self.den, &den / &rhs.den);
+        let n = self.num.len().max(rhs.num.len());
+        let zero = BigInt::zero();
+        let num = (0..n)
+            .map(|k| {
+                let a = self.num.get(k).unwrap_or(&zero) * &fa;
+                let b = rhs.num.get(k).unwrap_or(&zero) * &fb;
+                if negate {
+                    a - b
+                } else {
+                    a + b
+                }
+            })
+            .collect();
+        Poly::from_parts(num, den)
     }
 }
 
 impl Add for &Poly {
     type Output = Poly;
     fn add(self, rhs: &Poly) -> Poly {
-        let n = self.coeffs.len().max(rhs.coeffs.len());
-        Poly::new((0..n).map(|k| self.coeff(k) + rhs.coeff(k)).collect())
+        self.add_signed(rhs, false)
     }
 }
 
 impl Sub for &Poly {
     type Output = Poly;
     fn sub(self, rhs: &Poly) -> Poly {
-        let n = self.coeffs.len().max(rhs.coeffs.len());
-        Poly::new((0..n).map(|k| self.coeff(k) - rhs.coeff(k)).collect())
+        self.add_signed(rhs, true)
     }
 }
 
 impl Neg for &Poly {
     type Output = Poly;
     fn neg(self) -> Poly {
-        Poly::new(self.coeffs.iter().map(|c| -c).collect())
+        Poly {
+            num: self.num.iter().map(|c| -c).collect(),
+            den: self.den.clone(),
+        }
     }
 }
 
@@ -202,16 +276,16 @@ impl Mul for &Poly {
         if self.is_zero() || rhs.is_zero() {
             return Poly::zero();
         }
-        let mut out = vec![Q::zero(); self.coeffs.len() + rhs.coeffs.len() - 1];
-        for (i, a) in self.coeffs.iter().enumerate() {
+        let mut out = vec![BigInt::zero(); self.num.len() + rhs.num.len() - 1];
+        for (i, a) in self.num.iter().enumerate() {
             if a.is_zero() {
                 continue;
             }
-            for (j, b) in rhs.coeffs.iter().enumerate() {
+            for (j, b) in rhs.num.iter().enumerate() {
                 out[i + j] += a * b;
             }
         }
-        Poly::new(out)
+        Poly::from_parts(out, &self.den * &rhs.den)
     }
 }
 

@@ -49,21 +49,17 @@ pub fn routh_hurwitz(poly: &Poly) -> Routh {
             zero_pivot_row: Some(0),
         };
     };
-    let lcm = poly
-        .coeffs()
-        .iter()
-        .fold(BigInt::one(), |acc, c| acc.lcm(c.denom()));
     let flip = poly.leading().is_negative();
-    // Descending integer coefficients a_0 s^n + a_1 s^{n-1} + ..., normalised to a_0 > 0.
+    // Descending integer coefficients a_0 s^n + a_1 s^{n-1} + ... (the polynomial times its
+    // positive common denominator), normalised to a_0 > 0.
+    let nums = poly.numerators();
     let desc: Vec<BigInt> = (0..=n)
         .rev()
         .map(|k| {
-            let c = poly.coeff(k);
-            let v = c.numer() * (&lcm / c.denom());
             if flip {
-                -v
+                -nums[k].clone()
             } else {
-                v
+                nums[k].clone()
             }
         })
         .collect();
