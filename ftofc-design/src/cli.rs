@@ -121,11 +121,20 @@ where
             }
             Err(e) => fail(&e),
         },
-        Some(Command::Design { spec, json, out, allow_invalid }) => cmd_design(&spec, json, out.as_deref(), allow_invalid),
+        Some(Command::Design {
+            spec,
+            json,
+            out,
+            allow_invalid,
+        }) => cmd_design(&spec, json, out.as_deref(), allow_invalid),
         Some(Command::Check { paths }) => cmd_check(&paths),
-        Some(Command::Simulate { spec, csv, every, tol, allow_invalid }) => {
-            cmd_simulate(&spec, csv.as_deref(), every as usize, tol, allow_invalid)
-        }
+        Some(Command::Simulate {
+            spec,
+            csv,
+            every,
+            tol,
+            allow_invalid,
+        }) => cmd_simulate(&spec, csv.as_deref(), every as usize, tol, allow_invalid),
         Some(Command::Reproduce { out }) => match crate::reproduce::reproduce(&out) {
             Ok(files) => {
                 for f in files {
@@ -135,7 +144,14 @@ where
             }
             Err(e) => fail(&e),
         },
-        Some(Command::Sweep { spec, runs, seed, csv, threads, allow_invalid }) => {
+        Some(Command::Sweep {
+            spec,
+            runs,
+            seed,
+            csv,
+            threads,
+            allow_invalid,
+        }) => {
             let opts = crate::sweep::SweepOptions {
                 runs: runs as usize,
                 seed,
@@ -205,7 +221,10 @@ fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
     let mut files = Vec::new();
     for p in paths {
         if p.is_dir() {
-            let entries = std::fs::read_dir(p).map_err(|source| Error::Read { path: p.clone(), source })?;
+            let entries = std::fs::read_dir(p).map_err(|source| Error::Read {
+                path: p.clone(),
+                source,
+            })?;
             let mut found: Vec<PathBuf> = entries
                 .filter_map(|e| e.ok().map(|e| e.path()))
                 .filter(|f| f.is_file() && f.extension().is_some_and(|x| x == "toml"))
@@ -231,9 +250,19 @@ fn cmd_check(paths: &[PathBuf]) -> u8 {
     let mut code = 0;
     for f in &files {
         match design_file(f) {
-            Ok(r) if r.valid => println!("ok      {}: {} ({} checks pass)", f.display(), r.name, r.checks.len()),
+            Ok(r) if r.valid => println!(
+                "ok      {}: {} ({} checks pass)",
+                f.display(),
+                r.name,
+                r.checks.len()
+            ),
             Ok(r) => {
-                println!("INVALID {}: {}: failed {}", f.display(), r.name, failed_names(&r));
+                println!(
+                    "INVALID {}: {}: failed {}",
+                    f.display(),
+                    r.name,
+                    failed_names(&r)
+                );
                 for c in r.failed() {
                     println!("          {}: {}", c.name, c.detail);
                 }
@@ -254,7 +283,10 @@ pub(crate) fn gate_invalid(r: &DesignReport, origin: &str, allow_invalid: bool) 
         return Ok(());
     }
     if allow_invalid {
-        eprintln!("warning: {origin}: running gains that fail {} (--allow-invalid)", failed_names(r));
+        eprintln!(
+            "warning: {origin}: running gains that fail {} (--allow-invalid)",
+            failed_names(r)
+        );
         Ok(())
     } else {
         eprint!("{}", render_text(r, origin));
@@ -263,7 +295,13 @@ pub(crate) fn gate_invalid(r: &DesignReport, origin: &str, allow_invalid: bool) 
     }
 }
 
-fn cmd_simulate(spec_path: &Path, csv: Option<&Path>, every: usize, tol: f64, allow_invalid: bool) -> u8 {
+fn cmd_simulate(
+    spec_path: &Path,
+    csv: Option<&Path>,
+    every: usize,
+    tol: f64,
+    allow_invalid: bool,
+) -> u8 {
     use crate::simulate::{render_metrics, Overrides, Scenario};
     if !(tol.is_finite() && tol > 0.0) {
         eprintln!("error: --tol: must be a finite number > 0, got {tol}");
@@ -299,7 +337,10 @@ fn cmd_simulate(spec_path: &Path, csv: Option<&Path>, every: usize, tol: f64, al
     if let Some(path) = csv {
         let mut buf = Vec::new();
         if let Err(source) = r.trajectory.write_csv(&mut buf) {
-            return fail(&Error::Write { path: path.to_path_buf(), source });
+            return fail(&Error::Write {
+                path: path.to_path_buf(),
+                source,
+            });
         }
         if let Err(e) = write_atomic(path, &buf) {
             return fail(&e);

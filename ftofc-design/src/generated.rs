@@ -78,7 +78,16 @@ macro_rules! generated {
     };
 }
 
-generated!(Ftofc1 = 1, Ftofc2 = 2, Ftofc3 = 3, Ftofc4 = 4, Ftofc5 = 5, Ftofc6 = 6, Ftofc7 = 7, Ftofc8 = 8);
+generated!(
+    Ftofc1 = 1,
+    Ftofc2 = 2,
+    Ftofc3 = 3,
+    Ftofc4 = 4,
+    Ftofc5 = 5,
+    Ftofc6 = 6,
+    Ftofc7 = 7,
+    Ftofc8 = 8
+);
 
 /// The generated controller in the closed-loop harness.
 ///
@@ -98,7 +107,10 @@ impl ClosedLoop {
     /// # Errors
     /// See [`Controller::new`].
     pub fn new(design: &Design, b_plant: f64) -> Result<Self, DesignError> {
-        Ok(Self { ctl: Controller::new(design)?, b_plant })
+        Ok(Self {
+            ctl: Controller::new(design)?,
+            b_plant,
+        })
     }
 
     /// The wrapped generated controller.
@@ -141,7 +153,11 @@ impl OpenLoop {
     /// # Errors
     /// See [`Controller::new`].
     pub fn new(design: &Design) -> Result<Self, DesignError> {
-        Ok(Self { ctl: Controller::new(design)?, b0: design.b0(), dt: design.dt() })
+        Ok(Self {
+            ctl: Controller::new(design)?,
+            b0: design.b0(),
+            dt: design.dt(),
+        })
     }
 }
 

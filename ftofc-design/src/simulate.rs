@@ -3,11 +3,13 @@
 //! `sweep` share.
 
 use crate::generated::{ClosedLoop, OpenLoop};
-use ftofc_design_core::spec::{DisturbanceSpec, Integrator as SpecIntegrator, PlantModel as SpecModel, PlantSpec};
+use ftofc_design_core::spec::{
+    DisturbanceSpec, Integrator as SpecIntegrator, PlantModel as SpecModel, PlantSpec,
+};
 use ftofc_design_core::{design, DesignReport, Error, Spec};
 use ftofc_runtime::sim::{
-    simulate, simulate_observer, BandLimitedWhite, Chain, Disturbance, Example3, Integrator, Manipulator,
-    ManipulatorParams, Metrics, PlantModel, SimConfig, SimError, SimResult,
+    simulate, simulate_observer, BandLimitedWhite, Chain, Disturbance, Example3, Integrator,
+    Manipulator, ManipulatorParams, Metrics, PlantModel, SimConfig, SimError, SimResult,
 };
 use ftofc_runtime::Design;
 
@@ -45,15 +47,19 @@ fn sim_err(origin: &str, e: SimError) -> Error {
             origin: origin.to_string(),
             what: format!("the closed loop diverged: {what} became non-finite at t = {t} s"),
         },
-        other => Error::Invalid { origin: origin.to_string(), field: field_of(&other), rule: other.to_string() },
+        other => Error::Invalid {
+            origin: origin.to_string(),
+            field: field_of(&other),
+            rule: other.to_string(),
+        },
     }
 }
 
 fn field_of(e: &SimError) -> String {
     match e {
-        SimError::Invalid { field, .. } | SimError::UnknownName { field, .. } | SimError::Length { field, .. } => {
-            field.to_string()
-        }
+        SimError::Invalid { field, .. }
+        | SimError::UnknownName { field, .. }
+        | SimError::Length { field, .. } => field.to_string(),
         SimError::NonFinite { what, .. } => what.to_string(),
     }
 }
@@ -73,15 +79,25 @@ pub fn disturbance_of(d: &DisturbanceSpec) -> Disturbance {
         DisturbanceSpec::None => Disturbance::None,
         DisturbanceSpec::Example1 => Disturbance::Example1,
         DisturbanceSpec::Example3 => Disturbance::Example3,
-        DisturbanceSpec::Sine { amplitude, frequency, phase } => Disturbance::Sine { amplitude, frequency, phase },
+        DisturbanceSpec::Sine {
+            amplitude,
+            frequency,
+            phase,
+        } => Disturbance::Sine {
+            amplitude,
+            frequency,
+            phase,
+        },
     }
 }
 
 /// The runtime design of a design report (the JSON contract of docs/DESIGN-JSON.md), accepting
 /// reports that failed a check (callers decide whether to run those).
 pub fn runtime_design(report: &DesignReport, origin: &str) -> Result<Design, Error> {
-    Design::from_json_allow_invalid(&report.to_json())
-        .map_err(|e| Error::Numeric { origin: origin.to_string(), what: format!("design document refused by the runtime: {e}") })
+    Design::from_json_allow_invalid(&report.to_json()).map_err(|e| Error::Numeric {
+        origin: origin.to_string(),
+        what: format!("design document refused by the runtime: {e}"),
+    })
 }
 
 impl Scenario {
@@ -103,14 +119,19 @@ impl Scenario {
                     Some(f) => b0 * f,
                     None => pl.b0.unwrap_or(b0),
                 };
-                Chain::new(spec.p, b0).and_then(|c| c.with_true_gain(b)).map_err(|e| sim_err(origin, e))?.into()
+                Chain::new(spec.p, b0)
+                    .and_then(|c| c.with_true_gain(b))
+                    .map_err(|e| sim_err(origin, e))?
+                    .into()
             }
             SpecModel::Manipulator => {
                 let mut params = ManipulatorParams::default().with_seeded_uncertainty(pl.seed);
                 if let Some(r) = ov.uncertainty {
                     params.uncertainty = r;
                 }
-                Manipulator::new(params).map_err(|e| sim_err(origin, e))?.into()
+                Manipulator::new(params)
+                    .map_err(|e| sim_err(origin, e))?
+                    .into()
             }
             SpecModel::Example3 => Example3.into(),
         };
@@ -118,7 +139,8 @@ impl Scenario {
         let noise = match &pl.noise {
             None => None,
             Some(n) => Some(
-                BandLimitedWhite::new(n.power, n.sample_time, ov.noise_seed.unwrap_or(n.seed)).map_err(|e| sim_err(origin, e))?,
+                BandLimitedWhite::new(n.power, n.sample_time, ov.noise_seed.unwrap_or(n.seed))
+                    .map_err(|e| sim_err(origin, e))?,
             ),
         };
         let config = SimConfig {
@@ -129,22 +151,54 @@ impl Scenario {
             noise,
             ..SimConfig::new(spec.dt.value, pl.t_final)
         };
-        Ok(Self { report, design, plant, disturbance: disturbance_of(&pl.disturbance), x0, config })
+        Ok(Self {
+            report,
+            design,
+            plant,
+            disturbance: disturbance_of(&pl.disturbance),
+            x0,
+            config,
+        })
     }
 
     /// Runs the closed loop with the generated controller.
     pub fn run(&self, origin: &str) -> Result<SimResult, Error> {
         use ftofc_runtime::sim::Plant as _;
-        let mut ctl = ClosedLoop::new(&self.design, self.plant.nominal_gain())
-            .map_err(|e| Error::Numeric { origin: origin.to_string(), what: e.to_string() })?;
-        simulate(&self.plant, &mut ctl, &self.disturbance, &self.x0, &self.config).map_err(|e| sim_err(origin, e))
+        let mut ctl = ClosedLoop::new(&self.design, self.plant.nominal_gain()).map_err(|e| {
+            Error::Numeric {
+                origin: origin.to_string(),
+                what: e.to_string(),
+            }
+        })?;
+        simulate(
+            &self.plant,
+            &mut ctl,
+            &self.disturbance,
+            &self.x0,
+            &self.config,
+        )
+        .map_err(|e| sim_err(origin, e))
     }
 
     /// Runs the generated observer open loop, the plant driven by the normalised input `v(t)`.
-    pub fn run_observer(&self, origin: &str, v: impl FnMut(f64) -> f64) -> Result<SimResult, Error> {
-        let mut obs = OpenLoop::new(&self.design).map_err(|e| Error::Numeric { origin: origin.to_string(), what: e.to_string() })?;
-        simulate_observer(&self.plant, &mut obs, &self.disturbance, &self.x0, v, &self.config)
-            .map_err(|e| sim_err(origin, e))
+    pub fn run_observer(
+        &self,
+        origin: &str,
+        v: impl FnMut(f64) -> f64,
+    ) -> Result<SimResult, Error> {
+        let mut obs = OpenLoop::new(&self.design).map_err(|e| Error::Numeric {
+            origin: origin.to_string(),
+            what: e.to_string(),
+        })?;
+        simulate_observer(
+            &self.plant,
+            &mut obs,
+            &self.disturbance,
+            &self.x0,
+            v,
+            &self.config,
+        )
+        .map_err(|e| sim_err(origin, e))
     }
 }
 

@@ -50,8 +50,22 @@ pub fn draw(spec: &Spec, seed: u64, index: usize) -> Result<Overrides, Error> {
     let mut rng = SplitMix64::new(splitmix64_at(seed, index as u64));
     let mut ov = Overrides::default();
     if let Some(sw) = &spec.sweep {
-        ov.x0 = Some(pl.x0.iter().zip(&sw.x0_spread).map(|(&x, &s)| if s > 0.0 { rng.uniform(x - s, x + s) } else { x }).collect());
-        ov.uncertainty = sw.gain_range.map(|(lo, hi)| if hi > lo { rng.uniform(lo, hi) } else { lo });
+        ov.x0 = Some(
+            pl.x0
+                .iter()
+                .zip(&sw.x0_spread)
+                .map(|(&x, &s)| {
+                    if s > 0.0 {
+                        rng.uniform(x - s, x + s)
+                    } else {
+                        x
+                    }
+                })
+                .collect(),
+        );
+        ov.uncertainty = sw
+            .gain_range
+            .map(|(lo, hi)| if hi > lo { rng.uniform(lo, hi) } else { lo });
     }
     if pl.noise.is_some() {
         ov.noise_seed = Some(rng.next_u64());
@@ -60,7 +74,11 @@ pub fn draw(spec: &Spec, seed: u64, index: usize) -> Result<Overrides, Error> {
 }
 
 /// Runs the sweep (no output); results in run order.
-pub fn run_sweep(spec: &Spec, opts: &SweepOptions, progress: &indicatif::ProgressBar) -> Result<Vec<RunResult>, Error> {
+pub fn run_sweep(
+    spec: &Spec,
+    opts: &SweepOptions,
+    progress: &indicatif::ProgressBar,
+) -> Result<Vec<RunResult>, Error> {
     let base = Scenario::new(spec, &Overrides::default())?;
     let mut base = base;
     base.config.record_every = usize::MAX;
@@ -78,17 +96,26 @@ pub fn run_sweep(spec: &Spec, opts: &SweepOptions, progress: &indicatif::Progres
                     Err(e) => return Err(e),
                 };
                 progress.inc(1);
-                Ok(RunResult { index: i, x0: sc.x0.clone(), uncertainty: ov.uncertainty, noise_seed: ov.noise_seed, metrics })
+                Ok(RunResult {
+                    index: i,
+                    x0: sc.x0.clone(),
+                    uncertainty: ov.uncertainty,
+                    noise_seed: ov.noise_seed,
+                    metrics,
+                })
             })
             .collect()
     };
     match opts.threads {
         None => work(),
         Some(t) => {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build().map_err(|e| Error::Numeric {
-                origin: spec.origin.clone(),
-                what: format!("cannot start {t} worker threads: {e}"),
-            })?;
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .map_err(|e| Error::Numeric {
+                    origin: spec.origin.clone(),
+                    what: format!("cannot start {t} worker threads: {e}"),
+                })?;
             pool.install(work)
         }
     }
@@ -110,7 +137,11 @@ pub fn summary(results: &[RunResult]) -> String {
     if ok.is_empty() {
         return out;
     }
-    let _ = writeln!(out, "{:<18} {:>12} {:>12} {:>12} {:>12} {:>12}", "index", "min", "p5", "p50", "p95", "max");
+    let _ = writeln!(
+        out,
+        "{:<18} {:>12} {:>12} {:>12} {:>12} {:>12}",
+        "index", "min", "p5", "p50", "p95", "max"
+    );
     type Get = fn(&Metrics) -> Option<f64>;
     let rows: [(&str, Get); 8] = [
         ("J_x", |m| Some(m.j_x)),
@@ -147,14 +178,21 @@ pub fn to_csv(results: &[RunResult], nx: usize) -> String {
     for i in 1..=nx {
         let _ = write!(s, ",x0_{i}");
     }
-    s.push_str(",uncertainty,noise_seed,diverged,J_x,J_u,J_e,sum_x,sum_u,sum_e,peak_u,convergence_time\n");
+    s.push_str(
+        ",uncertainty,noise_seed,diverged,J_x,J_u,J_e,sum_x,sum_u,sum_e,peak_u,convergence_time\n",
+    );
     for r in results {
         let _ = write!(s, "{}", r.index);
         for v in &r.x0 {
             let _ = write!(s, ",{v}");
         }
         let opt = |v: Option<String>| v.unwrap_or_default();
-        let _ = write!(s, ",{},{}", opt(r.uncertainty.map(|v| v.to_string())), opt(r.noise_seed.map(|v| v.to_string())));
+        let _ = write!(
+            s,
+            ",{},{}",
+            opt(r.uncertainty.map(|v| v.to_string())),
+            opt(r.noise_seed.map(|v| v.to_string()))
+        );
         match &r.metrics {
             Some(m) => {
                 let _ = writeln!(
@@ -203,7 +241,9 @@ pub fn cmd_sweep(spec_path: &Path, opts: &SweepOptions, csv: Option<&Path>) -> u
     }
     let bar = if std::io::stderr().is_terminal() {
         let b = indicatif::ProgressBar::new(opts.runs as u64);
-        if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs {elapsed_precise} eta {eta}") {
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} runs {elapsed_precise} eta {eta}",
+        ) {
             b.set_style(style);
         }
         b
@@ -219,10 +259,16 @@ pub fn cmd_sweep(spec_path: &Path, opts: &SweepOptions, csv: Option<&Path>) -> u
     };
     bar.finish_and_clear();
     let randomised = match &spec.sweep {
-        Some(sw) => format!("x0 spread {:?}, uncertainty range {:?}", sw.x0_spread, sw.gain_range),
+        Some(sw) => format!(
+            "x0 spread {:?}, uncertainty range {:?}",
+            sw.x0_spread, sw.gain_range
+        ),
         None => "no [sweep] table: only noise seeds vary".into(),
     };
-    println!("sweep of {} ({}): seed {}, {randomised}", spec.name, spec.origin, opts.seed);
+    println!(
+        "sweep of {} ({}): seed {}, {randomised}",
+        spec.name, spec.origin, opts.seed
+    );
     print!("{}", summary(&results));
     if let Some(path) = csv {
         if let Err(e) = write_atomic(path, to_csv(&results, nx).as_bytes()) {

@@ -4,7 +4,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 #[test]
@@ -16,7 +19,12 @@ fn reproduce_regenerates_the_committed_report() {
         .current_dir(root())
         .output()
         .unwrap();
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let committed = root().join("docs/reproduction");
     let mut names: Vec<String> = std::fs::read_dir(dir.path())
         .unwrap()
@@ -29,7 +37,10 @@ fn reproduce_regenerates_the_committed_report() {
         .collect();
     want.sort();
     assert_eq!(names, want, "same set of files");
-    assert!(names.iter().any(|n| n == "report.md") && names.iter().filter(|n| n.ends_with(".svg")).count() >= 11);
+    assert!(
+        names.iter().any(|n| n == "report.md")
+            && names.iter().filter(|n| n.ends_with(".svg")).count() >= 11
+    );
     for n in &names {
         let a = std::fs::read(dir.path().join(n)).unwrap();
         let b = std::fs::read(committed.join(n)).unwrap();
@@ -48,7 +59,11 @@ fn reproduce_reports_an_unwritable_destination() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("plain-file");
     std::fs::write(&file, "x").unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_ftofc-design")).args(["reproduce", "--out"]).arg(&file).output().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_ftofc-design"))
+        .args(["reproduce", "--out"])
+        .arg(&file)
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("plain-file"));
 }
