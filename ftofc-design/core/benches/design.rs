@@ -1,5 +1,7 @@
-//! `design` (spec parse + placement + exact checks + gain derivation + discretization check,
-//! without certificates) for p = 1, 2, 4, 8, and with certificates for p = 2, 8. Run: `cargo bench -p ftofc-design-core --bench design`.
+//! `design` for p = 1, 2, 4, 8: the exact checks only (spec already parsed; placement, exact
+//! Routh-Hurwitz bounds, gain derivation and its symbolic proof, eigenvalue cross-checks, the
+//! Euler discretization check), and the full design with certificates for p = 2 and 8.
+//! Run: `cargo bench -p ftofc-design-core --bench design`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ftofc_design_core::{design_with, parse_spec, DesignOptions};
@@ -18,12 +20,22 @@ fn spec(p: usize) -> String {
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("design");
+    let fast = DesignOptions::checks_only();
     for p in [1usize, 2, 4, 8] {
-        let text = spec(p);
-        let parsed = parse_spec(&text, "bench").expect("valid bench spec");
-        assert!(design(&parsed).expect("designs").valid);
+        let parsed = parse_spec(&spec(p), "bench").expect("valid bench spec");
+        assert!(design_with(&parsed, &fast).expect("designs").valid);
         group.bench_function(format!("p={p}"), |b| {
-            b.iter(|| design(black_box(&parsed)).expect("designs"))
+            b.iter(|| design_with(black_box(&parsed), &fast).expect("designs"))
+        });
+    }
+    group.finish();
+    let mut group = c.benchmark_group("design+certificates");
+    group.sample_size(10);
+    let full = DesignOptions::default();
+    for p in [2usize, 8] {
+        let parsed = parse_spec(&spec(p), "bench").expect("valid bench spec");
+        group.bench_function(format!("p={p}"), |b| {
+            b.iter(|| design_with(black_box(&parsed), &full).expect("designs"))
         });
     }
     group.finish();
