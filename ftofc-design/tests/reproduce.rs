@@ -1,14 +1,8 @@
 //! `ftofc-design reproduce` regenerates the committed `docs/reproduction/` byte for byte.
 
-use std::path::{Path, PathBuf};
+mod common;
+use common::root;
 use std::process::Command;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
 
 #[test]
 fn reproduce_regenerates_the_committed_report() {

@@ -1,30 +1,9 @@
 //! `ftofc-design simulate`: CSV layout against `p`, metrics against independent computations,
 //! determinism of seeded noise, and clear errors (exit 2, nothing written).
 
+mod common;
+use common::{root, run, text};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ftofc-design"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("binary runs")
-}
-
-fn text(o: &Output) -> (String, String) {
-    (
-        String::from_utf8_lossy(&o.stdout).into_owned(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
 
 /// A chain spec of relative degree `p` with all observer poles at -3 and a short horizon.
 fn chain_spec(p: usize, plant: &str) -> String {
@@ -34,7 +13,7 @@ fn chain_spec(p: usize, plant: &str) -> String {
         String::new()
     };
     format!(
-        "name = \"chain{p}\"\np = {p}\ndt = 1e-3\n[observer]\nT = 1.0\nbandwidth = 3.0\n\
+        "name = \"chain{p}\"\np = {p}\ndt = 1e-3\n[observer]\nT = 2.0\nbandwidth = 3.0\n\
          [controller]\nT = 1.0\n{a}\nk2 = 1.0\ntheta = 0.5\nphi = 0.2\n[plant]\n{plant}\n"
     )
 }

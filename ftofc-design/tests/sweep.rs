@@ -1,23 +1,9 @@
 //! `ftofc-design sweep`: determinism for a seed (independent of threads), draws inside the
 //! `[sweep]` ranges, percentiles against the CSV, and `[sweep]` validation errors.
 
+mod common;
+use common::run;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ftofc-design"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .unwrap()
-}
 
 const SPEC: &str = "name = \"sw\"\np = 2\ndt = 1e-3\n[observer]\nT = 1.0\nbandwidth = 3.0\n[controller]\nT = 1.0\na = [1.0]\n\
 k2 = 1.0\ntheta = 0.5\nphi = 0.2\n[plant]\nmodel = \"chain\"\nx0 = [1.0, -1.0]\nt_final = 0.2\ndisturbance = \"example1\"\n\
