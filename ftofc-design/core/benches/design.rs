@@ -3,6 +3,9 @@
 //! Euler discretization check), and the full design with certificates for p = 2 and 8.
 //! Run: `cargo bench -p ftofc-design-core --bench design`.
 
+// `criterion_group!` defines an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use ftofc_design_core::{design_with, parse_spec, DesignOptions};
 use std::hint::black_box;

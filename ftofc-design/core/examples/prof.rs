@@ -1,3 +1,6 @@
+//! Per-part timing of the design pipeline at p = 8 (release):
+//! `cargo run --release -p ftofc-design-core --example prof`. Numbers in docs/PERFORMANCE.md.
+
 use std::time::Instant;
 fn main() {
     let t = Instant::now();
@@ -50,5 +53,3 @@ fn main() {
     }
     println!("multiplicity p=8: {:?}", t.elapsed() / 10);
 }
-#[allow(dead_code)]
-fn nalg() {}

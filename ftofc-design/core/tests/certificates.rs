@@ -119,7 +119,7 @@ fn p8_badly_scaled_companion_is_certified() {
     // beta* is a lower bound (P_b <= kappa I limits how close to 3 it gets); it must at least
     // exceed beta_o, which was certified.
     let b = o.beta_max.unwrap();
-    assert!(b >= 1.0 && b <= 3.0, "beta* = {b}");
+    assert!((1.0..=3.0).contains(&b), "beta* = {b}");
     let c = controller_certificate(&surface(&ctl), 0.5, &CertOptions::default());
     assert!(c.verified, "{}", c.detail);
 }
@@ -139,7 +139,7 @@ fn theta_bound_dominates_the_true_peak_gain() {
     );
     assert!(t.verified, "{}", t.detail);
     let b = t.bound.unwrap();
-    assert!(b >= 1.5 && b < 4.5, "bound = {b}");
+    assert!((1.5..4.5).contains(&b), "bound = {b}");
     assert_eq!(t.passes, Some(true));
     // theta below the bound fails; sigma_S scales the bound linearly
     let t2 = theta_bound(

@@ -67,7 +67,8 @@ fn complex_pair_counts_twice() {
 fn decimal_marginal_case_is_decided_exactly() {
     // s^3 + 0.1 s^2 + 0.9 s + 0.09 = (s + 0.1)(s^2 + 0.9): roots on the imaginary axis.
     // In binary floating point 0.1 * 0.9 > 0.09, which would wrongly pass a float Routh test.
-    assert!(0.1f64 * 0.9 > 0.09);
+    let (l1, l2, l3) = std::hint::black_box((0.1f64, 0.9f64, 0.09f64));
+    assert!(l1 * l2 > l3);
     let r = checks_only(&spec(2, "L = [0.1, 0.9, 0.09]", "a = [1.0]"));
     let hurwitz = r.checks.iter().find(|c| c.name == "A_o Hurwitz").unwrap();
     assert!(!hurwitz.passed, "{}", hurwitz.detail);
