@@ -498,8 +498,8 @@ pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> Obser
         ),
         (None, true) => "solver claimed, not verified: the exact re-check failed".into(),
         (None, false) => format!(
-            "no certificate at beta_o = {beta_o:.4}: solver status {}",
-            found.solver.status
+            "no certificate with I <= P <= {:e} I (balanced coordinates) at beta_o = {beta_o:.4}: solver status {}",
+            opts.p_bound, found.solver.status
         ),
     };
     ObserverCertificate {
