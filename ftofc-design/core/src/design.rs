@@ -8,7 +8,7 @@ use crate::certificate::{
 use crate::checks::{bound_check, Bound, BoundCheck, Check};
 use crate::discretize::check_euler;
 use crate::discretize::observer_matrix;
-use crate::eig::{companion, eigenvalues, Eigenvalue};
+use crate::eig::{companion, eigenvalues, format_eigenvalues, Eigenvalue};
 use crate::error::{Error, Result};
 use crate::gains::{dense_gains, derive, gains_from_polynomials};
 use crate::place::{observer_gains, surface_gains};
@@ -180,20 +180,6 @@ impl DesignReport {
     }
 }
 
-fn fmt_eigs(ev: &[Eigenvalue]) -> String {
-    let parts: Vec<String> = ev
-        .iter()
-        .map(|z| {
-            if z[1].abs() < 1e-12 {
-                format!("{:.4}", z[0])
-            } else {
-                format!("{:.4}{:+.4}i", z[0], z[1])
-            }
-        })
-        .collect();
-    parts.join(", ")
-}
-
 fn numeric(spec: &Spec, what: impl std::fmt::Display) -> Error {
     Error::Numeric {
         origin: spec.origin.clone(),
@@ -284,7 +270,7 @@ pub fn design_with(spec: &Spec, opts: &DesignOptions) -> Result<DesignReport> {
         hurwitz.annotate(format!(
             "{}; eig(A_o) = {} (max root multiplicity {mult_o})",
             routh.describe(),
-            fmt_eigs(&ev_o)
+            format_eigenvalues(&ev_o, 4)
         )),
     ));
     let beta_x = Bound::EFactor(q_int(k as i64) / &spec.observer.t.exact);
@@ -334,7 +320,7 @@ pub fn design_with(spec: &Spec, opts: &DesignOptions) -> Result<DesignReport> {
             at0.annotate(format!(
                 "{}; eig(C_a) = {}",
                 routh_hurwitz(&a.char_poly).describe(),
-                fmt_eigs(&ev_c)
+                format_eigenvalues(&ev_c, 4)
             )),
         ));
         checks.push(Check::new(

@@ -62,6 +62,25 @@ pub fn companion(c: &[f64]) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// Formats eigenvalues as `re`, or `re +imi` for complex ones, with `digits` decimals, joined by
+/// commas; `(none)` for an empty list. Used by the check details and the text report.
+pub fn format_eigenvalues(ev: &[Eigenvalue], digits: usize) -> String {
+    if ev.is_empty() {
+        return "(none)".to_string();
+    }
+    let parts: Vec<String> = ev
+        .iter()
+        .map(|z| {
+            if z[1].abs() < 1e-12 {
+                format!("{:.digits$}", z[0])
+            } else {
+                format!("{:.digits$} {:+.digits$}i", z[0], z[1])
+            }
+        })
+        .collect();
+    parts.join(", ")
+}
+
 /// Largest real part, `-inf` for an empty list.
 pub fn max_real(ev: &[Eigenvalue]) -> f64 {
     ev.iter().map(|z| z[0]).fold(f64::NEG_INFINITY, f64::max)

@@ -5,7 +5,7 @@
 //! `[1/(2T), e/((1+e) T))`, and `rho = 0` after saturation. The toolkit decides on the exact
 //! bounds and reports the printed ones beside them.
 
-use crate::rational::{e_over_one_plus_e, q_frac, q_int, Enclosure, Q};
+use crate::rational::{q_frac, Q};
 use std::f64::consts::E;
 
 /// `mu(t, T)` before saturation.
@@ -41,11 +41,6 @@ pub fn rho_max_exact(big_t: f64) -> f64 {
     E / ((1.0 + E) * big_t)
 }
 
-/// Rigorous enclosure of the exact `rho_max` for a rational `T`.
-pub fn rho_max_exact_enclosure(big_t: &Q) -> Enclosure {
-    e_over_one_plus_e().scale(&(Q::from_integer(1.into()) / big_t))
-}
-
 /// Observer exponent `k = p + m + 1` (`mu_o = mu_1^k`).
 pub fn observer_exponent(p: usize, m: usize) -> usize {
     p + m + 1
@@ -69,11 +64,6 @@ pub fn beta_printed_q(k: usize, t_o: &Q) -> Q {
 /// Printed `rho_max` as a rational: `1/(2T)`.
 pub fn rho_max_printed_q(big_t: &Q) -> Q {
     q_frac(1, 2) / big_t
-}
-
-/// Rigorous enclosure of the exact `beta_o` for a rational `T_o`.
-pub fn beta_exact_enclosure(k: usize, t_o: &Q) -> Enclosure {
-    e_over_one_plus_e().scale(&(q_int(k as i64) / t_o))
 }
 
 #[cfg(test)]
@@ -110,7 +100,7 @@ mod tests {
         // k = 3, T_o = 5: printed 0.3, exact 3 e / (5 (1 + e)) = 0.438635...
         assert!((beta_printed(3, 5.0) - 0.3).abs() < 1e-15);
         assert!((beta_exact(3, 5.0) - 0.438_635_147_2).abs() < 1e-9);
-        let enc = beta_exact_enclosure(3, &q_int(5));
+        let enc = crate::checks::Bound::EFactor(crate::rational::q_frac(3, 5));
         assert!((enc.to_f64() - beta_exact(3, 5.0)).abs() < 1e-15);
     }
 }

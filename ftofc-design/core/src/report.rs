@@ -1,29 +1,12 @@
 //! The human-readable design report printed by the CLI.
 
 use crate::design::DesignReport;
-use crate::eig::Eigenvalue;
+use crate::eig::format_eigenvalues;
 use std::fmt::Write;
 
 fn list(v: &[f64]) -> String {
     let parts: Vec<String> = v.iter().map(|x| format!("{x}")).collect();
     format!("[{}]", parts.join(", "))
-}
-
-fn eigs(ev: &[Eigenvalue]) -> String {
-    if ev.is_empty() {
-        return "(none)".to_string();
-    }
-    let parts: Vec<String> = ev
-        .iter()
-        .map(|z| {
-            if z[1].abs() < 1e-12 {
-                format!("{:.6}", z[0])
-            } else {
-                format!("{:.6} {:+.6}i", z[0], z[1])
-            }
-        })
-        .collect();
-    parts.join(", ")
 }
 
 fn poly(c: &[f64]) -> String {
@@ -57,7 +40,11 @@ pub fn render_text(r: &DesignReport, origin: &str) -> String {
     );
     let _ = writeln!(s, "\nobserver (FT-ESO): T_o = {} s, w_o = {}", o.t, o.w);
     let _ = writeln!(s, "  L             = {}", list(&o.l));
-    let _ = writeln!(s, "  eig(A_o)      = {}", eigs(&o.eigenvalues));
+    let _ = writeln!(
+        s,
+        "  eig(A_o)      = {}",
+        format_eigenvalues(&o.eigenvalues, 6)
+    );
     let _ = writeln!(
         s,
         "  Remark 4 bound: beta_o exact = {:.6} (k e/((1+e) T_o)), printed = {:.6} (k/(2 T_o))",
@@ -79,7 +66,11 @@ pub fn render_text(r: &DesignReport, origin: &str) -> String {
     }
     let _ = writeln!(s, "\ncontroller (FT-OFC): T_c = {} s, w_c = {}", c.t, c.w);
     let _ = writeln!(s, "  a             = {}", list(&c.a));
-    let _ = writeln!(s, "  eig(C_a)      = {}", eigs(&c.eigenvalues));
+    let _ = writeln!(
+        s,
+        "  eig(C_a)      = {}",
+        format_eigenvalues(&c.eigenvalues, 6)
+    );
     let _ = writeln!(
         s,
         "  rho_max       : exact = {:.6} (e/((1+e) T_c)), printed = {:.6} (1/(2 T_c))",
