@@ -380,19 +380,7 @@ pub fn controller_certificate(
             detail: "controller.a and rho_max must be finite, rho_max >= 0".into(),
         };
     }
-    let c = companion_controller(a);
-    // A_t(rho)^T P + P A_t(rho) = C^T P + P C + 2 rho P: rho enters as the shift s = 2 rho,
-    // which `verify` rounds up to a rational (affine in rho, so the two ends cover the range).
-    let ineqs = [
-        Ineq {
-            a: c.clone(),
-            s: 0.0,
-        },
-        Ineq {
-            a: c,
-            s: 2.0 * rho_max,
-        },
-    ];
+    let ineqs = controller_ineqs(a, rho_max);
     let found = search(&ineqs, d, opts);
     let detail = match (&found.margin, found.claimed) {
         (Some(m), _) => format!(
@@ -519,6 +507,23 @@ fn flat(p: &[Vec<f64>]) -> Option<(Vec<f64>, usize)> {
     p.iter().all(|r| r.len() == n).then(|| (p.concat(), n))
 }
 
+/// The Theorem 1 inequalities at both ends of the `rho` range:
+/// `A_t(rho)^T P + P A_t(rho) = C^T P + P C + 2 rho P`, so `rho` enters as the shift `s = 2 rho`,
+/// which `verify` rounds up to a rational (affine in `rho`, so the two ends cover the range).
+fn controller_ineqs(a: &[f64], rho_max: f64) -> [Ineq; 2] {
+    let c = companion_controller(a);
+    [
+        Ineq {
+            a: c.clone(),
+            s: 0.0,
+        },
+        Ineq {
+            a: c,
+            s: 2.0 * rho_max,
+        },
+    ]
+}
+
 /// Re-verifies a controller certificate from its reported numbers alone: exact check that
 /// `P - I > 0` and `-(A_t(rho)^T P + P A_t(rho))` is positive definite at `rho = 0` and at a
 /// rational upper bound of `rho_max`. Returns the verified `alpha` (`>= 0`), `None` if the
@@ -535,18 +540,8 @@ pub fn verify_controller(p: &[Vec<f64>], a: &[f64], rho_max: f64) -> Option<f64>
     if n != a.len() || n == 0 {
         return None;
     }
-    let c = companion_controller(a);
     let pr = RatMat::from_f64(&pf, n)?;
-    let ineqs = [
-        Ineq {
-            a: c.clone(),
-            s: 0.0,
-        },
-        Ineq {
-            a: c,
-            s: 2.0 * rho_max,
-        },
-    ];
+    let ineqs = controller_ineqs(a, rho_max);
     verify(&pr, &ineqs).map(|m| to_f64(&m))
 }
 
