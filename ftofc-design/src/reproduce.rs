@@ -10,8 +10,8 @@ use crate::simulate::{fmt_time, Overrides, Scenario};
 use ftofc_design_core::spec::NoiseSpec;
 use ftofc_design_core::{parse_spec, Error, Spec};
 use ftofc_runtime::sim::baseline::{
-    adrc, fixed_time_eso_sliding, linear_eso_sliding, matched_bandwidth, QuasiContinuous3Smc,
-    SlidingLaw, SmcParams,
+    adrc, fixed_time_eso_sliding, linear_eso_sliding, matched_bandwidth, ramped_eso_sliding,
+    GainRamp, QuasiContinuous3Smc, SlidingLaw, SmcParams,
 };
 use ftofc_runtime::sim::{simulate, Example3 as Ex3, Metrics, OutputFeedback, SimResult};
 use plotters::prelude::*;
@@ -781,21 +781,37 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
     // ---- Example 3
     let ex3 = load(EX3)?;
     let sc3 = scenario(&ex3, None, false)?;
+    let rep3 = ftofc_design_core::design(&ex3)?;
     let ft3 = sc3.run(&ex3.origin)?;
-    let eta: Vec<(f64, f64)> = ft3
-        .trajectory
-        .rows()
-        .map(|row| {
-            let h = Ex3::eta(&row[3..6]);
-            (h[0], h[1])
-        })
-        .collect();
+    // The "time-varying exponential approach": Guo and Zhao's time-varying-gain linear ESO,
+    // ramped exponentially from bandwidth 1 to the bandwidth matched to our L over the FT-ESO's
+    // own horizon T_o, with the linear law u = -k2 y - xih_2 (theta = 0): exponential convergence.
+    let w0_3 = matched_bandwidth(&rep3.observer.l).map_err(num)?;
+    let ramp3 = GainRamp::between(1.0, w0_3, rep3.observer.t).map_err(num)?;
+    let mut law3 = law(&ex3, &rep3)?;
+    let (k2_3, theta_3) = (law3.k2, law3.theta);
+    (law3.theta, law3.phi) = (0.0, 0.0);
+    let tv3 = run_ctl(
+        &sc3,
+        &mut ramped_eso_sliding(w0_3, ramp3, sc3.config.dt, law3).map_err(num)?,
+        &ex3.origin,
+    )?;
+    let eta = |r: &SimResult| -> Vec<(f64, f64)> {
+        r.trajectory
+            .rows()
+            .map(|row| {
+                let h = Ex3::eta(&row[3..6]);
+                (h[0], h[1])
+            })
+            .collect()
+    };
+    const TV: &str = "TV-gain ESO + linear law";
     let f10 = fig(
         "fig10-ex3-states.svg",
-        "Fig. 10 analog: Example 3 states and FT-ESO estimates",
+        "Fig. 10 analog: Example 3 states and estimates, FT-OFC vs time-varying exponential approach",
         vec![
             panel(
-                "x",
+                "x (FT-OFC)",
                 vec![
                     curve("x1", col(&ft3, 3), 0),
                     curve("x2", col(&ft3, 4), 1),
@@ -805,8 +821,9 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
             panel(
                 "xi = x3",
                 vec![
-                    curve("x3", col(&ft3, 5), 5),
-                    curve("xih1", col(&ft3, xh_col(&ft3, 0)), 0),
+                    curve("FT-OFC x3", col(&ft3, 5), 0),
+                    curve("FT-OFC xih1", col(&ft3, xh_col(&ft3, 0)), 5),
+                    curve(&format!("{TV} x3"), col(&tv3, 5), 1),
                 ],
             ),
             panel(
@@ -820,7 +837,8 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
                             .collect(),
                         5,
                     ),
-                    curve("xih2", col(&ft3, xh_col(&ft3, 1)), 0),
+                    curve("FT-ESO xih2", col(&ft3, xh_col(&ft3, 1)), 0),
+                    curve("TV-gain ESO xih2", col(&tv3, xh_col(&tv3, 1)), 1),
                 ],
             ),
         ],
@@ -829,11 +847,14 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
         "fig11-ex3-zero-dynamics.svg",
         "Fig. 11 analog: Example 3 control and zero-dynamics phase plane",
         vec![
-            panel("u", vec![curve("u", col(&ft3, 2), 0)]),
+            u_panel(&[("FT-OFC", &ft3), (TV, &tv3)], "u"),
             Panel {
                 ylabel: "eta2 = x2 - x3".into(),
                 xlabel: "eta1 = x1".into(),
-                curves: vec![curve("eta(t)", eta, 1)],
+                curves: vec![
+                    curve("FT-OFC eta(t)", eta(&ft3), 0),
+                    curve(&format!("{TV} eta(t)"), eta(&tv3), 1),
+                ],
             },
         ],
     )?;
@@ -842,10 +863,27 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
         "## Example 3: internal dynamics (Figs. 10-11)\n\n\
          `specs/example3.toml` (ours; the paper does not print its Example 3 gains), `x(0) = (1, -1, 1)`,\n\
          `d = sin(0.8 pi t)`. The zero dynamics `eta = (x1, x2 - x3)` obey `eta' = [[-2, 1], [1, -2]] eta + (0, -x1 x3 - 2 x3 - d)`,\n\
-         eigenvalues -1 and -3: once `xi = x3` is held at 0 they decay, driven only by `d`. The paper's comparison (a\n\
-         time-varying exponential approach) is **not reproduced**: it is not specified well enough in our copy to\n\
-         implement.\n\n{}\n![Fig. 10]({f10})\n\n![Fig. 11]({f11})\n",
-        table(&[Row { label: "FT-OFC (example3.toml)".into(), m: ft3.metrics }]),
+         eigenvalues -1 and -3: once `xi = x3` is held at 0 they decay, driven only by `d`.\n\n\
+         Comparison **[reading]**: our copy names only \"a time-varying exponential approach\". We read it as the\n\
+         time-varying-gain ESO of Guo and Zhao (injection `i` scaled by `r(t)^i`, `r(t) = min(r_0 e^(a t), 1)`) with a\n\
+         linear law, i.e. exponential rather than finite-time convergence: linear ESO of final bandwidth\n\
+         `w0 = {w0_3:.4}` (matched to our `L`, same pole product), ramped from bandwidth 1 (`r_0 = {:.4}`, `a = {:.4}` 1/s)\n\
+         so that it reaches `w0` at `t = T_o = {}` s, the FT-ESO's own gain horizon; law `u = -k2 y - xih_2` with our\n\
+         `k2 = {}` and no switching term (`theta = 0`, `rho = 0`). Fairness: same final observer bandwidth, same linear\n\
+         gain, same harness and step; the FT-OFC additionally has `theta = {}`. Measured: the FT-OFC's `J_x` is\n\
+         {:.2} times the exponential approach's and its `J_u` {:.2} times (the `sgn` term buys the smaller state\n\
+         cost with control effort).\n\n{}\n![Fig. 10]({f10})\n\n![Fig. 11]({f11})\n",
+        ramp3.start(),
+        ramp3.rate(),
+        rep3.observer.t,
+        k2_3,
+        theta_3,
+        ft3.metrics.j_x / tv3.metrics.j_x,
+        ft3.metrics.j_u / tv3.metrics.j_u,
+        table(&[
+            Row { label: "FT-OFC (example3.toml)".into(), m: ft3.metrics },
+            Row { label: format!("{TV} (exponential, w0 = {w0_3:.4})"), m: tv3.metrics },
+        ]),
     );
     let _ = writeln!(
         md,
@@ -854,7 +892,8 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
            ratios proposed/fixed-time are compared instead, and the fixed-time observer is our bi-limit stand-in\n\
            (SPEC section 7), not the comparison paper's exact design.\n\
          - The \"< 0.6 s\" observer convergence (see Example 1).\n\
-         - Example 3's comparison controller; Example 2's gains and gravity term are our readings.\n"
+         - Example 3's comparison controller is our reading of \"a time-varying exponential approach\" (above);\n\
+           Example 2's gains and gravity term are our readings.\n"
     );
     let path = out.join("report.md");
     write_atomic(&path, md.as_bytes())?;

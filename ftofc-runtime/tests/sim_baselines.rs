@@ -3,8 +3,9 @@
 #![cfg(feature = "std")]
 
 use ftofc_runtime::sim::baseline::{
-    adrc, fixed_time_eso_sliding, linear_eso_sliding, matched_bandwidth, Eso, EsoController,
-    Injection, LevantDifferentiator, PdLaw, QuasiContinuous3Smc, SlidingLaw, SmcParams,
+    adrc, fixed_time_eso_sliding, linear_eso_sliding, matched_bandwidth, ramped_eso_sliding, Eso,
+    EsoController, GainRamp, Injection, LevantDifferentiator, PdLaw, QuasiContinuous3Smc,
+    SlidingLaw, SmcParams,
 };
 use ftofc_runtime::sim::{
     simulate, simulate_observer, Chain, Disturbance, Manipulator, ManipulatorParams, SimConfig,
@@ -87,6 +88,82 @@ fn linear_eso_error_does_not_depend_on_the_controller() {
     );
     let rel = (ra.metrics.j_e - rb.metrics.j_e).abs() / ra.metrics.j_e;
     assert!(rel < 1e-9, "J_e {} vs {}", ra.metrics.j_e, rb.metrics.j_e);
+}
+
+/// Largest `|e_3|` (disturbance-estimate error) over a run.
+fn peak_e3(r: &SimResult) -> f64 {
+    r.trajectory
+        .rows()
+        .map(|row| row[10].abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn a_ramp_that_starts_at_one_is_the_constant_gain_observer() {
+    let mut lin = Eso::linear_bandwidth(2, 10.0, 1e-3).unwrap();
+    let mut ramped = lin.clone().with_gain_ramp(GainRamp::new(1.0, 3.0).unwrap());
+    let (a, b) = (
+        observe(&mut lin, 1e-3, 2.0),
+        observe(&mut ramped, 1e-3, 2.0),
+    );
+    assert_eq!(a.trajectory.rows().count(), b.trajectory.rows().count());
+    for (ra, rb) in a.trajectory.rows().zip(b.trajectory.rows()) {
+        assert_eq!(ra, rb);
+    }
+}
+
+#[test]
+fn gain_ramp_removes_peaking_and_still_converges() {
+    // A high-gain ESO started at xih = 0 against x(0) = (1, -1) peaks in xih_3 like w0^2
+    // (the initial error in x1 times l_3 / l_1 = w0^2 / 3 for the first instants); starting the
+    // ramp at bandwidth 1 keeps the peak near that of a bandwidth-1 observer.
+    let w0 = 50.0;
+    let mut high = Eso::linear_bandwidth(2, w0, 1e-4).unwrap();
+    let mut ramped = high
+        .clone()
+        .with_gain_ramp(GainRamp::between(1.0, w0, 2.0).unwrap());
+    let (h, r) = (
+        observe(&mut high, 1e-4, 6.0),
+        observe(&mut ramped, 1e-4, 6.0),
+    );
+    let (ph, pr) = (peak_e3(&h), peak_e3(&r));
+    assert!(ph > w0 * w0 / 10.0, "high-gain peak {ph}");
+    assert!(pr < ph / 20.0, "ramped peak {pr} vs {ph}");
+    // After the ramp (t >= 2) both are the same linear ESO: errors decay to the constant-d
+    // steady state e = 0.
+    for e in &last(&r.trajectory)[8..11] {
+        assert!(e.abs() < 1e-6, "e = {e}");
+    }
+}
+
+#[test]
+fn ramped_observer_with_linear_law_regulates_exponentially() {
+    // p = 1 plant x' = u + 0.7, law u = -2 y - xih_2 (theta = 0): after the ramp the loop is
+    // linear with poles -2 (plant) and the observer's; x -> 0 and xih_2 -> 0.7.
+    let plant = Chain::new(1, 1.0).unwrap();
+    let law = SlidingLaw::new(vec![], 2.0, 0.0, 0.0).unwrap();
+    let mut c =
+        ramped_eso_sliding(5.0, GainRamp::between(1.0, 5.0, 1.0).unwrap(), 1e-3, law).unwrap();
+    let r = simulate(
+        &plant,
+        &mut c,
+        &Disturbance::constant(0.7),
+        &[1.0],
+        &SimConfig::new(1e-3, 12.0),
+    )
+    .unwrap();
+    let row = last(&r.trajectory);
+    // columns: t y u x1 xh1 xh2 e1 e2
+    assert!(row[3].abs() < 1e-6, "x = {}", row[3]);
+    assert!((row[5] - 0.7).abs() < 1e-6, "xih_2 = {}", row[5]);
+    // Exponential, not finite-time: at t = 4 the state is still visibly non-zero (slowest pole -2
+    // gives |x| ~ e^-8 ~ 3e-4 at most times a modest constant).
+    let at4 = r.trajectory.rows().find(|row| row[0] >= 4.0).unwrap();
+    assert!(
+        at4[3].abs() > 1e-7 && at4[3].abs() < 1e-1,
+        "x(4) = {}",
+        at4[3]
+    );
 }
 
 #[test]
@@ -211,6 +288,9 @@ fn bad_baseline_parameters_name_the_field() {
     let law = ftofc_runtime::sim::baseline::ControlLaw::Sliding(example1_law());
     assert!(EsoController::new(eso, law).is_err());
     assert!(matched_bandwidth(&[]).is_err());
+    assert!(msg(GainRamp::new(0.0, 1.0).unwrap_err()).contains("observer.ramp_start"));
+    assert!(msg(GainRamp::new(0.5, f64::INFINITY).unwrap_err()).contains("observer.ramp_rate"));
+    assert!(msg(GainRamp::between(5.0, 4.0, 1.0).unwrap_err()).contains("below the final"));
     let smc = SmcParams {
         lipschitz: 0.0,
         ..Default::default()

@@ -1,4 +1,5 @@
-//! Extended state observers with constant gains: linear and bi-limit (fixed-time).
+//! Extended state observers: linear and bi-limit (fixed-time) injections, with constant gains or
+//! an exponential time-varying gain ramp.
 
 use super::law::binomial;
 use crate::sim::error::{positive, SimError};
@@ -20,11 +21,94 @@ pub enum Injection {
     },
 }
 
+/// Exponential time-varying gain (the time-varying-gain ESO of Guo and Zhao): the gain scale
+///
+/// `r(t) = min(r_0 e^{a t}, 1)`
+///
+/// multiplies injection `i` by `r(t)^i`, so an ESO whose constant gains are those of bandwidth
+/// `w0` starts at bandwidth `r_0 w0` and reaches `w0` at `t_1 = ln(1 / r_0) / a`. Starting low
+/// avoids the peaking of a high-gain observer started far from the state; the convergence is
+/// exponential, not finite-time.
+///
+/// ```
+/// use ftofc_runtime::sim::baseline::GainRamp;
+/// let r = GainRamp::new(0.25, 2.0f64.ln()).unwrap(); // doubles every second
+/// assert_eq!(r.scale(0.0), 0.25);
+/// assert!((r.scale(1.0) - 0.5).abs() < 1e-15);
+/// assert_eq!(r.scale(5.0), 1.0);
+/// assert!((r.ramp_time() - 2.0).abs() < 1e-15);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GainRamp {
+    start: f64,
+    rate: f64,
+}
+
+impl GainRamp {
+    /// Ramp from `r_0 = start` in `(0, 1]` at rate `a = rate > 0` (1/s).
+    pub fn new(start: f64, rate: f64) -> Result<Self, SimError> {
+        if !(start > 0.0 && start <= 1.0) {
+            return Err(SimError::Invalid {
+                field: "observer.ramp_start",
+                value: start,
+                rule: "must be in (0, 1]",
+            });
+        }
+        Ok(Self {
+            start,
+            rate: positive("observer.ramp_rate", rate)?,
+        })
+    }
+
+    /// The ramp from bandwidth `w_start` to `w0` that ends at `t_end`:
+    /// `r_0 = w_start / w0`, `a = ln(w0 / w_start) / t_end` (needs `0 < w_start < w0`).
+    ///
+    /// ```
+    /// use ftofc_runtime::sim::baseline::GainRamp;
+    /// let r = GainRamp::between(1.0, 8.0, 3.0).unwrap();
+    /// assert_eq!(r.start(), 0.125);
+    /// assert!((r.rate() - 2.0f64.ln()).abs() < 1e-15);
+    /// assert!((r.ramp_time() - 3.0).abs() < 1e-12);
+    /// ```
+    pub fn between(w_start: f64, w0: f64, t_end: f64) -> Result<Self, SimError> {
+        let w_start = positive("observer.ramp_start", w_start)?;
+        let w0 = positive("observer.w0", w0)?;
+        let t_end = positive("observer.T", t_end)?;
+        if w_start >= w0 {
+            return Err(SimError::Invalid {
+                field: "observer.ramp_start",
+                value: w_start,
+                rule: "must be below the final bandwidth w0",
+            });
+        }
+        Self::new(w_start / w0, (w0 / w_start).ln() / t_end)
+    }
+
+    /// `r_0`.
+    pub fn start(&self) -> f64 {
+        self.start
+    }
+    /// `a` in 1/s.
+    pub fn rate(&self) -> f64 {
+        self.rate
+    }
+    /// `t_1 = ln(1 / r_0) / a`: when the scale reaches 1.
+    pub fn ramp_time(&self) -> f64 {
+        -self.start.ln() / self.rate
+    }
+    /// `r(t) = min(r_0 e^{a t}, 1)`.
+    #[inline]
+    pub fn scale(&self, t: f64) -> f64 {
+        (self.start * (self.rate * t).exp()).min(1.0)
+    }
+}
+
 /// ESO of order `n = p + 1` for `xi_p' = u + Delta`, discretised by explicit Euler:
 ///
-/// `xih_i' = xih_{i+1} + [i = p] u + l_i phi_i(y - xih_1)`, `xih_{n}' = l_n phi_n(y - xih_1)`.
+/// `xih_i' = xih_{i+1} + [i = p] u + r^i l_i phi_i(y - xih_1)`, `xih_{n}' = r^n l_n phi_n(y - xih_1)`,
 ///
-/// Starts (and resets) at `xih = 0`, like the paper's observers.
+/// with `r = 1` (constant gains) or `r = r(t_k)` of a [`GainRamp`] ([`Eso::with_gain_ramp`]).
+/// Starts (and resets) at `xih = 0` and `t = 0`, like the paper's observers.
 ///
 /// ```
 /// use ftofc_runtime::sim::baseline::Eso;
@@ -41,6 +125,9 @@ pub struct Eso {
     injection: Injection,
     exp_a: Vec<f64>,
     exp_b: Vec<f64>,
+    ramp: Option<GainRamp>,
+    /// Steps taken since the last reset (drives the ramp; `t_k = k dt`).
+    k: u64,
     xh: Vec<f64>,
 }
 
@@ -110,6 +197,8 @@ impl Eso {
             injection,
             exp_a: exp(a),
             exp_b: exp(b),
+            ramp: None,
+            k: 0,
             xh: vec![0.0; n],
         })
     }
@@ -145,6 +234,25 @@ impl Eso {
         )
     }
 
+    /// The same observer with the time-varying gains `r(t)^i l_i` of `ramp`.
+    ///
+    /// ```
+    /// use ftofc_runtime::sim::baseline::{Eso, GainRamp};
+    /// let ramp = GainRamp::new(0.5, 1.0).unwrap();
+    /// let mut o = Eso::linear_bandwidth(1, 10.0, 1e-3).unwrap().with_gain_ramp(ramp);
+    /// o.update(1.0, 0.0); // r = 0.5 at t = 0: gains (0.5 * 20, 0.25 * 100)
+    /// assert_eq!(o.state(), &[0.01, 0.025]);
+    /// ```
+    pub fn with_gain_ramp(mut self, ramp: GainRamp) -> Self {
+        self.ramp = Some(ramp);
+        self
+    }
+
+    /// The gain ramp, if any.
+    pub fn gain_ramp(&self) -> Option<GainRamp> {
+        self.ramp
+    }
+
     /// Relative degree `p`.
     pub fn relative_degree(&self) -> usize {
         self.p
@@ -165,9 +273,10 @@ impl Eso {
     pub fn state(&self) -> &[f64] {
         &self.xh
     }
-    /// Sets the estimates to 0.
+    /// Sets the estimates to 0 and the ramp's clock to `t = 0`.
     pub fn reset(&mut self) {
         self.xh.fill(0.0);
+        self.k = 0;
     }
 
     /// One explicit Euler step with measurement `y` and applied normalised input `u`.
@@ -189,15 +298,30 @@ impl Eso {
         }
     }
 
-    /// `xih_i += dt (xih_{i+1} + [i = p] u + l_i phi_i)`, ascending and in place: `xh[i]`
-    /// reads `xh[i + 1]` before that is overwritten.
+    /// `xih_i += dt (xih_{i+1} + [i = p] u + r^i l_i phi_i)`, ascending and in place: `xh[i]`
+    /// reads `xh[i + 1]` before that is overwritten. Without a ramp `r = 1` and the gains are
+    /// used as they are (no multiplication).
     #[inline]
     fn advance(&mut self, u: f64, phi: impl Fn(usize) -> f64) {
         let (p, dt) = (self.p, self.dt);
-        for i in 0..p {
-            let input = if i + 1 == p { u } else { 0.0 };
-            self.xh[i] += dt * (self.xh[i + 1] + input + self.gains[i] * phi(i));
+        let r = self.ramp.map(|g| g.scale(self.k as f64 * dt));
+        let mut ri = 1.0;
+        let mut gain = |i: usize| match r {
+            None => self.gains[i],
+            Some(r) => {
+                ri *= r;
+                ri * self.gains[i]
+            }
+        };
+        let mut l = [0.0; MAX_STATES + 1];
+        for (i, li) in l.iter_mut().enumerate().take(p + 1) {
+            *li = gain(i);
         }
-        self.xh[p] += dt * self.gains[p] * phi(p);
+        for (i, li) in l.iter().enumerate().take(p) {
+            let input = if i + 1 == p { u } else { 0.0 };
+            self.xh[i] += dt * (self.xh[i + 1] + input + li * phi(i));
+        }
+        self.xh[p] += dt * l[p] * phi(p);
+        self.k = self.k.saturating_add(1);
     }
 }

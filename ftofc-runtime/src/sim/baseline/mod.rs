@@ -4,8 +4,10 @@
 //!   fixed-time injection (SPEC section 7),
 //! - [`ControlLaw`]: the SPEC section 5 output-feedback law with constant gains (`rho = 0`)
 //!   and Gao's ADRC PD law,
+//! - [`GainRamp`]: exponential time-varying gains for an `Eso` (Guo and Zhao's time-varying-gain
+//!   ESO), the "time-varying exponential approach" of Example 3's comparison,
 //! - [`EsoController`]: any `Eso` + any `ControlLaw`; constructors [`linear_eso_sliding`],
-//!   [`adrc`], [`fixed_time_eso_sliding`],
+//!   [`adrc`], [`fixed_time_eso_sliding`], [`ramped_eso_sliding`],
 //! - [`QuasiContinuous3Smc`]: third-order sliding-mode controller with Levant's arbitrary-order
 //!   differentiator [`LevantDifferentiator`] (Example 2's comparison).
 //!
@@ -18,7 +20,7 @@ mod eso;
 mod law;
 mod smc;
 
-pub use eso::{Eso, Injection};
+pub use eso::{Eso, GainRamp, Injection};
 pub use law::{binomial, ControlLaw, PdLaw, SlidingLaw};
 pub use smc::{LevantDifferentiator, QuasiContinuous3Smc, SmcParams};
 
@@ -130,6 +132,32 @@ pub fn fixed_time_eso_sliding(
     let p = law.relative_degree();
     EsoController::new(
         Eso::fixed_time_bandwidth(p, w0, dt)?,
+        ControlLaw::Sliding(law),
+    )
+}
+
+/// Linear ESO of final bandwidth `w0` with the exponential gain ramp `ramp` + SPEC section 5 law,
+/// `rho = 0`. With `theta = 0` the law is linear and the whole loop converges exponentially (the
+/// comparison of the paper's Example 3).
+///
+/// ```
+/// use ftofc_runtime::sim::baseline::{ramped_eso_sliding, GainRamp, SlidingLaw};
+/// use ftofc_runtime::sim::OutputFeedback;
+/// let law = SlidingLaw::new(vec![], 2.0, 0.0, 0.0).unwrap(); // p = 1: u = -2 y - xih_2
+/// let ramp = GainRamp::between(1.0, 4.0, 2.0).unwrap();
+/// let mut c = ramped_eso_sliding(4.0, ramp, 1e-3, law).unwrap();
+/// assert_eq!(c.observer.gains(), &[8.0, 16.0]); // (s + 4)^2 once the ramp has ended
+/// assert_eq!(c.step(1.0), -2.0);
+/// ```
+pub fn ramped_eso_sliding(
+    w0: f64,
+    ramp: GainRamp,
+    dt: f64,
+    law: SlidingLaw,
+) -> Result<EsoController, SimError> {
+    let p = law.relative_degree();
+    EsoController::new(
+        Eso::linear_bandwidth(p, w0, dt)?.with_gain_ramp(ramp),
         ControlLaw::Sliding(law),
     )
 }
