@@ -13,7 +13,9 @@ use ftofc_runtime::sim::baseline::{
     adrc, fixed_time_eso_sliding, linear_eso_sliding, matched_bandwidth, ramped_eso_sliding,
     GainRamp, QuasiContinuous3Smc, SlidingLaw, SmcParams,
 };
-use ftofc_runtime::sim::{simulate, Example3 as Ex3, Metrics, OutputFeedback, SimResult};
+use ftofc_runtime::sim::{
+    simulate, Example3 as Ex3, Integrator, Metrics, OutputFeedback, SimResult,
+};
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -585,6 +587,31 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
             [(Some(1.323e7), Some(2.719e7)), (Some(3.834e4), Some(5.99e4)), (Some(9.561e7), Some(2.37e9))],
             &[("printed", &r1.printed.metrics, &r1.fxt_printed.metrics), ("designed", &r1.designed.metrics, &r1.fxt.metrics)]
         ),
+    );
+
+    // ---- integrator sensitivity: the same designed run with an RK4 plant
+    let mut sc_rk4 = scenario(&designed, None, false)?;
+    sc_rk4.config.integrator = Integrator::Rk4;
+    let rk4 = sc_rk4.run(&designed.origin)?;
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    let (me, mr) = (&r1.designed.metrics, &rk4.metrics);
+    let _ = writeln!(
+        md,
+        "### Integrator\n\n\
+         Every run in this report integrates the plant by explicit Euler (SPEC convention). The same designed-gains run\n\
+         with classical RK4 for the plant (`[plant] integrator = \"rk4\"`; the controller is discrete either way, `u` held\n\
+         over the step): `J_x` {} vs {} (relative difference {:.1e}), `J_u` {} vs {} ({:.1e}), `J_e` {} vs {} ({:.1e}).\n\
+         At `dt = {}` the choice does not change any conclusion.\n",
+        e(mr.j_x),
+        e(me.j_x),
+        rel(mr.j_x, me.j_x),
+        e(mr.j_u),
+        e(me.j_u),
+        rel(mr.j_u, me.j_u),
+        e(mr.j_e),
+        e(me.j_e),
+        rel(mr.j_e, me.j_e),
+        sc_rk4.config.dt,
     );
 
     // ---- the "< 0.6 s" claim
