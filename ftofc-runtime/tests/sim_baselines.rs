@@ -187,39 +187,33 @@ fn fixed_time_eso_converges_and_controls_example1() {
     for e in &last(&r.trajectory)[8..11] {
         assert!(e.abs() < 1e-3, "e = {e}");
     }
-    let plant = Chain::new(2, 1.0).unwrap();
     let mut c = fixed_time_eso_sliding(10.0, 1e-4, example1_law()).unwrap();
+    let r = regulate_example1(&mut c, 0.01);
+    assert!(r.metrics.convergence_time.is_some());
+}
+
+/// Runs `c` on Example 1 (x0 = (1, -1), 10 s, dt = 1e-4) and asserts `|x_i| < tol` for t >= 9.
+fn regulate_example1(c: &mut EsoController, tol: f64) -> SimResult {
+    let plant = Chain::new(2, 1.0).unwrap();
     let cfg = SimConfig {
         record_every: 100,
         ..SimConfig::new(1e-4, 10.0)
     };
-    let r = simulate(&plant, &mut c, &Disturbance::Example1, &[1.0, -1.0], &cfg).unwrap();
+    let r = simulate(&plant, c, &Disturbance::Example1, &[1.0, -1.0], &cfg).unwrap();
     for row in r.trajectory.rows().filter(|r| r[0] >= 9.0) {
         assert!(
-            row[3].abs() < 0.01 && row[4].abs() < 0.01,
+            row[3].abs() < tol && row[4].abs() < tol,
             "x = {:?}",
             &row[3..5]
         );
     }
-    assert!(r.metrics.convergence_time.is_some());
+    r
 }
 
 #[test]
 fn linear_eso_with_section5_law_regulates_example1() {
-    let plant = Chain::new(2, 1.0).unwrap();
     let mut c = linear_eso_sliding(10.0, 1e-4, example1_law()).unwrap();
-    let cfg = SimConfig {
-        record_every: 100,
-        ..SimConfig::new(1e-4, 10.0)
-    };
-    let r = simulate(&plant, &mut c, &Disturbance::Example1, &[1.0, -1.0], &cfg).unwrap();
-    for row in r.trajectory.rows().filter(|r| r[0] >= 9.0) {
-        assert!(
-            row[3].abs() < 0.05 && row[4].abs() < 0.05,
-            "x = {:?}",
-            &row[3..5]
-        );
-    }
+    regulate_example1(&mut c, 0.05);
 }
 
 #[test]
