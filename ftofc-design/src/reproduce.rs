@@ -614,6 +614,39 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
         sc_rk4.config.dt,
     );
 
+    // ---- why x1 does not settle: the linear ESO's steady-state response to d
+    let long = {
+        let mut spec = designed.clone();
+        if let Some(pl) = spec.plant.as_mut() {
+            pl.t_final = 40.0;
+        }
+        let mut sc = Scenario::new(&spec, &Overrides::default())?;
+        sc.config.record_every = 10;
+        sc.run(&designed.origin)?
+    };
+    let x1_late = long
+        .trajectory
+        .rows()
+        .filter(|row| row[0] >= 25.0)
+        .map(|row| row[3].abs())
+        .fold(0.0, f64::max);
+    let (l, a1) = (&rep_d.observer.l, rep_d.controller.a[0]);
+    // Delta(j) = (L3 - L1) + j (L2 - 1); |x1 / d|(j) = |j (j + L1)| / (|Delta(j)| |j + a1|)
+    let gain_x1 = l[0].hypot(1.0) / ((l[2] - l[0]).hypot(l[1] - 1.0) * a1.hypot(1.0));
+    let _ = writeln!(
+        md,
+        "### Why `x1` does not settle to 0\n\n\
+         After `T_o` the FT-ESO is the linear ESO with gains `L`, whose error obeys `Delta(s) e_1 = s d`,\n\
+         `e_2 = (s + L_1) e_1`, `Delta(s) = s^3 + L_1 s^2 + L_2 s + L_3`. The `sgn` law holds the *estimated* surface\n\
+         `xih_2 + a_1 y = 0`, so the true `x_2 + a_1 x_1 = e_2` and `x_1 = e_2 / (s + a_1)`. For `d = (sin t + cos t)/2`\n\
+         (amplitude `1/sqrt 2`, 1 rad/s) the designed gains predict a steady `x_1` amplitude of\n\
+         `|x_1/d|(j) / sqrt 2 = {:.4}`; the closed loop run to `t = 40` s measures {:.4} over `t` in [25, 40]\n\
+         (`ftofc-design/tests/analytic.rs` asserts the agreement). The observer bandwidth (designed poles), not\n\
+         the finite-time design, limits the regulation: faster observer poles shrink it.\n",
+        gain_x1 * std::f64::consts::FRAC_1_SQRT_2,
+        x1_late,
+    );
+
     // ---- the "< 0.6 s" claim
     let conv = |r: &SimResult| fmt_time(r.metrics.convergence_time);
     let _ = writeln!(
