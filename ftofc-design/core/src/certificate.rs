@@ -1,6 +1,7 @@
-//! Lyapunov certificates: found by semidefinite programming (Clarabel), then re-verified in
-//! exact rational arithmetic, so a certificate is reported as verified only when the inequality
-//! holds exactly for the matrix that is reported.
+//! Lyapunov certificates: found from a Lyapunov equation or by semidefinite programming
+//! (Clarabel), then re-verified in exact rational arithmetic, so a certificate is reported as
+//! verified only when the inequality holds exactly for the matrix that is reported. Each
+//! certificate's `method` names the search that produced it ([`CertSearch`]).
 //!
 //! What this module decides (SPEC sections 3-5):
 //! - [`controller_certificate`]: Theorem 1 / Corollary 1, `P >= I` with
@@ -12,14 +13,16 @@
 use ftofc_faer_blas as _;
 
 pub mod balance;
+pub mod dyadic;
 pub mod exact;
 mod lyap;
+mod lyapeq;
 pub(crate) mod sdp;
 pub mod theta;
 
 pub use lyap::{
     companion_controller, companion_observer, controller_certificate, observer_certificate,
-    verify_controller, verify_observer, CertOptions, ControllerCertificate, ObserverCertificate,
-    SolverOutcome,
+    verify_controller, verify_observer, CertOptions, CertSearch, ControllerCertificate,
+    ObserverCertificate, SolverOutcome,
 };
 pub use theta::{error_functional, theta_bound, ThetaBound};

@@ -1,30 +1,60 @@
 //! Controller (Theorem 1 / Corollary 1) and observer (Remark 4) Lyapunov certificates.
 //!
-//! Both are the same semidefinite program, solved in balanced coordinates
-//! ([`super::balance`]): maximize `t` subject to `I <= P_b <= kappa I` and
-//! `-(A_i^T P_b + P_b A_i + s_i P_b) - t I >= 0` for each matrix `A_i` (controller: the two ends
-//! of `A_t(rho)`, `s = 0`; observer: `A_o`, `s = 2 beta`), with `t >= t_min` so that a problem
-//! without a certificate is reported by Clarabel as infeasible. The answer is mapped back to
-//! the original coordinates, scaled by a power of two so that `P >= I`, and re-verified exactly
-//! ([`super::exact`]); the reported margin (`alpha`, `eps`) is the one the exact check proved.
+//! Every inequality here has the form `-(A_i^T P + P A_i + s_i P) - t I > 0` with `P > I`
+//! (controller: the two ends of `A_t(rho)`, `s = 0` and `s = 2 rho_max`, one matrix `A`;
+//! observer: `A_o`, `s = 2 beta`). All work is done in balanced coordinates
+//! ([`super::balance`], `A_b = D^{-1} A D`, `P_b = D P D`, `D` a diagonal of powers of two), in
+//! which the inequalities are exactly congruent to the original ones.
+//!
+//! Search ([`CertSearch`]):
+//! - Lyapunov-equation candidate (default first try): for a common `A` with largest shift
+//!   `s_max`, `(A_b + s_max/2 I)^T P_b + P_b (A_b + s_max/2 I) = -I` ([`super::lyapeq`]). Since
+//!   `P_b > 0`, the smaller shifts then hold with room to spare; such a `P` exists exactly when
+//!   `A + s_max/2 I` is Hurwitz, which is also when any certificate exists.
+//! - Clarabel SDP (when the candidate fails, or always with [`CertSearch::Sdp`]): maximize `t`
+//!   subject to `I <= P_b <= kappa I` and the inequalities, with `t >= t_min` so that a problem
+//!   without a certificate is reported by Clarabel as infeasible.
+//!
+//! Either answer is rounded to a dyadic grid (few significant bits, so the exact arithmetic is
+//! small), scaled by a power of two so that `P >= I` with room, and re-verified exactly
+//! ([`super::dyadic`]); the reported margin (`alpha`, `eps`) is the one the exact check proved,
+//! and the reported `P` is exactly the matrix that was checked.
 
 use super::balance;
-use super::exact::{rational, rational_upper, RatMat};
+use super::dyadic::{ceil_bits, truncate_bits, DyadicMat};
+use super::exact::{ratio_to_f64, rational_upper};
+use super::lyapeq;
 use super::sdp::{self, Block, LmiProblem};
 use clarabel::solver::SolverStatus;
-use num_rational::BigRational;
 use serde::Serialize;
+
+/// How a certificate is searched; every certificate is re-verified exactly either way.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CertSearch {
+    /// A Lyapunov-equation candidate first; the Clarabel SDP when it fails the exact re-check
+    /// or the floating-point test (which is also how an infeasible problem gets the solver's
+    /// status). The default.
+    LyapunovFirst,
+    /// The Clarabel SDP only (the observer's `beta*` bisection still uses floating-point
+    /// Lyapunov tests; Clarabel and the exact re-check run at its end point).
+    Sdp,
+}
 
 /// Tuning of the certificate search. The defaults suit well-separated stable poles, p = 1..8.
 #[derive(Clone, Debug)]
 pub struct CertOptions {
-    /// Upper bound `kappa` on the balanced `P_b` (`I <= P_b <= kappa I`); fixes the scale,
-    /// since any positive multiple of a certificate is one.
+    /// Upper bound `kappa` on the balanced `P_b` (`I <= P_b <= kappa I` in the SDP; in the
+    /// `beta*` bisection, `trace(P_b) trace(P_b^{-1}) <= kappa`, which implies
+    /// `cond(P_b) <= kappa`); fixes the scale, since any positive multiple of a certificate is
+    /// one.
     pub p_bound: f64,
     /// Smallest accepted margin `t_min` in balanced coordinates (below it: "no certificate").
     pub margin_min: f64,
-    /// Bisection steps for the observer's largest decay rate `beta*`.
+    /// Bisection steps for the observer's largest decay rate `beta*` (floating-point tests;
+    /// the end point is exactly verified).
     pub bisection_steps: usize,
+    /// Lyapunov equation first, or the SDP only.
+    pub search: CertSearch,
 }
 
 impl Default for CertOptions {
@@ -32,7 +62,8 @@ impl Default for CertOptions {
         Self {
             p_bound: 1e6,
             margin_min: 1e-6,
-            bisection_steps: 6,
+            bisection_steps: 14,
+            search: CertSearch::LyapunovFirst,
         }
     }
 }
@@ -44,6 +75,15 @@ pub struct SolverOutcome {
     pub status: String,
     /// Interior-point iterations.
     pub iterations: u32,
+}
+
+impl SolverOutcome {
+    pub(crate) fn not_run(why: &str) -> Self {
+        Self {
+            status: format!("not run ({why})"),
+            iterations: 0,
+        }
+    }
 }
 
 /// Result of the controller certificate search (Theorem 1's Lyapunov inequality).
@@ -60,9 +100,9 @@ pub struct ControllerCertificate {
     pub verified: bool,
     /// True for `p = 1`: there is no reduced motion and nothing to certify.
     pub vacuous: bool,
-    /// How it was found and checked.
+    /// How it was found and checked (names the Lyapunov equation or the Clarabel SDP).
     pub method: String,
-    /// Clarabel's answer.
+    /// Clarabel's answer (`not run` when the Lyapunov-equation candidate was verified).
     pub solver: SolverOutcome,
     /// One line for the report.
     pub detail: String,
@@ -83,9 +123,10 @@ pub struct ObserverCertificate {
     pub eps: Option<f64>,
     /// True when the exact re-check at `beta` passed.
     pub verified: bool,
-    /// How it was found and checked.
+    /// How it was found and checked (names the Lyapunov equation or the Clarabel SDP).
     pub method: String,
-    /// Clarabel's answer at `beta`.
+    /// Clarabel's answer at `beta` (`not run` when the Lyapunov-equation candidate was
+    /// verified).
     pub solver: SolverOutcome,
     /// One line for the report.
     pub detail: String,
@@ -126,39 +167,49 @@ pub(crate) struct Ineq {
     pub s: f64,
 }
 
+/// Which search produced a certificate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Method {
+    Lyapunov,
+    Sdp,
+}
+
 /// The outcome of one search.
 pub(crate) struct Found {
-    pub p: Option<RatMat>,
-    pub margin: Option<BigRational>,
+    /// `P` in original coordinates: exactly the verified matrix when `margin` is `Some`.
+    pub p: Option<Vec<f64>>,
+    pub margin: Option<f64>,
     pub claimed: bool,
     pub solver: SolverOutcome,
+    pub method: Method,
 }
 
 fn status_name(s: SolverStatus) -> String {
     format!("{s:?}")
 }
 
-fn mat_mul(a: &[f64], b: &[f64], n: usize) -> Vec<f64> {
-    let mut c = vec![0.0; n * n];
-    for i in 0..n {
-        for k in 0..n {
-            for j in 0..n {
-                c[i * n + j] += a[i * n + k] * b[k * n + j];
-            }
-        }
-    }
-    c
-}
-
 fn transpose(a: &[f64], n: usize) -> Vec<f64> {
     (0..n * n).map(|k| a[(k % n) * n + k / n]).collect()
 }
 
-/// `-(A^T E + E A + s E)` for a basis matrix `E`.
+/// `-(A^T E + E A + s E)` for a basis matrix `E` (`E = e_i e_j^T + e_j e_i^T`), sparse form.
 fn lyap_term(a: &[f64], at: &[f64], e: &[f64], s: f64, n: usize) -> Vec<f64> {
-    let x = mat_mul(at, e, n);
-    let y = mat_mul(e, a, n);
-    (0..n * n).map(|k| -(x[k] + y[k] + s * e[k])).collect()
+    let mut out = vec![0.0; n * n];
+    for r in 0..n {
+        for c in 0..n {
+            let ev = e[r * n + c];
+            if ev == 0.0 {
+                continue;
+            }
+            // (A^T E)_{r', c} += at[r', r] E_{r c}; (E A)_{r, c'} += E_{r c} a[c, c']
+            for t in 0..n {
+                out[t * n + c] -= at[t * n + r] * ev;
+                out[r * n + t] -= ev * a[c * n + t];
+            }
+            out[r * n + c] -= s * ev;
+        }
+    }
+    out
 }
 
 fn identity(n: usize, scale: f64) -> Vec<f64> {
@@ -179,31 +230,131 @@ pub(crate) fn min_eig(m: &[f64], n: usize) -> f64 {
     }
 }
 
-/// Exact check of `P - I > 0` and `-(A_i^T P + P A_i + s_i P) - t I > 0` for each inequality,
-/// returning the largest `t >= 0` among a few candidates that passes for all, or `None`.
-pub(crate) fn verify(p: &RatMat, ineqs: &[Ineq]) -> Option<BigRational> {
-    let n = p.n;
-    if !p
-        .add_scaled(&rational(-1.0)?, &RatMat::identity(n))
-        .is_positive_definite()
-    {
-        return None;
+/// Largest eigenvalue of a symmetric row-major matrix (floating point).
+fn max_eig(m: &[f64], n: usize) -> f64 {
+    let mat = faer::Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (m[i * n + j] + m[j * n + i]));
+    match mat.self_adjoint_eigenvalues(faer::Side::Lower) {
+        Ok(v) => v.last().copied().unwrap_or(f64::NAN),
+        Err(_) => f64::NAN,
     }
-    let id = RatMat::identity(n);
-    let mut best: Option<BigRational> = None;
-    for q in ineqs {
-        let a = RatMat::from_f64(&q.a, n)?;
-        let s = rational_upper(q.s)?;
-        let m = a
+}
+
+/// A rational (dyadic) upper bound of a shift `s`: `s` itself when it is exactly 0, else
+/// [`rational_upper`] rounded up to 24 significant bits (small integers for the exact check).
+pub(crate) fn shift_upper(s: f64) -> f64 {
+    if s == 0.0 {
+        return 0.0;
+    }
+    let u = rational_upper(s)
+        .map(|r| ratio_to_f64(&r))
+        .unwrap_or(f64::NAN);
+    // ratio_to_f64 of a dyadic f64 is exact; ceil keeps it >= s
+    ceil_bits(u, 24)
+}
+
+/// Rounds a symmetric matrix to the grid `2^(E - bits)`, `2^E` about its largest entry
+/// (`bits >= 53`: unchanged). Exact operations only (power-of-two scaling and `round`).
+pub(crate) fn round_grid(m: &[f64], n: usize, bits: i32) -> Vec<f64> {
+    let big = m.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    if bits >= 53 || !(big.is_finite() && big > 0.0) {
+        return m.to_vec();
+    }
+    let e = big.log2().ceil() as i32 - bits;
+    let unit = 2f64.powi(e);
+    let mut out = vec![0.0; n * n];
+    for i in 0..n {
+        for j in i..n {
+            let v = (0.5 * (m[i * n + j] + m[j * n + i]) / unit).round() * unit;
+            out[i * n + j] = v;
+            out[j * n + i] = v;
+        }
+    }
+    out
+}
+
+/// The inequalities in balanced coordinates, exact, ready for the re-check.
+pub(crate) struct Balanced {
+    pub n: usize,
+    /// `D = diag(2^k_i)`.
+    pub k: Vec<i32>,
+    /// `D^2`, exact.
+    d2: DyadicMat,
+    /// `(A_b, A_b exact, s rounded up)` per inequality.
+    ab: Vec<(Vec<f64>, DyadicMat, f64)>,
+}
+
+impl Balanced {
+    /// Balances on the first matrix (the others are the same matrix or differ by multiples of
+    /// `I`, which commute with `D`). `None` for non-finite data.
+    pub(crate) fn new(ineqs: &[Ineq], n: usize) -> Option<Self> {
+        let k = balance::balance(&ineqs[0].a, n);
+        Self::with_scaling(ineqs, n, k)
+    }
+
+    fn with_scaling(ineqs: &[Ineq], n: usize, k: Vec<i32>) -> Option<Self> {
+        let d2: Vec<f64> = k.iter().map(|&ki| 2f64.powi(2 * ki)).collect();
+        let d2 = DyadicMat::diag(&d2)?;
+        let mut ab = Vec::with_capacity(ineqs.len());
+        for q in ineqs {
+            let b = balance::apply(&q.a, n, &k);
+            let bx = DyadicMat::from_f64(&b, n)?;
+            let s = shift_upper(q.s);
+            if !s.is_finite() {
+                return None;
+            }
+            ab.push((b, bx, s));
+        }
+        Some(Self { n, k, d2, ab })
+    }
+
+    /// `P = D^{-1} P_b D^{-1}` (exact).
+    pub(crate) fn unmap(&self, pb: &[f64]) -> Vec<f64> {
+        balance::unmap(pb, self.n, &self.k)
+    }
+
+    /// `P_b = D P D` (exact).
+    fn map(&self, p: &[f64]) -> Vec<f64> {
+        let neg: Vec<i32> = self.k.iter().map(|x| -x).collect();
+        balance::unmap(p, self.n, &neg)
+    }
+}
+
+/// Why an exact re-check failed.
+#[derive(Debug, PartialEq)]
+pub(crate) enum Reject {
+    /// `P - I` is not positive definite.
+    BelowIdentity,
+    /// One of the inequalities fails (or the data is not finite).
+    Inequality,
+}
+
+/// Exact check, in balanced coordinates, of `P - I > 0` (`P_b - D^2 > 0`) and of
+/// `-(A_i^T P + P A_i + s_i P) - t I > 0` (`M_b - t D^2 > 0`, `M_b` the balanced left-hand
+/// side) for each inequality, returning the largest `t >= 0` among a few candidates that passes
+/// for all.
+pub(crate) fn verify_balanced(pb: &[f64], bal: &Balanced) -> Result<f64, Reject> {
+    let n = bal.n;
+    let pd = DyadicMat::from_f64(pb, n).ok_or(Reject::Inequality)?;
+    let above = pd.add_scaled(-1.0, &bal.d2).ok_or(Reject::Inequality)?;
+    if !above.is_positive_definite() {
+        return Err(Reject::BelowIdentity);
+    }
+    let mut best = f64::INFINITY;
+    for (_, abx, s) in &bal.ab {
+        let y = pd.mul(abx);
+        let m = y
             .transpose()
-            .mul(p)
-            .add_scaled(&BigRational::from_integer(1.into()), &p.mul(&a));
-        let m = m.add_scaled(&s, p).neg();
-        let lam = min_eig(&m.to_f64(), n);
+            .add_scaled(1.0, &y)
+            .and_then(|m| m.add_scaled(*s, &pd))
+            .and_then(|m| m.scale(-1.0))
+            .ok_or(Reject::Inequality)?;
+        // float margin in original coordinates: D^{-1} M_b D^{-1}
+        let mo = bal.unmap(&m.to_f64());
+        let lam = min_eig(&mo, n);
         let mut cands: Vec<f64> = if lam.is_finite() && lam > 0.0 {
             [1.0 - 1e-9, 1.0 - 1e-6, 1.0 - 1e-3, 0.5, 0.1, 1e-3]
                 .iter()
-                .map(|f| lam * f)
+                .map(|f| truncate_bits(lam * f, 24))
                 .collect()
         } else {
             Vec::new()
@@ -211,28 +362,97 @@ pub(crate) fn verify(p: &RatMat, ineqs: &[Ineq]) -> Option<BigRational> {
         cands.push(0.0);
         let mut ok = None;
         for t in cands {
-            let tr = rational(t)?;
-            let shifted = m.add_scaled(&(-tr.clone()), &id);
+            let shifted = m.add_scaled(-t, &bal.d2).ok_or(Reject::Inequality)?;
             if shifted.is_positive_definite() {
-                ok = Some(tr);
+                ok = Some(t);
                 break;
             }
         }
-        let t = ok?;
-        best = Some(match best {
-            Some(b) if b < t => b,
-            _ => t,
-        });
+        let t = ok.ok_or(Reject::Inequality)?;
+        best = best.min(t);
     }
-    best
+    Ok(best)
 }
 
-/// Solves the SDP of the module doc for the given inequalities (common order `n`), maps the
-/// answer back and verifies it exactly.
-pub(crate) fn search(ineqs: &[Ineq], n: usize, opts: &CertOptions) -> Found {
-    // Balance on the first matrix; the others differ from it by multiples of I, which commute
-    // with D (controller), or are the same matrix (observer).
-    let k = balance::balance(&ineqs[0].a, n);
+/// `lambda_min(P)` for `P = D^{-1} P_b D^{-1}`, as `1 / lambda_max(D P_b^{-1} D)` (accurate
+/// even when `P` is badly scaled).
+fn min_eig_original(pb: &[f64], bal: &Balanced) -> f64 {
+    let n = bal.n;
+    let Some(l) = lyapeq::cholesky(pb, n) else {
+        return f64::NAN;
+    };
+    let inv = lyapeq::spd_inverse(&l, n);
+    let neg: Vec<i32> = bal.k.iter().map(|x| -x).collect();
+    let pinv = balance::unmap(&inv, n, &neg);
+    1.0 / max_eig(&pinv, n)
+}
+
+/// Rounds a floating-point `P_b` (coarse grid first, finer when the exact check fails),
+/// scales it by a power of two so that `P >= I` with room, and verifies it exactly. Returns
+/// `(P_b, margin)` of the first that passes, or the last tried `P_b` and the failure.
+pub(crate) fn finish(pb: &[f64], bal: &Balanced) -> (Vec<f64>, Result<f64, Reject>) {
+    let n = bal.n;
+    let mut last = (pb.to_vec(), Err(Reject::Inequality));
+    for bits in [26, 40, 53] {
+        let mut q = round_grid(pb, n, bits);
+        let lam = min_eig_original(&q, bal);
+        if lam.is_finite() && lam > 0.0 {
+            let e = (2.0 / lam).log2().ceil() as i32;
+            let f = 2f64.powi(e.clamp(-1000, 1000));
+            q.iter_mut().for_each(|x| *x *= f);
+        }
+        let mut res = Err(Reject::Inequality);
+        for _ in 0..3 {
+            res = verify_balanced(&q, bal);
+            match res {
+                Ok(_) => return (q, res),
+                // P - I failed only because the float eigenvalue was off: double and retry
+                Err(Reject::BelowIdentity) => q.iter_mut().for_each(|x| *x *= 2.0),
+                Err(Reject::Inequality) => break,
+            }
+        }
+        last = (q, res);
+    }
+    last
+}
+
+/// The Lyapunov-equation candidate `P_b` (module doc), `None` when the inequalities do not
+/// share one matrix or the floating-point solution is not positive definite.
+fn lyapunov_candidate(bal: &Balanced) -> Option<Vec<f64>> {
+    let n = bal.n;
+    let first = &bal.ab.first()?.0;
+    if bal.ab.iter().any(|(b, _, _)| b != first) {
+        return None;
+    }
+    let smax = bal.ab.iter().map(|x| x.2).fold(f64::NEG_INFINITY, f64::max);
+    lyap_shifted(first, n, 0.5 * smax).map(|(p, _)| p)
+}
+
+/// `P_b` with `(A_b + h I)^T P_b + P_b (A_b + h I) = -I`, and its Cholesky factor, when it is
+/// numerically positive definite.
+fn lyap_shifted(ab: &[f64], n: usize, h: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+    let mut f = transpose(ab, n);
+    for i in 0..n {
+        f[i * n + i] += h;
+    }
+    let p = lyapeq::lyap(&f, &identity(n, -1.0), n)?;
+    let l = lyapeq::cholesky(&p, n)?;
+    Some((p, l))
+}
+
+/// Floating-point feasibility test of decay rate `beta` for balanced `A_b` (used only to
+/// steer the `beta*` bisection): the Lyapunov solution for `A_b + beta I` is positive
+/// definite with `trace(P_b) trace(P_b^{-1}) <= kappa`.
+fn decay_feasible(ab: &[f64], n: usize, beta: f64, kappa: f64) -> bool {
+    match lyap_shifted(ab, n, beta) {
+        Some((p, l)) => lyapeq::cond_bound(&p, &l, n) <= kappa,
+        None => false,
+    }
+}
+
+/// Clarabel's answer for the SDP of the module doc, as `P_b`.
+fn sdp_candidate(bal: &Balanced, opts: &CertOptions) -> (Option<Vec<f64>>, SolverOutcome) {
+    let n = bal.n;
     let ns = sdp::sym_count(n);
     let tvar = ns;
     let basis: Vec<(usize, Vec<f64>)> = (0..n)
@@ -254,12 +474,11 @@ pub(crate) fn search(ineqs: &[Ineq], n: usize, opts: &CertOptions) -> Found {
                 .collect(),
         },
     ];
-    for q in ineqs {
-        let ab = balance::apply(&q.a, n, &k);
-        let abt = transpose(&ab, n);
+    for (ab, _, s) in &bal.ab {
+        let abt = transpose(ab, n);
         let mut terms: Vec<(usize, Vec<f64>)> = basis
             .iter()
-            .map(|(v, e)| (*v, lyap_term(&ab, &abt, e, q.s, n)))
+            .map(|(v, e)| (*v, lyap_term(ab, &abt, e, *s, n)))
             .collect();
         terms.push((tvar, identity(n, -1.0)));
         blocks.push(Block {
@@ -283,60 +502,78 @@ pub(crate) fn search(ineqs: &[Ineq], n: usize, opts: &CertOptions) -> Found {
     };
     let claimed = matches!(r.status, SolverStatus::Solved | SolverStatus::AlmostSolved);
     if !claimed || r.x.iter().any(|x| !x.is_finite()) {
-        return Found {
-            p: None,
-            margin: None,
-            claimed: false,
-            solver,
-        };
+        return (None, solver);
     }
-    let pb = sdp::sym_value(&r.x, n);
-    let mut p = balance::unmap(&pb, n, &k);
-    // Scale by a power of two so that P >= I with some room (exact in floating point).
-    let lam = min_eig(&p, n);
-    if lam.is_finite() && lam > 0.0 {
-        let e = (1.0 / lam).log2().ceil() as i32 + 1;
-        let f = 2f64.powi(e.clamp(-1000, 1000));
-        p.iter_mut().for_each(|x| *x *= f);
-    }
-    for _ in 0..4 {
-        let Some(pr) = RatMat::from_f64(&p, n) else {
-            break;
-        };
-        if let Some(m) = verify(&pr, ineqs) {
-            return Found {
-                p: Some(pr),
-                margin: Some(m),
-                claimed: true,
-                solver,
-            };
-        }
-        // P - I may have failed only because the float eigenvalue was off: double and retry.
-        p.iter_mut().for_each(|x| *x *= 2.0);
-    }
-    Found {
-        p: RatMat::from_f64(&p, n),
+    (Some(sdp::sym_value(&r.x, n)), solver)
+}
+
+/// Searches a certificate for the given inequalities (common order `n`) as configured, maps
+/// the answer back and verifies it exactly.
+pub(crate) fn search(ineqs: &[Ineq], n: usize, opts: &CertOptions) -> Found {
+    let none = |solver: SolverOutcome, method: Method| Found {
+        p: None,
         margin: None,
+        claimed: false,
+        solver,
+        method,
+    };
+    let Some(bal) = Balanced::new(ineqs, n) else {
+        return none(SolverOutcome::not_run("data not finite"), Method::Sdp);
+    };
+    if opts.search == CertSearch::LyapunovFirst {
+        if let Some(pb) = lyapunov_candidate(&bal) {
+            if let (q, Ok(m)) = finish(&pb, &bal) {
+                return Found {
+                    p: Some(bal.unmap(&q)),
+                    margin: Some(m),
+                    claimed: true,
+                    solver: SolverOutcome::not_run("Lyapunov-equation certificate verified"),
+                    method: Method::Lyapunov,
+                };
+            }
+        }
+    }
+    let (pb, solver) = sdp_candidate(&bal, opts);
+    let Some(pb) = pb else {
+        return none(solver, Method::Sdp);
+    };
+    let (q, r) = finish(&pb, &bal);
+    Found {
+        p: Some(bal.unmap(&q)),
+        margin: r.ok(),
         claimed: true,
         solver,
+        method: Method::Sdp,
     }
 }
 
-fn rows(p: &RatMat) -> Vec<Vec<f64>> {
-    let v = p.to_f64();
-    v.chunks(p.n).map(|r| r.to_vec()).collect()
+fn rows(p: &[f64], n: usize) -> Vec<Vec<f64>> {
+    p.chunks(n).map(|r| r.to_vec()).collect()
 }
 
-fn to_f64(x: &BigRational) -> f64 {
-    super::exact::ratio_to_f64(x)
-}
+const METHOD_SDP: &str = "Clarabel SDP (PSD cone) in balanced coordinates (D = diag of powers \
+of 2), P rounded to a dyadic grid, mapped back exactly, re-verified by exact rational LDL^T";
 
-const METHOD: &str = "Clarabel SDP in balanced coordinates (D = diag of powers of 2), mapped \
-back exactly, re-verified by exact rational LDL^T";
+fn method_name(m: Method, lyap: &str, opts: &CertOptions) -> String {
+    match m {
+        Method::Lyapunov => format!(
+            "Lyapunov equation {lyap} = -I in balanced coordinates (D = diag of powers of 2, \
+Kronecker solve), P rounded to a dyadic grid, mapped back exactly, re-verified by exact \
+rational LDL^T"
+        ),
+        Method::Sdp if opts.search == CertSearch::LyapunovFirst => {
+            format!("{METHOD_SDP} (the Lyapunov-equation candidate was not verified)")
+        }
+        Method::Sdp => METHOD_SDP.into(),
+    }
+}
 
 /// Searches a controller certificate for the sliding surface `a` (`p - 1` coefficients,
 /// `a_1..a_{p-1}`) and the exact `rho_max = e / ((1 + e) T_c)` (1/s). The check is done at
-/// `rho = 0` and at a rational upper bound of `rho_max`, which covers `[0, rho_max]`.
+/// `rho = 0` and at a rational upper bound of `rho_max`, which covers `[0, rho_max]`. The
+/// Lyapunov-equation candidate is the solution at `rho_max`: with `P > 0` it also holds at
+/// `rho = 0` (`A_t(0)^T P + P A_t(0) = -I - 2 rho_max P`). For `p = 2` the problem is `1 x 1`
+/// and the candidate is the analytic `P = 1 / (2 (a_1 - rho_max))`, scaled.
 ///
 /// ```
 /// use ftofc_design_core::certificate::{controller_certificate, CertOptions};
@@ -372,7 +609,7 @@ pub fn controller_certificate(
             alpha: None,
             verified: false,
             vacuous: false,
-            method: METHOD.into(),
+            method: METHOD_SDP.into(),
             solver: SolverOutcome {
                 status: "not run".into(),
                 iterations: 0,
@@ -385,25 +622,29 @@ pub fn controller_certificate(
     let detail = match (&found.margin, found.claimed) {
         (Some(m), _) => format!(
             "P >= I with A_t(rho)^T P + P A_t(rho) <= -alpha I, alpha = {:.4e}, on rho in [0, {:.6}] (exact check)",
-            to_f64(m),
+            m,
             rho_max
         ),
         (None, true) => "solver claimed, not verified: the exact re-check failed".into(),
         (None, false) => format!("no certificate: solver status {}", found.solver.status),
     };
     ControllerCertificate {
-        p: found.p.as_ref().filter(|_| found.claimed).map(rows),
-        alpha: found.margin.as_ref().map(to_f64),
+        p: found
+            .p
+            .as_ref()
+            .filter(|_| found.claimed)
+            .map(|p| rows(p, d)),
+        alpha: found.margin,
         verified: found.margin.is_some(),
         vacuous: false,
-        method: METHOD.into(),
+        method: method_name(found.method, "A_t(rho_max)^T P + P A_t(rho_max)", opts),
         solver: found.solver,
         detail,
     }
 }
 
 /// Upper end for the observer's decay-rate bisection: `-max Re eig(A_o)` (floating point).
-fn decay_upper(a: &[f64], n: usize) -> f64 {
+pub(crate) fn decay_upper(a: &[f64], n: usize) -> f64 {
     let m = faer::Mat::<f64>::from_fn(n, n, |i, j| a[i * n + j]);
     match m.eigenvalues() {
         Ok(ev) => -ev.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max),
@@ -413,7 +654,10 @@ fn decay_upper(a: &[f64], n: usize) -> f64 {
 
 /// Searches an observer certificate (Remark 4) for gains `L` (`p + 1` values) at decay rate
 /// `beta_o` (1/s, the exact `(p + m + 1) e / ((1 + e) T_o)`), and bisects for the largest
-/// certified `beta*`.
+/// certified `beta*`: the bisection steers by floating-point Lyapunov tests (a certificate
+/// exists for `beta` iff `A_o + beta I` is Hurwitz; the test also bounds the condition of
+/// `P_b` by `kappa`), and only its end point is searched as configured and verified exactly
+/// (stepping back towards the last verified rate if that fails).
 ///
 /// ```
 /// use ftofc_design_core::certificate::{observer_certificate, CertOptions};
@@ -425,7 +669,10 @@ fn decay_upper(a: &[f64], n: usize) -> f64 {
 /// ```
 pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> ObserverCertificate {
     let n = l.len();
-    let method = format!("{METHOD}; beta* by {}-step bisection", opts.bisection_steps);
+    let steps = opts.bisection_steps;
+    let bisect = format!(
+        "beta* by {steps}-step bisection on floating-point Lyapunov tests, exactly verified at its end"
+    );
     if n == 0 || l.iter().any(|x| !x.is_finite()) || !beta_o.is_finite() || beta_o < 0.0 {
         return ObserverCertificate {
             p: None,
@@ -433,7 +680,7 @@ pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> Obser
             beta_max: None,
             eps: None,
             verified: false,
-            method,
+            method: format!("{METHOD_SDP}; {bisect}"),
             solver: SolverOutcome {
                 status: "not run".into(),
                 iterations: 0,
@@ -442,7 +689,9 @@ pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> Obser
         };
     }
     let a = companion_observer(l);
-    let beta_up = rational_upper(beta_o).map(|r| to_f64(&r)).unwrap_or(beta_o);
+    let beta_up = rational_upper(beta_o)
+        .map(|r| ratio_to_f64(&r))
+        .unwrap_or(beta_o);
     let at = |beta: f64| {
         search(
             &[Ineq {
@@ -454,34 +703,48 @@ pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> Obser
         )
     };
     let found = at(beta_up);
-    // Bisection for beta*: lo always has a verified certificate (or is None).
+    let k = balance::balance(&a, n);
+    let ab = balance::apply(&a, n, &k);
+    let feasible = |beta: f64| decay_feasible(&ab, n, beta, opts.p_bound);
     let hi0 = decay_upper(&a, n);
-    let mut lo: Option<f64> = if found.margin.is_some() {
+    let lo0 = if found.margin.is_some() {
         Some(beta_up)
-    } else if at(0.0).margin.is_some() {
+    } else if feasible(0.0) {
         Some(0.0)
     } else {
         None
     };
-    if let Some(l0) = lo {
-        if hi0.is_finite() && hi0 > l0 {
-            let (mut l, mut h) = (l0, hi0);
-            for _ in 0..opts.bisection_steps {
-                let mid = 0.5 * (l + h);
-                if at(mid).margin.is_some() {
-                    l = mid;
+    let mut beta_max = None;
+    if let Some(l0) = lo0 {
+        let (mut lo, mut hi) = (l0, hi0);
+        if hi.is_finite() && hi > lo {
+            for _ in 0..steps {
+                let mid = 0.5 * (lo + hi);
+                if feasible(mid) {
+                    lo = mid;
                 } else {
-                    h = mid;
+                    hi = mid;
                 }
             }
-            lo = Some(l);
+        }
+        // exact (and, with CertSearch::Sdp, Clarabel) only at the end point
+        let mut cand = lo;
+        for _ in 0..4 {
+            if cand > l0 && at(cand).margin.is_some() {
+                beta_max = Some(cand);
+                break;
+            }
+            cand = l0 + 0.5 * (cand - l0);
+        }
+        if beta_max.is_none() && (found.margin.is_some() || at(l0).margin.is_some()) {
+            beta_max = Some(l0);
         }
     }
     let detail = match (&found.margin, found.claimed) {
         (Some(m), _) => format!(
             "P >= I with A_o^T P + P A_o + 2 beta_o P <= -eps I, eps = {:.4e} (exact check); beta* >= {:.4} vs beta_o = {:.4}",
-            to_f64(m),
-            lo.unwrap_or(0.0),
+            m,
+            beta_max.unwrap_or(0.0),
             beta_o
         ),
         (None, true) => "solver claimed, not verified: the exact re-check failed".into(),
@@ -491,12 +754,23 @@ pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> Obser
         ),
     };
     ObserverCertificate {
-        p: found.p.as_ref().filter(|_| found.claimed).map(rows),
+        p: found
+            .p
+            .as_ref()
+            .filter(|_| found.claimed)
+            .map(|p| rows(p, n)),
         beta: beta_up,
-        beta_max: lo,
-        eps: found.margin.as_ref().map(to_f64),
+        beta_max,
+        eps: found.margin,
         verified: found.margin.is_some(),
-        method,
+        method: format!(
+            "{}; {bisect}",
+            method_name(
+                found.method,
+                "(A_o + beta_o I)^T P + P (A_o + beta_o I)",
+                opts
+            )
+        ),
         solver: found.solver,
         detail,
     }
@@ -509,7 +783,8 @@ fn flat(p: &[Vec<f64>]) -> Option<(Vec<f64>, usize)> {
 
 /// The Theorem 1 inequalities at both ends of the `rho` range:
 /// `A_t(rho)^T P + P A_t(rho) = C^T P + P C + 2 rho P`, so `rho` enters as the shift `s = 2 rho`,
-/// which `verify` rounds up to a rational (affine in `rho`, so the two ends cover the range).
+/// which the re-check rounds up to a rational (affine in `rho`, so the two ends cover the
+/// range).
 fn controller_ineqs(a: &[f64], rho_max: f64) -> [Ineq; 2] {
     let c = companion_controller(a);
     [
@@ -524,6 +799,22 @@ fn controller_ineqs(a: &[f64], rho_max: f64) -> [Ineq; 2] {
     ]
 }
 
+/// Re-checks a reported `P` (original coordinates) exactly against the inequalities.
+fn verify_reported(p: &[Vec<f64>], ineqs: &[Ineq]) -> Option<f64> {
+    let (pf, n) = flat(p)?;
+    if pf.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    let bal = Balanced::new(ineqs, n)?;
+    // P_b = D P D is exact (powers of two), and the balanced check is congruent to the
+    // original one.
+    let pb = bal.map(&pf);
+    if bal.unmap(&pb) != pf {
+        return None;
+    }
+    verify_balanced(&pb, &bal).ok()
+}
+
 /// Re-verifies a controller certificate from its reported numbers alone: exact check that
 /// `P - I > 0` and `-(A_t(rho)^T P + P A_t(rho))` is positive definite at `rho = 0` and at a
 /// rational upper bound of `rho_max`. Returns the verified `alpha` (`>= 0`), `None` if the
@@ -536,27 +827,24 @@ fn controller_ineqs(a: &[f64], rho_max: f64) -> [Ineq; 2] {
 /// assert!(verify_controller(&[vec![0.5]], &[1.0], 0.5).is_none()); // P >= I fails
 /// ```
 pub fn verify_controller(p: &[Vec<f64>], a: &[f64], rho_max: f64) -> Option<f64> {
-    let (pf, n) = flat(p)?;
-    if n != a.len() || n == 0 {
+    if p.len() != a.len() || a.is_empty() || !rho_max.is_finite() {
         return None;
     }
-    let pr = RatMat::from_f64(&pf, n)?;
-    let ineqs = controller_ineqs(a, rho_max);
-    verify(&pr, &ineqs).map(|m| to_f64(&m))
+    verify_reported(p, &controller_ineqs(a, rho_max))
 }
 
 /// Re-verifies an observer certificate: exact check that `P - I > 0` and
 /// `-(A_o^T P + P A_o + 2 beta P)` is positive definite (`beta` rounded up). Returns the
 /// verified `eps`.
 pub fn verify_observer(p: &[Vec<f64>], l: &[f64], beta: f64) -> Option<f64> {
-    let (pf, n) = flat(p)?;
-    if n != l.len() || n == 0 {
+    if p.len() != l.len() || l.is_empty() || !beta.is_finite() {
         return None;
     }
-    let pr = RatMat::from_f64(&pf, n)?;
-    let ineqs = [Ineq {
-        a: companion_observer(l),
-        s: 2.0 * beta,
-    }];
-    verify(&pr, &ineqs).map(|m| to_f64(&m))
+    verify_reported(
+        p,
+        &[Ineq {
+            a: companion_observer(l),
+            s: 2.0 * beta,
+        }],
+    )
 }

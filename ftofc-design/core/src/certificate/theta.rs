@@ -11,16 +11,28 @@
 //! `gamma >= c^T P^{-1} c` (Schur complement, at `rho = 0` and `rho = rho_max`; the bound is
 //! convex in `rho`) for fixed `lambda` and line-search `lambda` in `(0, 2 beta*)`.
 //!
+//! For fixed `lambda` (with `b b^T / lambda` the input term, `X = P^{-1}`) the LMI reads
+//! `(A_o + lambda/2 I) X + X (A_o + lambda/2 I)^T + b b^T / lambda < 0`, and every feasible `X`
+//! dominates the solution `X_0` of the Lyapunov equation with equality, so `X_0` is the minimal
+//! ellipsoid and `max_c c^T X_0 c` is the SDP's optimum for that `lambda`. The line search
+//! therefore uses Lyapunov solves; the certificate at the chosen `lambda` is `P = X^{-1}` for a
+//! slightly enlarged right-hand side (strictness), or, when that fails the exact re-check or with
+//! [`CertSearch::Sdp`], Clarabel's solution of the SDP at that `lambda`. Either is re-verified
+//! exactly (in balanced coordinates, exactly congruent to the original ones).
+//!
 //! What it decides: the reported `bound` holds for `t >= T_o` once `e` is in the ellipsoid
 //! (always asymptotically, `limsup |E| <= bound`); `theta` passes when `theta > bound`.
 
 use super::balance;
-use super::exact::{ratio_to_f64, rational, rational_upper, RatMat};
-use super::lyap::{companion_observer, min_eig, CertOptions, SolverOutcome};
+use super::dyadic::{ceil_bits, truncate_bits, DyadicMat};
+use super::exact::{ratio_to_f64, rational_upper};
+use super::lyap::{
+    companion_observer, decay_upper, round_grid, CertOptions, CertSearch, SolverOutcome,
+};
+use super::lyapeq;
 use super::sdp::{self, Block, LmiProblem};
 use clarabel::solver::SolverStatus;
-use num_rational::BigRational;
-use num_traits::{One, Zero};
+use num_bigint::BigInt;
 use serde::Serialize;
 
 /// Result of [`theta_bound`].
@@ -40,7 +52,10 @@ pub struct ThetaBound {
     pub verified: bool,
     /// `Some(theta > bound)` when `sigma_S` is given and the bound is verified.
     pub passes: Option<bool>,
-    /// Clarabel's answer at the chosen `lambda`.
+    /// How the ellipsoid was found (Lyapunov equation or Clarabel SDP) and checked.
+    pub method: String,
+    /// Clarabel's answer at the chosen `lambda` (`not run` when the Lyapunov-equation
+    /// ellipsoid was verified).
     pub solver: SolverOutcome,
     /// One line for the report.
     pub detail: String,
@@ -74,21 +89,68 @@ pub fn error_functional(a: &[f64], k2: f64, rho: f64) -> Vec<f64> {
     c
 }
 
-struct Attempt {
-    gamma: f64,
-    p: Vec<f64>,
-    status: SolverStatus,
-    iterations: u32,
+/// The problem in balanced coordinates: `A_b = D^{-1} A_o D`, `b_b = D^{-1} e_n`, `c_b = D c`.
+struct Setup {
+    n: usize,
+    k: Vec<i32>,
+    ab: Vec<f64>,
+    bb: Vec<f64>,
+    cbs: Vec<Vec<f64>>,
 }
 
-/// Minimizes `gamma` for fixed `lambda` in balanced coordinates; returns `P` mapped back.
-fn solve_fixed(a: &[f64], cs: &[Vec<f64>], lambda: f64, k: &[i32], margin: f64) -> Attempt {
-    let n = cs[0].len();
+impl Setup {
+    fn new(ao: &[f64], cs: &[Vec<f64>], n: usize) -> Self {
+        let k = balance::balance(ao, n);
+        let ab = balance::apply(ao, n, &k);
+        let bb = (0..n)
+            .map(|i| if i + 1 == n { 2f64.powi(-k[i]) } else { 0.0 })
+            .collect();
+        let cbs = cs
+            .iter()
+            .map(|c| (0..n).map(|i| c[i] * 2f64.powi(k[i])).collect())
+            .collect();
+        Self { n, k, ab, bb, cbs }
+    }
+
+    /// `X` with `(A_b + lambda/2 I) X + X (A_b + lambda/2 I)^T = -(b b^T / lambda + w I)`,
+    /// `w = eps |b|^2 / lambda`.
+    fn ellipsoid(&self, lambda: f64, eps: f64) -> Option<Vec<f64>> {
+        let n = self.n;
+        let mut f = self.ab.clone();
+        for i in 0..n {
+            f[i * n + i] += 0.5 * lambda;
+        }
+        let b2: f64 = self.bb.iter().map(|x| x * x).sum();
+        let mut r = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                r[i * n + j] = -self.bb[i] * self.bb[j] / lambda;
+            }
+            r[i * n + i] -= eps * b2 / lambda;
+        }
+        lyapeq::lyap(&f, &r, n)
+    }
+
+    /// `max_c c^T X c`.
+    fn gamma(&self, x: &[f64]) -> f64 {
+        let n = self.n;
+        self.cbs
+            .iter()
+            .map(|c| {
+                (0..n)
+                    .map(|i| c[i] * (0..n).map(|j| x[i * n + j] * c[j]).sum::<f64>())
+                    .sum::<f64>()
+            })
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+}
+
+/// Minimizes `gamma` for fixed `lambda` with Clarabel, in balanced coordinates; returns
+/// `(P_b, gamma)` when the solver claims an answer.
+fn solve_fixed(s: &Setup, lambda: f64, margin: f64) -> (Option<(Vec<f64>, f64)>, SolverOutcome) {
+    let n = s.n;
     let m = n + 1;
-    let ab = balance::apply(a, n, k);
-    let bb: Vec<f64> = (0..n)
-        .map(|i| if i + 1 == n { 2f64.powi(-k[i]) } else { 0.0 })
-        .collect();
+    let (ab, bb) = (&s.ab, &s.bb);
     let ns = sdp::sym_count(n);
     let gvar = ns;
     let basis: Vec<(usize, usize, usize)> = (0..n)
@@ -107,11 +169,11 @@ fn solve_fixed(a: &[f64], cs: &[Vec<f64>], lambda: f64, k: &[i32], margin: f64) 
         let mut f = vec![0.0; m * m];
         for r in 0..n {
             for c in 0..n {
-                let mut s = lambda * e[r * n + c];
+                let mut acc = lambda * e[r * n + c];
                 for t in 0..n {
-                    s += ab[t * n + r] * e[t * n + c] + e[r * n + t] * ab[t * n + c];
+                    acc += ab[t * n + r] * e[t * n + c] + e[r * n + t] * ab[t * n + c];
                 }
-                f[r * m + c] = -s;
+                f[r * m + c] = -acc;
             }
             let eb: f64 = (0..n).map(|t| e[r * n + t] * bb[t]).sum();
             f[r * m + n] = -eb;
@@ -120,9 +182,8 @@ fn solve_fixed(a: &[f64], cs: &[Vec<f64>], lambda: f64, k: &[i32], margin: f64) 
         terms.push((v, f));
     }
     let mut blocks = vec![Block { dim: m, f0, terms }];
-    // Schur blocks [[gamma, c_b^T], [c_b, P_b]] - margin I >= 0, c_b = D c.
-    for c in cs {
-        let cb: Vec<f64> = (0..n).map(|i| c[i] * 2f64.powi(k[i])).collect();
+    // Schur blocks [[gamma, c_b^T], [c_b, P_b]] - margin I >= 0.
+    for cb in &s.cbs {
         let mut f0 = vec![0.0; m * m];
         for i in 0..n {
             f0[i + 1] = cb[i];
@@ -152,63 +213,90 @@ fn solve_fixed(a: &[f64], cs: &[Vec<f64>], lambda: f64, k: &[i32], margin: f64) 
     });
     let ok = matches!(r.status, SolverStatus::Solved | SolverStatus::AlmostSolved)
         && r.x.iter().all(|x| x.is_finite());
-    let p = balance::unmap(&sdp::sym_value(&r.x, n), n, k);
-    Attempt {
-        gamma: if ok { r.x[gvar] } else { f64::INFINITY },
-        p,
-        status: r.status,
+    let out = SolverOutcome {
+        status: format!("{:?}", r.status),
         iterations: r.iterations,
-    }
+    };
+    (ok.then(|| (sdp::sym_value(&r.x, n), r.x[gvar])), out)
 }
 
-/// Exact check of the ellipsoid LMI (strict) and of `c^T P^{-1} c < gamma` for each `c`
-/// (via `[[gamma, c^T], [c, P]] > 0`). Returns the verified `gamma` (the smallest of a few
-/// candidates above the solver's value that passes).
-fn verify(a: &[f64], cs: &[Vec<f64>], lambda: f64, p: &[f64], gamma: f64) -> Option<BigRational> {
-    let n = cs[0].len();
+/// Exact check, in balanced coordinates, of the ellipsoid LMI (strict) and of
+/// `c^T P^{-1} c < gamma` for each `c` (via `[[gamma, c^T], [c, P]] > 0`). Returns the verified
+/// `gamma` (the smallest of a few candidates above the floating-point value that passes).
+fn verify(s: &Setup, lambda: f64, pb: &[f64], gamma: f64) -> Option<f64> {
+    let n = s.n;
     let m = n + 1;
-    let pr = RatMat::from_f64(p, n)?;
-    let ar = RatMat::from_f64(a, n)?;
-    let lam = rational(lambda)?;
-    let one = BigRational::one();
-    let lyap = ar
-        .transpose()
-        .mul(&pr)
-        .add_scaled(&one, &pr.mul(&ar))
-        .add_scaled(&lam, &pr);
-    // -[[lyap, P b], [b^T P, -lambda]] > 0, b = e_n
-    let mut big = vec![BigRational::zero(); m * m];
-    for i in 0..n {
-        for j in 0..n {
-            big[i * m + j] = -lyap.at(i, j).clone();
+    let pr = DyadicMat::from_f64(pb, n)?;
+    let ar = DyadicMat::from_f64(&s.ab, n)?;
+    let y = pr.mul(&ar);
+    let lyap = y.transpose().add_scaled(1.0, &y)?.add_scaled(lambda, &pr)?;
+    let kb = -(s.k[n - 1] as i64); // b_b = 2^{-k_n} e_n
+    let (lm, le) = super::dyadic::decode(lambda)?;
+    // -[[lyap, P b], [b^T P, -lambda]] > 0
+    let mut parts = Vec::with_capacity(m * m);
+    for i in 0..m {
+        for j in 0..m {
+            parts.push(match (i < n, j < n) {
+                (true, true) => (-&lyap.m[i * n + j], lyap.e),
+                (true, false) => (-&pr.m[i * n + n - 1], pr.e + kb),
+                (false, true) => (-&pr.m[j * n + n - 1], pr.e + kb),
+                (false, false) => (BigInt::from(lm), le),
+            });
         }
-        big[i * m + n] = -pr.at(i, n - 1).clone();
-        big[n * m + i] = -pr.at(i, n - 1).clone();
     }
-    big[m * m - 1] = lam;
-    if !(RatMat { n: m, a: big }).is_positive_definite() {
+    if !DyadicMat::from_parts(m, parts).is_positive_definite() {
         return None;
     }
+    let cparts: Vec<Vec<(BigInt, i64)>> = s
+        .cbs
+        .iter()
+        .map(|c| {
+            c.iter()
+                .map(|&x| super::dyadic::decode(x).map(|(a, e)| (BigInt::from(a), e)))
+                .collect::<Option<Vec<_>>>()
+        })
+        .collect::<Option<Vec<_>>>()?;
     for f in [1.0 + 1e-9, 1.0 + 1e-6, 1.0 + 1e-3, 1.1, 2.0] {
-        let g = rational(gamma * f)?;
-        let all = cs.iter().all(|c| {
-            let mut s = vec![BigRational::zero(); m * m];
-            s[0] = g.clone();
-            for i in 0..n {
-                let ci = rational(c[i]).unwrap_or_default();
-                s[i + 1] = ci.clone();
-                s[(i + 1) * m] = ci;
-                for j in 0..n {
-                    s[(i + 1) * m + j + 1] = pr.at(i, j).clone();
+        let g = ceil_bits(gamma * f, 30);
+        let (gm, ge) = super::dyadic::decode(g)?;
+        let all = cparts.iter().all(|c| {
+            let mut parts = Vec::with_capacity(m * m);
+            for i in 0..m {
+                for j in 0..m {
+                    parts.push(match (i, j) {
+                        (0, 0) => (BigInt::from(gm), ge),
+                        (0, j) => c[j - 1].clone(),
+                        (i, 0) => c[i - 1].clone(),
+                        (i, j) => (pr.m[(i - 1) * n + j - 1].clone(), pr.e),
+                    });
                 }
             }
-            RatMat { n: m, a: s }.is_positive_definite()
+            DyadicMat::from_parts(m, parts).is_positive_definite()
         });
         if all {
             return Some(g);
         }
     }
     None
+}
+
+/// Rounds a candidate `P_b` (coarse grid first) and verifies it exactly.
+fn verify_rounded(s: &Setup, lambda: f64, pb: &[f64], gamma: f64) -> Option<f64> {
+    [40, 53]
+        .iter()
+        .find_map(|&bits| verify(s, lambda, &round_grid(pb, s.n, bits), gamma))
+}
+
+/// The Lyapunov-equation ellipsoid at `lambda`, exactly verified: `P_b = X^{-1}` for a few
+/// strictness margins `eps`.
+fn lyapunov_ellipsoid(s: &Setup, lambda: f64) -> Option<f64> {
+    let n = s.n;
+    [1e-9, 1e-6, 1e-3].iter().find_map(|&eps| {
+        let x = s.ellipsoid(lambda, eps)?;
+        let l = lyapeq::cholesky(&x, n)?;
+        let pb = lyapeq::spd_inverse(&l, n);
+        verify_rounded(s, lambda, &pb, s.gamma(&x))
+    })
 }
 
 /// Bounds the error terms under the sup in eq. (45) for observer gains `L`, surface `a`,
@@ -239,6 +327,7 @@ pub fn theta_bound(
         lambda: None,
         verified: false,
         passes: None,
+        method: "invariant ellipsoid (not searched)".into(),
         solver: SolverOutcome {
             status: "not run".into(),
             iterations: 0,
@@ -262,12 +351,7 @@ pub fn theta_bound(
         }
     }
     let ao = companion_observer(l);
-    let beta = {
-        let m = faer::Mat::<f64>::from_fn(n, n, |i, j| ao[i * n + j]);
-        m.eigenvalues()
-            .map(|ev| -ev.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max))
-            .unwrap_or(f64::NAN)
-    };
+    let beta = decay_upper(&ao, n);
     if !(beta.is_finite() && beta > 0.0) {
         return fail("A_o is not Hurwitz: no invariant ellipsoid".into());
     }
@@ -278,17 +362,23 @@ pub fn theta_bound(
         error_functional(a, k2, 0.0),
         error_functional(a, k2, rho_up),
     ];
-    let k = balance::balance(&ao, n);
-    let margin = opts.margin_min;
-    // Golden-section search on lambda in (0, 2 beta).
-    let eval = |lam: f64| solve_fixed(&ao, &cs, lam, &k, margin);
+    let setup = Setup::new(&ao, &cs, n);
+    // Golden-section search on lambda in (0, 2 beta) with the minimal ellipsoid per lambda.
+    let eval = |lam: f64| {
+        setup
+            .ellipsoid(lam, 0.0)
+            .filter(|x| lyapeq::cholesky(x, n).is_some())
+            .map(|x| setup.gamma(&x))
+            .filter(|g| g.is_finite())
+            .unwrap_or(f64::INFINITY)
+    };
     let (mut lo, mut hi) = (0.02 * beta, 1.98 * beta);
     let phi = 0.5 * (5f64.sqrt() - 1.0);
     let mut x1 = hi - phi * (hi - lo);
     let mut x2 = lo + phi * (hi - lo);
     let (mut f1, mut f2) = (eval(x1), eval(x2));
-    for _ in 0..14 {
-        if f1.gamma <= f2.gamma {
+    for _ in 0..GOLDEN_STEPS {
+        if f1 <= f2 {
             hi = x2;
             x2 = x1;
             f2 = f1;
@@ -302,33 +392,57 @@ pub fn theta_bound(
             f2 = eval(x2);
         }
     }
-    let (lam, best) = if f1.gamma <= f2.gamma {
-        (x1, f1)
-    } else {
-        (x2, f2)
-    };
-    let solver = SolverOutcome {
-        status: format!("{:?}", best.status),
-        iterations: best.iterations,
-    };
-    let _ = min_eig;
-    if !best.gamma.is_finite() {
-        return ThetaBound {
-            solver,
-            ..fail("no invariant ellipsoid found by the solver".into())
-        };
+    // a short dyadic lambda keeps the exact check small (any lambda in (0, 2 beta) is valid)
+    let lam = truncate_bits(if f1 <= f2 { x1 } else { x2 }, 20);
+    let lyap_method = format!(
+        "invariant ellipsoid P = X^-1, (A_o + lambda/2 I) X + X (A_o + lambda/2 I)^T = -(b b^T / lambda + w I) \
+(Lyapunov equation in balanced coordinates, the minimal ellipsoid for this lambda), lambda by \
+{}-point golden-section search, re-verified by exact rational LDL^T",
+        GOLDEN_STEPS + 2
+    );
+    let sdp_method = format!(
+        "invariant ellipsoid by Clarabel SDP at lambda from a {}-point golden-section search \
+(Lyapunov equations), re-verified by exact rational LDL^T",
+        GOLDEN_STEPS + 2
+    );
+    let mut verified = None;
+    let mut method = lyap_method;
+    let mut solver = SolverOutcome::not_run("Lyapunov-equation ellipsoid verified");
+    if opts.search == CertSearch::LyapunovFirst {
+        verified = lyapunov_ellipsoid(&setup, lam);
     }
-    let Some(g) = verify(&ao, &cs, lam, &best.p, best.gamma) else {
-        return ThetaBound {
-            solver,
-            lambda: Some(lam),
-            ..fail("solver claimed, not verified: the exact re-check failed".into())
+    if verified.is_none() {
+        let (ans, out) = solve_fixed(&setup, lam, opts.margin_min);
+        solver = out;
+        method = if opts.search == CertSearch::LyapunovFirst {
+            format!("{sdp_method} (the Lyapunov-equation ellipsoid was not verified)")
+        } else {
+            sdp_method
         };
+        let Some((pb, g)) = ans else {
+            return ThetaBound {
+                solver,
+                method,
+                lambda: Some(lam),
+                ..fail("no invariant ellipsoid found by the solver".into())
+            };
+        };
+        verified = verify_rounded(&setup, lam, &pb, g);
+        if verified.is_none() {
+            return ThetaBound {
+                solver,
+                method,
+                lambda: Some(lam),
+                ..fail("solver claimed, not verified: the exact re-check failed".into())
+            };
+        }
+    }
+    let Some(g) = verified else {
+        return fail("no invariant ellipsoid".into());
     };
     // sqrt(gamma), rounded up
     let per = {
-        let gf = ratio_to_f64(&g);
-        let r = gf.sqrt();
+        let r = g.sqrt();
         r * (1.0 + 1e-12) + f64::MIN_POSITIVE
     };
     let bound = sigma_s.map(|s| s * per);
@@ -348,7 +462,11 @@ pub fn theta_bound(
         lambda: Some(lam),
         verified: true,
         passes,
+        method,
         solver,
         detail,
     }
 }
+
+/// Golden-section steps of the `lambda` line search (each one Lyapunov solve).
+const GOLDEN_STEPS: usize = 22;

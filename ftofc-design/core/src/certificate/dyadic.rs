@@ -1,0 +1,362 @@
+//! Exact matrices of dyadic rationals (`m * 2^e`, `m` an integer), the fast form of the exact
+//! re-check.
+//!
+//! Every finite `f64` is a dyadic rational, and sums and products of dyadic rationals stay
+//! dyadic, so the inequalities of a certificate (built from `f64` data and an `f64` matrix `P`)
+//! can be evaluated exactly on integer matrices with one common power-of-two exponent: no
+//! rational normalization (gcd) anywhere. Positive definiteness of the integer matrix (the
+//! exponent is a positive factor) is decided by fraction-free `L D L^T` elimination (Bareiss):
+//! its pivots are the leading principal minors, so this is Sylvester's criterion, exactly.
+
+use num_bigint::BigInt;
+use num_traits::{One, Signed, Zero};
+
+/// A dense row-major square matrix with entries `m[k] * 2^e` (exact).
+#[derive(Clone, Debug, PartialEq)]
+pub struct DyadicMat {
+    /// Order `n`.
+    pub n: usize,
+    /// Integer mantissas, row-major, `n * n`.
+    pub m: Vec<BigInt>,
+    /// The common binary exponent.
+    pub e: i64,
+}
+
+/// `x = mant * 2^exp` exactly, `mant` odd (or `(0, 0)` for zero); `None` for NaN or infinity.
+///
+/// ```
+/// use ftofc_design_core::certificate::dyadic::decode;
+/// assert_eq!(decode(0.75), Some((3, -2)));
+/// assert_eq!(decode(-12.0), Some((-3, 2)));
+/// assert_eq!(decode(0.0), Some((0, 0)));
+/// assert!(decode(f64::INFINITY).is_none());
+/// ```
+pub fn decode(x: f64) -> Option<(i64, i64)> {
+    if !x.is_finite() {
+        return None;
+    }
+    if x == 0.0 {
+        return Some((0, 0));
+    }
+    let bits = x.to_bits();
+    let field = ((bits >> 52) & 0x7ff) as i64;
+    let frac = (bits & ((1u64 << 52) - 1)) as i64;
+    let (mut mant, mut exp) = if field == 0 {
+        (frac, -1074)
+    } else {
+        (frac | (1i64 << 52), field - 1075)
+    };
+    let tz = mant.trailing_zeros() as i64;
+    mant >>= tz;
+    exp += tz;
+    Some((if x < 0.0 { -mant } else { mant }, exp))
+}
+
+/// `x` rounded towards zero to `bits` significant bits (exact dyadic, fewer bits for the
+/// exact arithmetic that follows).
+pub fn truncate_bits(x: f64, bits: u32) -> f64 {
+    match decode(x) {
+        Some((m, e)) if m != 0 => {
+            let len = 64 - m.unsigned_abs().leading_zeros();
+            if len <= bits {
+                x
+            } else {
+                let drop = len - bits;
+                let mm = (m.unsigned_abs() >> drop) as f64 * 2f64.powi((e + drop as i64) as i32);
+                if m < 0 {
+                    -mm
+                } else {
+                    mm
+                }
+            }
+        }
+        _ => x,
+    }
+}
+
+/// The smallest dyadic `>= x` with at most `bits` significant bits (exact).
+///
+/// ```
+/// use ftofc_design_core::certificate::dyadic::ceil_bits;
+/// let u = ceil_bits(0.1, 12);
+/// assert!(u >= 0.1 && u < 0.1 * (1.0 + 2f64.powi(-10)));
+/// assert_eq!(ceil_bits(-0.1, 12), ftofc_design_core::certificate::dyadic::truncate_bits(-0.1, 12));
+/// ```
+pub fn ceil_bits(x: f64, bits: u32) -> f64 {
+    let t = truncate_bits(x, bits);
+    if t >= x || x < 0.0 {
+        return t;
+    }
+    // t < x, both positive: add one unit in the last kept place
+    match decode(t) {
+        Some((m, e)) if m != 0 => {
+            let len = 64 - m.unsigned_abs().leading_zeros();
+            let unit = 2f64.powi((e - (bits as i64 - len as i64)) as i32);
+            t + unit
+        }
+        _ => x,
+    }
+}
+
+impl DyadicMat {
+    /// From `(mantissa, exponent)` entries, row-major; the common exponent is the smallest one.
+    pub fn from_parts(n: usize, parts: Vec<(BigInt, i64)>) -> Self {
+        let e = parts
+            .iter()
+            .filter(|(m, _)| !m.is_zero())
+            .map(|(_, e)| *e)
+            .min()
+            .unwrap_or(0);
+        let m = parts
+            .into_iter()
+            .map(|(m, ei)| {
+                if m.is_zero() {
+                    m
+                } else {
+                    m << ((ei - e) as usize)
+                }
+            })
+            .collect();
+        Self { n, m, e }
+    }
+
+    /// The exact image of a row-major `f64` matrix; `None` when an entry is not finite or the
+    /// length is not `n * n`.
+    pub fn from_f64(a: &[f64], n: usize) -> Option<Self> {
+        if a.len() != n * n {
+            return None;
+        }
+        let parts = a
+            .iter()
+            .map(|&x| decode(x).map(|(m, e)| (BigInt::from(m), e)))
+            .collect::<Option<Vec<_>>>()?;
+        Some(Self::from_parts(n, parts))
+    }
+
+    /// `diag(d)` exactly.
+    pub fn diag(d: &[f64]) -> Option<Self> {
+        let n = d.len();
+        let mut a = vec![0.0; n * n];
+        for (i, x) in d.iter().enumerate() {
+            a[i * n + i] = *x;
+        }
+        Self::from_f64(&a, n)
+    }
+
+    /// Entry `(i, j)` as `(mantissa, exponent)`.
+    pub fn part(&self, i: usize, j: usize) -> (BigInt, i64) {
+        (self.m[i * self.n + j].clone(), self.e)
+    }
+
+    /// The transpose.
+    pub fn transpose(&self) -> Self {
+        let n = self.n;
+        let m = (0..n * n)
+            .map(|k| self.m[(k % n) * n + k / n].clone())
+            .collect();
+        Self { n, m, e: self.e }
+    }
+
+    /// `self * other`.
+    pub fn mul(&self, other: &Self) -> Self {
+        let n = self.n;
+        let mut m = vec![BigInt::zero(); n * n];
+        for i in 0..n {
+            for k in 0..n {
+                let x = &self.m[i * n + k];
+                if x.is_zero() {
+                    continue;
+                }
+                for j in 0..n {
+                    let y = &other.m[k * n + j];
+                    if !y.is_zero() {
+                        m[i * n + j] += x * y;
+                    }
+                }
+            }
+        }
+        Self {
+            n,
+            m,
+            e: self.e + other.e,
+        }
+    }
+
+    /// `self + s * other`, `s` a finite `f64` (exact); `None` when `s` is not finite.
+    pub fn add_scaled(&self, s: f64, other: &Self) -> Option<Self> {
+        let (sm, se) = decode(s)?;
+        let sm = BigInt::from(sm);
+        let oe = other.e + se;
+        let e = self.e.min(oe);
+        let (ls, lo) = ((self.e - e) as usize, (oe - e) as usize);
+        let m = self
+            .m
+            .iter()
+            .zip(&other.m)
+            .map(|(x, y)| (x << ls) + ((&sm * y) << lo))
+            .collect();
+        Some(Self { n: self.n, m, e })
+    }
+
+    /// `s * self`, `s` a finite `f64` (exact).
+    pub fn scale(&self, s: f64) -> Option<Self> {
+        let (sm, se) = decode(s)?;
+        let sm = BigInt::from(sm);
+        Some(Self {
+            n: self.n,
+            m: self.m.iter().map(|x| x * &sm).collect(),
+            e: self.e + se,
+        })
+    }
+
+    /// True when the matrix is exactly symmetric.
+    pub fn is_symmetric(&self) -> bool {
+        let n = self.n;
+        (0..n).all(|i| (0..i).all(|j| self.m[i * n + j] == self.m[j * n + i]))
+    }
+
+    /// Entries as `f64` (nearest-ish), row-major; for choosing what to verify, never a
+    /// decision.
+    pub fn to_f64(&self) -> Vec<f64> {
+        use num_traits::ToPrimitive;
+        self.m
+            .iter()
+            .map(|x| {
+                let bits = x.bits() as i64;
+                let shift = (bits - 60).max(0);
+                let top = (x >> (shift as usize)).to_f64().unwrap_or(0.0);
+                let e = self.e + shift;
+                top * 2f64.powi(e.clamp(-1100, 1100) as i32)
+            })
+            .collect()
+    }
+
+    /// Exact decision: symmetric and positive definite (Sylvester's criterion by Bareiss
+    /// fraction-free elimination: pivot `k` is the leading principal minor of order `k + 1`).
+    ///
+    /// ```
+    /// use ftofc_design_core::certificate::dyadic::DyadicMat;
+    /// let a = DyadicMat::from_f64(&[2.0, -1.0, -1.0, 2.0], 2).unwrap();
+    /// assert!(a.is_positive_definite());
+    /// let b = DyadicMat::from_f64(&[1.0, 2.0, 2.0, 1.0], 2).unwrap();
+    /// assert!(!b.is_positive_definite());
+    /// ```
+    pub fn is_positive_definite(&self) -> bool {
+        if !self.is_symmetric() {
+            return false;
+        }
+        let n = self.n;
+        // Drop the common power of two of the mantissas (a positive factor).
+        let tz = self
+            .m
+            .iter()
+            .filter_map(|x| x.trailing_zeros())
+            .min()
+            .unwrap_or(0) as usize;
+        let mut a: Vec<BigInt> = self.m.iter().map(|x| x >> tz).collect();
+        let mut prev = BigInt::one();
+        for k in 0..n {
+            let piv = a[k * n + k].clone();
+            if !piv.is_positive() {
+                return false;
+            }
+            for i in k + 1..n {
+                for j in k + 1..=i {
+                    let num = &piv * &a[i * n + j] - &a[i * n + k] * &a[j * n + k];
+                    // exact division (Sylvester's identity)
+                    debug_assert!((&num % &prev).is_zero());
+                    a[i * n + j] = num / &prev;
+                }
+            }
+            prev = piv;
+        }
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::certificate::exact::RatMat;
+
+    #[test]
+    fn decode_is_exact() {
+        for x in [
+            1.0,
+            -0.1,
+            3.3e-300,
+            5e-324,
+            1.7e308,
+            123.456,
+            -2.0f64.powi(-60),
+        ] {
+            let (m, e) = decode(x).unwrap();
+            let h = (e / 2) as i32;
+            assert_eq!(m as f64 * 2f64.powi(h) * 2f64.powi(e as i32 - h), x, "{x}");
+            assert!(m % 2 != 0);
+        }
+        assert_eq!(truncate_bits(0.1, 53), 0.1);
+        let t = truncate_bits(0.1, 10);
+        assert!(t <= 0.1 && t > 0.1 * (1.0 - 2f64.powi(-9)));
+    }
+
+    #[test]
+    fn agrees_with_rational_ldlt_and_minors() {
+        // Pseudo-random symmetric matrices, compared with the rational L D L^T decision.
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let mut agree = 0;
+        for n in 1..=6 {
+            for _ in 0..20 {
+                let mut a = vec![0.0; n * n];
+                for i in 0..n {
+                    for j in 0..=i {
+                        let v = next() * 2f64.powi((next() * 20.0) as i32);
+                        a[i * n + j] = v;
+                        a[j * n + i] = v;
+                    }
+                    a[i * n + i] += 0.6 * next().abs() * n as f64;
+                }
+                let d = DyadicMat::from_f64(&a, n).unwrap();
+                let r = RatMat::from_f64(&a, n).unwrap();
+                assert_eq!(d.is_positive_definite(), r.is_positive_definite(), "{a:?}");
+                agree += 1;
+            }
+        }
+        assert_eq!(agree, 120);
+        // Hilbert-like exact edge: [[1, 1/2], [1/2, 1/4]] is singular, not PD.
+        let s = DyadicMat::from_f64(&[1.0, 0.5, 0.5, 0.25], 2).unwrap();
+        assert!(!s.is_positive_definite());
+        // a perturbation by one ulp makes it PD
+        let s = DyadicMat::from_f64(&[1.0, 0.5, 0.5, 0.25 + 2f64.powi(-54)], 2).unwrap();
+        assert!(s.is_positive_definite());
+    }
+
+    #[test]
+    fn products_and_sums_are_exact() {
+        let a = DyadicMat::from_f64(&[0.1, 3.0, -2.5, 1e-20], 2).unwrap();
+        let b = DyadicMat::from_f64(&[7.0, 0.3, 1e10, -1.0], 2).unwrap();
+        let ra = RatMat::from_f64(&[0.1, 3.0, -2.5, 1e-20], 2).unwrap();
+        let rb = RatMat::from_f64(&[7.0, 0.3, 1e10, -1.0], 2).unwrap();
+        let to_rat = |d: &DyadicMat| {
+            let a =
+                d.m.iter()
+                    .map(|x| {
+                        let two = num_rational::BigRational::from_integer(BigInt::from(2));
+                        num_rational::BigRational::from_integer(x.clone()) * two.pow(d.e as i32)
+                    })
+                    .collect();
+            RatMat { n: d.n, a }
+        };
+        assert_eq!(to_rat(&a.mul(&b)), ra.mul(&rb));
+        let s = a.add_scaled(-0.75, &b).unwrap();
+        let rs = ra.add_scaled(&crate::certificate::exact::rational(-0.75).unwrap(), &rb);
+        assert_eq!(to_rat(&s), rs);
+        assert_eq!(to_rat(&a.transpose()), ra.transpose());
+    }
+}
