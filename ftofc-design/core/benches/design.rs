@@ -1,12 +1,14 @@
 //! `design` for p = 1, 2, 4, 8: the exact checks only (spec already parsed; placement, exact
 //! Routh-Hurwitz bounds, gain derivation and its symbolic proof, eigenvalue cross-checks, the
-//! Euler discretization check), and the full design with certificates for p = 2 and 8.
+//! Euler discretization check), and the full design with certificates for p = 2 and 8, both
+//! with the default search (Lyapunov equation first) and with the Clarabel SDP only.
 //! Run: `cargo bench -p ftofc-design-core --bench design`.
 
 // `criterion_group!` defines an undocumented public function.
 #![allow(missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use ftofc_design_core::certificate::{CertOptions, CertSearch};
 use ftofc_design_core::{design_with, parse_spec, DesignOptions};
 use std::hint::black_box;
 
@@ -35,11 +37,25 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("design+certificates");
     group.sample_size(10);
     let full = DesignOptions::default();
+    let sdp = DesignOptions {
+        cert: CertOptions {
+            search: CertSearch::Sdp,
+            ..CertOptions::default()
+        },
+        ..DesignOptions::default()
+    };
     for p in [2usize, 8] {
         let parsed = parse_spec(&spec(p), "bench").expect("valid bench spec");
-        group.bench_function(format!("p={p}"), |b| {
-            b.iter(|| design_with(black_box(&parsed), &full).expect("designs"))
-        });
+        for (name, opts) in [("", &full), ("sdp/", &sdp)] {
+            let r = design_with(&parsed, opts).expect("designs");
+            let c = r.certificates.as_ref().expect("certificates requested");
+            // the SDP-only search may end in "solver claimed, not verified" (p = 8 theta)
+            assert!(c.controller.verified && c.observer.verified);
+            assert!(c.theta.verified || !name.is_empty());
+            group.bench_function(format!("{name}p={p}"), |b| {
+                b.iter(|| design_with(black_box(&parsed), opts).expect("designs"))
+            });
+        }
     }
     group.finish();
 }

@@ -1,5 +1,10 @@
-//! Times both certificates (with the beta* bisection) for p = 2 and p = 8.
+//! Times the certificates for p = 2 and p = 8 (observer poles spread over -3..-7): controller,
+//! observer (with the beta* bisection) and the theta bound, for both searches (Lyapunov
+//! equation first, the default; Clarabel SDP only). Prints medians over repeated runs.
+//! Run: `cargo run --release -p ftofc-design-core --example cert_timing`.
 use ftofc_design_core::certificate::*;
+use std::time::{Duration, Instant};
+
 fn poly(roots: &[f64]) -> Vec<f64> {
     let mut c = vec![1.0];
     for &r in roots {
@@ -12,23 +17,50 @@ fn poly(roots: &[f64]) -> Vec<f64> {
     }
     c[1..].to_vec()
 }
+
+fn median(mut v: Vec<Duration>) -> Duration {
+    v.sort();
+    v[v.len() / 2]
+}
+
+fn time(reps: usize, mut f: impl FnMut() -> bool) -> (Duration, bool) {
+    let mut ok = true;
+    let mut v = Vec::with_capacity(reps);
+    for _ in 0..reps {
+        let t = Instant::now();
+        ok &= f();
+        v.push(t.elapsed());
+    }
+    (median(v), ok)
+}
+
 fn main() {
-    for p in [2usize, 8] {
-        let obs: Vec<f64> = (0..=p).map(|i| -3.0 - 4.0 * i as f64 / p as f64).collect();
-        let l = poly(&obs);
-        let mut a = poly(&obs[..p - 1]);
-        a.reverse();
-        let o = CertOptions::default();
-        let reps = if p == 2 { 50 } else { 3 };
-        let t = std::time::Instant::now();
-        let mut ok = true;
-        for _ in 0..reps {
-            ok &= controller_certificate(&a, 0.3, &o).verified;
-            ok &= observer_certificate(&l, 1.0, &o).verified;
+    for search in [CertSearch::LyapunovFirst, CertSearch::Sdp] {
+        let o = CertOptions {
+            search,
+            ..CertOptions::default()
+        };
+        for p in [2usize, 8] {
+            let obs: Vec<f64> = (0..=p).map(|i| -3.0 - 4.0 * i as f64 / p as f64).collect();
+            let l = poly(&obs);
+            let mut a = poly(&obs[..p - 1]);
+            a.reverse();
+            let reps = match (search, p) {
+                (CertSearch::LyapunovFirst, 2) => 2000,
+                (CertSearch::LyapunovFirst, _) => 50,
+                (_, 2) => 100,
+                _ => 5,
+            };
+            let (tc, okc) = time(reps, || controller_certificate(&a, 0.3, &o).verified);
+            let (to, oko) = time(reps, || observer_certificate(&l, 1.0, &o).verified);
+            let (tt, okt) = time(reps, || {
+                theta_bound(&l, &a, 2.0, 0.3, Some(1.0), 25.0, &o).verified
+            });
+            println!(
+                "{search:?} p = {p}: controller {tc:?}, observer {to:?}, theta {tt:?}, sum {:?} (medians of {reps}), verified {}",
+                tc + to + tt,
+                okc && oko && okt
+            );
         }
-        println!(
-            "p = {p}: {:?} per design (both certificates), verified {ok}",
-            t.elapsed() / reps
-        );
     }
 }

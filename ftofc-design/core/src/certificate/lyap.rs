@@ -705,7 +705,13 @@ pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> Obser
     let found = at(beta_up);
     let k = balance::balance(&a, n);
     let ab = balance::apply(&a, n, &k);
-    let feasible = |beta: f64| decay_feasible(&ab, n, beta, opts.p_bound);
+    // The SDP bounds P_b by kappa; a Lyapunov-equation candidate only needs to be accurate
+    // enough in floating point for the exact re-check, so it may use kappa^2.
+    let cond_max = match opts.search {
+        CertSearch::LyapunovFirst => opts.p_bound * opts.p_bound,
+        CertSearch::Sdp => opts.p_bound,
+    };
+    let feasible = |beta: f64| decay_feasible(&ab, n, beta, cond_max);
     let hi0 = decay_upper(&a, n);
     let lo0 = if found.margin.is_some() {
         Some(beta_up)

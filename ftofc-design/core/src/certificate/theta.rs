@@ -158,10 +158,13 @@ fn solve_fixed(s: &Setup, lambda: f64, margin: f64) -> (Option<(Vec<f64>, f64)>,
         .map(|(i, j)| (sdp::sym_index(i, j), i, j))
         .collect();
     // Block 1: -[[A^T E + E A + lambda E, E b], [b^T E, 0]] for each basis E, F0 = diag(0, lambda).
+    // The ellipsoid block's margin is relative to its `lambda` corner: an absolute 1e-6 is
+    // below the solver's residuals, and the exact re-check then fails.
+    let emargin = margin.max(ELLIPSOID_MARGIN * lambda);
     let mut f0 = vec![0.0; m * m];
     f0[m * m - 1] = lambda;
     for i in 0..m {
-        f0[i * m + i] -= margin;
+        f0[i * m + i] -= emargin;
     }
     let mut terms = Vec::new();
     for &(v, i, j) in &basis {
@@ -467,6 +470,9 @@ pub fn theta_bound(
         detail,
     }
 }
+
+/// Relative strictness margin of the ellipsoid LMI in the SDP (times `lambda`).
+const ELLIPSOID_MARGIN: f64 = 1e-4;
 
 /// Golden-section steps of the `lambda` line search (each one Lyapunov solve).
 const GOLDEN_STEPS: usize = 22;
