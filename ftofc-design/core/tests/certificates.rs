@@ -2,7 +2,7 @@
 
 use ftofc_design_core::certificate::{
     controller_certificate, observer_certificate, theta_bound, verify_controller, verify_observer,
-    CertOptions,
+    CertOptions, CertSearch,
 };
 use proptest::prelude::*;
 
@@ -202,7 +202,7 @@ fn theta_bound_p2_example1_shape() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 4, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 6, ..ProptestConfig::default() })]
     #[test]
     fn random_stable_pole_sets_certify(p in 1usize..=8, base in 0.5f64..3.0, gaps in prop::collection::vec(0.5f64..1.0, 9)) {
         // p + 1 distinct real observer poles, spaced by at least 0.5
@@ -213,10 +213,139 @@ proptest! {
             r -= g;
         }
         let l = poly(&obs);
-        let o = observer_certificate(&l, 0.5 * base, &CertOptions::default());
-        prop_assert!(o.verified, "p = {p}: {}", o.detail);
         let ctl: Vec<f64> = obs.iter().take(p - 1).copied().collect();
-        let c = controller_certificate(&surface(&ctl), 0.5 * base, &CertOptions::default());
-        prop_assert!(c.verified, "p = {p}: {}", c.detail);
+        for opts in [CertOptions::default(), sdp_only()] {
+            let o = observer_certificate(&l, 0.5 * base, &opts);
+            prop_assert!(o.verified, "p = {p}: {}", o.detail);
+            prop_assert!(o.beta_max.unwrap() >= o.beta);
+            let c = controller_certificate(&surface(&ctl), 0.5 * base, &opts);
+            prop_assert!(c.verified, "p = {p}: {}", c.detail);
+        }
+        let t = theta_bound(&l, &surface(&ctl), 1.0, 0.5 * base, None, 1.0, &CertOptions::default());
+        prop_assert!(t.verified, "p = {p}: {}", t.detail);
+    }
+}
+
+fn sdp_only() -> CertOptions {
+    CertOptions {
+        search: CertSearch::Sdp,
+        ..CertOptions::default()
+    }
+}
+
+#[test]
+fn lyapunov_candidate_is_the_analytic_solution() {
+    // a = (2, 3): C_a = [[0, 1], [-2, -3]] is already balanced (D = I). At rho_max = 0 the
+    // candidate solves A^T P + P A = -I, P = [[5/4, 1/4], [1/4, 1/4]] (by hand), whose smallest
+    // eigenvalue 0.75 - sqrt(0.3125) = 0.19 is scaled by 2^4 into [2, 4): P = [[20, 4], [4, 4]]
+    // and alpha = 16 (the margin of -16 I), exactly.
+    let c = controller_certificate(&[2.0, 3.0], 0.0, &CertOptions::default());
+    assert!(c.verified, "{}", c.detail);
+    assert!(c.method.starts_with("Lyapunov equation"), "{}", c.method);
+    assert!(
+        c.solver.status.starts_with("not run"),
+        "{}",
+        c.solver.status
+    );
+    assert_eq!(
+        c.p.as_ref().unwrap(),
+        &vec![vec![20.0, 4.0], vec![4.0, 4.0]]
+    );
+    let alpha = c.alpha.unwrap();
+    assert!(
+        alpha <= 16.0 && alpha > 16.0 * (1.0 - 1e-6),
+        "alpha = {alpha}"
+    );
+    // p = 2 (1 x 1): P = 1 / (2 (a_1 - rho)) scaled into [2, 4), alpha / P = 2 (a_1 - rho)
+    let c = controller_certificate(&[1.5], 0.25, &CertOptions::default());
+    let p = c.p.as_ref().unwrap()[0][0];
+    assert!((2.0..4.0).contains(&p), "P = {p}");
+    assert!((c.alpha.unwrap() / p - 2.5).abs() < 1e-5);
+}
+
+#[test]
+fn lyapunov_and_sdp_certificates_both_verify() {
+    // Same problems through both searches: each P passes the independent re-check of the
+    // reported numbers, and the methods say which search produced it.
+    for (obs, beta_o, rho) in [
+        (vec![-1.0, -2.0, -3.0], 0.4, 0.146),
+        (vec![-2.0, -2.5, -3.0, -3.5, -4.0], 1.0, 0.3),
+    ] {
+        let l = poly(&obs);
+        let a = surface(&obs[..obs.len() - 2]);
+        for opts in [CertOptions::default(), sdp_only()] {
+            let lyap = opts.search == CertSearch::LyapunovFirst;
+            let c = controller_certificate(&a, rho, &opts);
+            assert!(c.verified, "{}", c.detail);
+            assert_eq!(
+                c.method.starts_with("Lyapunov equation"),
+                lyap,
+                "{}",
+                c.method
+            );
+            assert_eq!(c.method.starts_with("Clarabel SDP"), !lyap, "{}", c.method);
+            let alpha = verify_controller(c.p.as_ref().unwrap(), &a, rho).unwrap();
+            assert!((alpha - c.alpha.unwrap()).abs() <= 1e-6 * alpha);
+            let o = observer_certificate(&l, beta_o, &opts);
+            assert!(o.verified, "{}", o.detail);
+            assert_eq!(
+                o.method.starts_with("Lyapunov equation"),
+                lyap,
+                "{}",
+                o.method
+            );
+            assert_eq!(
+                o.solver.status.starts_with("not run"),
+                lyap,
+                "{:?}",
+                o.solver
+            );
+            assert!(verify_observer(o.p.as_ref().unwrap(), &l, beta_o).is_some());
+            // beta* approaches the spectral abscissa -obs[0] from below in both searches
+            let b = o.beta_max.unwrap();
+            assert!(b > beta_o && b < -obs[0], "beta* = {b}");
+            assert!(b > 0.7 * -obs[0], "beta* = {b}");
+        }
+    }
+}
+
+#[test]
+fn theta_bound_agrees_between_lyapunov_and_sdp() {
+    // At fixed lambda the minimal ellipsoid is the Lyapunov solution, i.e. the SDP optimum:
+    // the two searches must give the same bound (up to their strictness margins).
+    let l = [6.0, 11.0, 6.0];
+    let t1 = theta_bound(
+        &l,
+        &[1.0],
+        2.0,
+        0.146,
+        Some(1.0),
+        25.0,
+        &CertOptions::default(),
+    );
+    let t2 = theta_bound(&l, &[1.0], 2.0, 0.146, Some(1.0), 25.0, &sdp_only());
+    assert!(t1.verified && t2.verified, "{} / {}", t1.detail, t2.detail);
+    assert!(t1.method.contains("Lyapunov equation"), "{}", t1.method);
+    assert!(t2.method.contains("Clarabel SDP"), "{}", t2.method);
+    assert_eq!(t1.lambda, t2.lambda);
+    let (b1, b2) = (t1.bound.unwrap(), t2.bound.unwrap());
+    assert!((b1 - b2).abs() < 1e-3 * b1, "{b1} vs {b2}");
+    // p = 1 peak gain 3/2 (by hand, see above) is below both
+    let t = theta_bound(&[3.0, 2.0], &[], 0.0, 0.0, Some(1.0), 25.0, &sdp_only());
+    assert!(t.verified && t.bound.unwrap() >= 1.5, "{}", t.detail);
+}
+
+#[test]
+fn infeasible_problem_falls_back_to_the_sdp_for_its_status() {
+    // The Lyapunov test fails (A_o + 1.5 I is not Hurwitz), so the SDP runs and its status is
+    // reported, in both searches; the same for the controller (C_a + rho I not Hurwitz).
+    for opts in [CertOptions::default(), sdp_only()] {
+        let o = observer_certificate(&[6.0, 11.0, 6.0], 1.5, &opts);
+        assert!(!o.verified && o.p.is_none());
+        assert!(o.solver.status.contains("Infeasible"), "{:?}", o.solver);
+        assert!(o.method.starts_with("Clarabel SDP"), "{}", o.method);
+        let c = controller_certificate(&[2.0, 3.0], 1.2, &opts);
+        assert!(!c.verified && c.p.is_none(), "{}", c.detail);
+        assert!(c.solver.status.contains("Infeasible"), "{:?}", c.solver);
     }
 }

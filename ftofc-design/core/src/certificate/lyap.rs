@@ -854,3 +854,65 @@ pub fn verify_observer(p: &[Vec<f64>], l: &[f64], beta: f64) -> Option<f64> {
         }],
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_different_matrices_use_the_sdp() {
+        // A_1 = [[-1, 1], [0, -1]], A_2 = A_1^T share P = I (A_i + A_i^T = [[-2, 1], [1, -2]] has
+        // eigenvalues -1, -3), but no single Lyapunov equation covers both: the SDP is used.
+        let ineqs = [
+            Ineq {
+                a: vec![-1.0, 1.0, 0.0, -1.0],
+                s: 0.0,
+            },
+            Ineq {
+                a: vec![-1.0, 0.0, 1.0, -1.0],
+                s: 0.0,
+            },
+        ];
+        let bal = Balanced::new(&ineqs, 2).unwrap();
+        assert!(lyapunov_candidate(&bal).is_none());
+        let f = search(&ineqs, 2, &CertOptions::default());
+        assert_eq!(f.method, Method::Sdp);
+        assert!(f.margin.unwrap() > 0.0, "{:?}", f.solver);
+        // P = I scaled: margin / lambda_min(P) close to the best possible 1
+        let p = f.p.unwrap();
+        let lam = min_eig(&p, 2);
+        assert!(f.margin.unwrap() / lam > 0.5);
+    }
+
+    #[test]
+    fn finish_rejects_a_corrupted_candidate() {
+        let ineqs = [Ineq {
+            a: vec![0.0, 1.0, -2.0, -3.0],
+            s: 0.0,
+        }];
+        let bal = Balanced::new(&ineqs, 2).unwrap();
+        let good = lyapunov_candidate(&bal).unwrap();
+        assert!(finish(&good, &bal).1.is_ok());
+        // flip the coupling: [[5/4, -1/4], [-1/4, 1/4]] is positive definite but no certificate
+        // (its Lyapunov derivative has a positive eigenvalue)
+        let bad = vec![good[0], -good[1], -good[2], good[3]];
+        assert_eq!(finish(&bad, &bal).1, Err(Reject::Inequality));
+        // and a rounded candidate that is accepted is exactly what verify_balanced accepts
+        let (q, m) = finish(&good, &bal);
+        assert_eq!(verify_balanced(&q, &bal), m);
+    }
+
+    #[test]
+    fn shift_upper_is_above_and_short() {
+        for s in [
+            0.3,
+            2.0 * std::f64::consts::E / (1.0 + std::f64::consts::E),
+            1e-7,
+        ] {
+            let u = shift_upper(s);
+            assert!(u > s && u < s * (1.0 + 1e-6));
+            assert!(super::super::dyadic::decode(u).unwrap().0.unsigned_abs() < 1 << 24);
+        }
+        assert_eq!(shift_upper(0.0), 0.0);
+    }
+}
