@@ -112,7 +112,7 @@ pub fn render_text(r: &DesignReport, origin: &str) -> String {
     if let Some(cert) = &r.certificates {
         let _ = writeln!(
             s,
-            "\ncertificates (Clarabel SDP, re-verified in exact rational arithmetic):"
+            "\ncertificates (Lyapunov equation or Clarabel SDP, re-verified in exact rational arithmetic):"
         );
         let cc = &cert.controller;
         let _ = writeln!(
@@ -124,6 +124,9 @@ pub fn render_text(r: &DesignReport, origin: &str) -> String {
         if let Some(p) = &cc.p {
             let _ = writeln!(s, "    P = {}", matrix(p));
         }
+        if !cc.vacuous {
+            let _ = writeln!(s, "    found by: {}", search_name(&cc.method, &cc.solver));
+        }
         let oc = &cert.observer;
         let _ = writeln!(
             s,
@@ -134,6 +137,7 @@ pub fn render_text(r: &DesignReport, origin: &str) -> String {
         if let Some(p) = &oc.p {
             let _ = writeln!(s, "    P = {}", matrix(p));
         }
+        let _ = writeln!(s, "    found by: {}", search_name(&oc.method, &oc.solver));
         if let Some(bm) = oc.beta_max {
             let _ = writeln!(
                 s,
@@ -143,6 +147,7 @@ pub fn render_text(r: &DesignReport, origin: &str) -> String {
         }
         let th = &cert.theta;
         let _ = writeln!(s, "  theta (eq. 45 bound): {}", th.detail);
+        let _ = writeln!(s, "    found by: {}", search_name(&th.method, &th.solver));
     }
     let _ = writeln!(s, "\nchecks:");
     for ch in &r.checks {
@@ -168,6 +173,25 @@ pub fn render_text(r: &DesignReport, origin: &str) -> String {
         );
     }
     s
+}
+
+/// Which search produced a certificate, with Clarabel's status when it ran.
+fn search_name(method: &str, solver: &crate::certificate::SolverOutcome) -> String {
+    let what = if method.contains("Clarabel SDP") {
+        "Clarabel SDP"
+    } else if method.contains("Lyapunov equation") {
+        "Lyapunov equation"
+    } else {
+        "-"
+    };
+    if solver.status.starts_with("not run") {
+        what.to_string()
+    } else {
+        format!(
+            "{what} (solver status {}, {} iterations)",
+            solver.status, solver.iterations
+        )
+    }
 }
 
 fn status(verified: bool, vacuous: bool) -> &'static str {
