@@ -43,10 +43,11 @@ pub enum CertSearch {
 /// Tuning of the certificate search. The defaults suit well-separated stable poles, p = 1..8.
 #[derive(Clone, Debug)]
 pub struct CertOptions {
-    /// Upper bound `kappa` on the balanced `P_b` (`I <= P_b <= kappa I` in the SDP; in the
-    /// `beta*` bisection, `trace(P_b) trace(P_b^{-1}) <= kappa`, which implies
-    /// `cond(P_b) <= kappa`); fixes the scale, since any positive multiple of a certificate is
-    /// one.
+    /// Upper bound `kappa` on the SDP's `P` (`I <= P <= kappa I`, in balanced coordinates
+    /// preconditioned by the Lyapunov solution when there is one); fixes the scale, since any
+    /// positive multiple of a certificate is one. The `beta*` bisection accepts a Lyapunov
+    /// solution `P_b` with `trace(P_b) trace(P_b^{-1}) <= kappa^2` (which implies
+    /// `cond(P_b) <= kappa^2`).
     pub p_bound: f64,
     /// Smallest accepted margin `t_min` in balanced coordinates (below it: "no certificate").
     pub margin_min: f64,
@@ -450,9 +451,26 @@ fn decay_feasible(ab: &[f64], n: usize, beta: f64, kappa: f64) -> bool {
     }
 }
 
-/// Clarabel's answer for the SDP of the module doc, as `P_b`.
+/// Clarabel's answer for the SDP of the module doc, as `P_b`. When the Lyapunov-equation
+/// candidate `P_l = L L^T` exists, the SDP is posed in the coordinates where it is the
+/// identity (`A_w = L^T A_b L^{-T}`, `P_b = L P_w L^T`): a congruence, so the same problem,
+/// but well scaled for the interior-point method (the answer is re-verified exactly against
+/// `A_b` anyway, so the floating-point transformation needs no exactness).
 fn sdp_candidate(bal: &Balanced, opts: &CertOptions) -> (Option<Vec<f64>>, SolverOutcome) {
     let n = bal.n;
+    let pre = lyapunov_candidate(bal).and_then(|p| lyapeq::cholesky(&p, n));
+    let mats: Vec<(Vec<f64>, f64)> = bal
+        .ab
+        .iter()
+        .map(|(ab, _, s)| match &pre {
+            Some(l) => {
+                let lt = lyapeq::transpose(l, n);
+                let lit = lyapeq::transpose(&lyapeq::lower_inverse(l, n), n);
+                (lyapeq::matmul(&lyapeq::matmul(&lt, ab, n), &lit, n), *s)
+            }
+            None => (ab.clone(), *s),
+        })
+        .collect();
     let ns = sdp::sym_count(n);
     let tvar = ns;
     let basis: Vec<(usize, Vec<f64>)> = (0..n)
@@ -474,7 +492,7 @@ fn sdp_candidate(bal: &Balanced, opts: &CertOptions) -> (Option<Vec<f64>>, Solve
                 .collect(),
         },
     ];
-    for (ab, _, s) in &bal.ab {
+    for (ab, s) in &mats {
         let abt = transpose(ab, n);
         let mut terms: Vec<(usize, Vec<f64>)> = basis
             .iter()
@@ -504,7 +522,12 @@ fn sdp_candidate(bal: &Balanced, opts: &CertOptions) -> (Option<Vec<f64>>, Solve
     if !claimed || r.x.iter().any(|x| !x.is_finite()) {
         return (None, solver);
     }
-    (Some(sdp::sym_value(&r.x, n)), solver)
+    let pw = sdp::sym_value(&r.x, n);
+    let pb = match &pre {
+        Some(l) => lyapeq::matmul(&lyapeq::matmul(l, &pw, n), &lyapeq::transpose(l, n), n),
+        None => pw,
+    };
+    (Some(pb), solver)
 }
 
 /// Searches a certificate for the given inequalities (common order `n`) as configured, maps
@@ -552,7 +575,8 @@ fn rows(p: &[f64], n: usize) -> Vec<Vec<f64>> {
 }
 
 const METHOD_SDP: &str = "Clarabel SDP (PSD cone) in balanced coordinates (D = diag of powers \
-of 2), P rounded to a dyadic grid, mapped back exactly, re-verified by exact rational LDL^T";
+of 2; preconditioned by the Lyapunov-equation solution when one exists), P rounded to a dyadic \
+grid, mapped back exactly, re-verified by exact rational LDL^T";
 
 fn method_name(m: Method, lyap: &str, opts: &CertOptions) -> String {
     match m {
@@ -705,12 +729,10 @@ pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> Obser
     let found = at(beta_up);
     let k = balance::balance(&a, n);
     let ab = balance::apply(&a, n, &k);
-    // The SDP bounds P_b by kappa; a Lyapunov-equation candidate only needs to be accurate
-    // enough in floating point for the exact re-check, so it may use kappa^2.
-    let cond_max = match opts.search {
-        CertSearch::LyapunovFirst => opts.p_bound * opts.p_bound,
-        CertSearch::Sdp => opts.p_bound,
-    };
+    // The SDP (preconditioned by the Lyapunov solution) bounds the whitened P by kappa; the
+    // Lyapunov candidate itself only needs to be accurate enough in floating point for the
+    // exact re-check: kappa^2 bounds its condition.
+    let cond_max = opts.p_bound * opts.p_bound;
     let feasible = |beta: f64| decay_feasible(&ab, n, beta, cond_max);
     let hi0 = decay_upper(&a, n);
     let lo0 = if found.margin.is_some() {

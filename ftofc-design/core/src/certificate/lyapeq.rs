@@ -110,9 +110,8 @@ pub(crate) fn cholesky(a: &[f64], n: usize) -> Option<Vec<f64>> {
     Some(l)
 }
 
-/// `A^{-1}` of a symmetric positive definite matrix from its Cholesky factor (symmetric).
-pub(crate) fn spd_inverse(l: &[f64], n: usize) -> Vec<f64> {
-    // W = L^{-1} (lower), A^{-1} = W^T W
+/// `L^{-1}` of a lower-triangular `L` with nonzero diagonal (row-major, lower).
+pub(crate) fn lower_inverse(l: &[f64], n: usize) -> Vec<f64> {
     let mut w = vec![0.0; n * n];
     for c in 0..n {
         for i in c..n {
@@ -123,6 +122,13 @@ pub(crate) fn spd_inverse(l: &[f64], n: usize) -> Vec<f64> {
             w[i * n + c] = s / l[i * n + i];
         }
     }
+    w
+}
+
+/// `A^{-1}` of a symmetric positive definite matrix from its Cholesky factor (symmetric).
+pub(crate) fn spd_inverse(l: &[f64], n: usize) -> Vec<f64> {
+    // W = L^{-1} (lower), A^{-1} = W^T W
+    let w = lower_inverse(l, n);
     let mut inv = vec![0.0; n * n];
     for i in 0..n {
         for j in 0..=i {
@@ -132,6 +138,35 @@ pub(crate) fn spd_inverse(l: &[f64], n: usize) -> Vec<f64> {
         }
     }
     inv
+}
+
+/// `A B` (row-major, `n x n`).
+pub(crate) fn matmul(a: &[f64], b: &[f64], n: usize) -> Vec<f64> {
+    let mut c = vec![0.0; n * n];
+    for i in 0..n {
+        for k in 0..n {
+            let x = a[i * n + k];
+            if x == 0.0 {
+                continue;
+            }
+            for j in 0..n {
+                c[i * n + j] += x * b[k * n + j];
+            }
+        }
+    }
+    c
+}
+
+/// `A^T` (row-major, `n x n`).
+pub(crate) fn transpose(a: &[f64], n: usize) -> Vec<f64> {
+    (0..n * n).map(|k| a[(k % n) * n + k / n]).collect()
+}
+
+/// `A x` (row-major `n x n`, vector of length `n`).
+pub(crate) fn matvec(a: &[f64], x: &[f64], n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| (0..n).map(|j| a[i * n + j] * x[j]).sum())
+        .collect()
 }
 
 /// A cheap upper bound on the condition number of a positive definite matrix from its

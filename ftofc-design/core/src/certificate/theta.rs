@@ -131,6 +131,35 @@ impl Setup {
         lyapeq::lyap(&f, &r, n)
     }
 
+    /// The problem in the coordinates where the Lyapunov-equation ellipsoid `X = L L^T` is
+    /// the unit ball (`A_w = L^{-1} A_b L`, `b_w = L^{-1} b_b`, `c_w = L^T c_b`), and `L`: the
+    /// same SDP by congruence, well scaled for the interior-point method.
+    fn whitened(&self, lambda: f64) -> Option<(Setup, Vec<f64>, f64)> {
+        let n = self.n;
+        let x = self.ellipsoid(lambda, 1e-6)?;
+        let l = lyapeq::cholesky(&x, n)?;
+        // c scaled by 1 / sqrt(gamma_0) so that the SDP's gamma is about 1
+        let g0 = self.gamma(&x);
+        if !(g0.is_finite() && g0 > 0.0) {
+            return None;
+        }
+        let cs = 1.0 / g0.sqrt();
+        let li = lyapeq::lower_inverse(&l, n);
+        let lt = lyapeq::transpose(&l, n);
+        let w = Setup {
+            n,
+            k: self.k.clone(),
+            ab: lyapeq::matmul(&lyapeq::matmul(&li, &self.ab, n), &l, n),
+            bb: lyapeq::matvec(&li, &self.bb, n),
+            cbs: self
+                .cbs
+                .iter()
+                .map(|c| lyapeq::matvec(&lt, c, n).iter().map(|v| v * cs).collect())
+                .collect(),
+        };
+        Some((w, l, g0))
+    }
+
     /// `max_c c^T X c`.
     fn gamma(&self, x: &[f64]) -> f64 {
         let n = self.n;
@@ -405,7 +434,8 @@ pub fn theta_bound(
     );
     let sdp_method = format!(
         "invariant ellipsoid by Clarabel SDP at lambda from a {}-point golden-section search \
-(Lyapunov equations), re-verified by exact rational LDL^T",
+(Lyapunov equations; the SDP preconditioned by the Lyapunov-equation ellipsoid), re-verified by \
+exact rational LDL^T",
         GOLDEN_STEPS + 2
     );
     let mut verified = None;
@@ -415,7 +445,22 @@ pub fn theta_bound(
         verified = lyapunov_ellipsoid(&setup, lam);
     }
     if verified.is_none() {
-        let (ans, out) = solve_fixed(&setup, lam, opts.margin_min);
+        let (ans, out) = match setup.whitened(lam) {
+            Some((w, l, g0)) => {
+                // P_b = L^{-T} P_w L^{-1}, gamma = g0 gamma_w
+                let (ans, out) = solve_fixed(&w, lam, opts.margin_min);
+                let li = lyapeq::lower_inverse(&l, n);
+                let lit = lyapeq::transpose(&li, n);
+                let ans = ans.map(|(pw, g)| {
+                    (
+                        lyapeq::matmul(&lyapeq::matmul(&lit, &pw, n), &li, n),
+                        g * g0,
+                    )
+                });
+                (ans, out)
+            }
+            None => solve_fixed(&setup, lam, opts.margin_min),
+        };
         solver = out;
         method = if opts.search == CertSearch::LyapunovFirst {
             format!("{sdp_method} (the Lyapunov-equation ellipsoid was not verified)")
