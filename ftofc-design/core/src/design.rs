@@ -103,7 +103,8 @@ pub struct DiscretizationReport {
     pub stable: bool,
 }
 
-/// The Lyapunov certificates (SDP by Clarabel, re-verified exactly).
+/// The Lyapunov certificates (Lyapunov equation or Clarabel SDP, re-verified exactly; each
+/// certificate's `method` says which).
 #[derive(Clone, Debug, Serialize)]
 pub struct CertificatesReport {
     /// Theorem 1 / Corollary 1 certificate for `A_t(rho)`.
@@ -117,9 +118,10 @@ pub struct CertificatesReport {
 /// What [`design_with`] computes beyond the exact checks.
 #[derive(Clone, Debug)]
 pub struct DesignOptions {
-    /// Search and exactly re-verify the Lyapunov certificates (SDP); default true.
+    /// Search and exactly re-verify the Lyapunov certificates; default true.
     pub certificates: bool,
-    /// Tuning of the certificate search.
+    /// Tuning of the certificate search (`cert.search` selects Lyapunov equation first, the
+    /// default, or the Clarabel SDP only).
     pub cert: CertOptions,
 }
 
@@ -133,7 +135,7 @@ impl Default for DesignOptions {
 }
 
 impl DesignOptions {
-    /// The exact checks only (no SDP): what the `design` benchmark measures.
+    /// The exact checks only (no certificates): what the `design` benchmark measures.
     pub fn checks_only() -> Self {
         DesignOptions {
             certificates: false,

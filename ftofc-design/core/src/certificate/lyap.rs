@@ -63,7 +63,7 @@ impl Default for CertOptions {
         Self {
             p_bound: 1e6,
             margin_min: 1e-6,
-            bisection_steps: 14,
+            bisection_steps: 12,
             search: CertSearch::LyapunovFirst,
         }
     }

@@ -520,4 +520,4 @@ exact rational LDL^T",
 const ELLIPSOID_MARGIN: f64 = 1e-4;
 
 /// Golden-section steps of the `lambda` line search (each one Lyapunov solve).
-const GOLDEN_STEPS: usize = 22;
+const GOLDEN_STEPS: usize = 16;
