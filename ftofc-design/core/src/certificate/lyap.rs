@@ -543,16 +543,24 @@ pub(crate) fn search(ineqs: &[Ineq], n: usize, opts: &CertOptions) -> Found {
     let Some(bal) = Balanced::new(ineqs, n) else {
         return none(SolverOutcome::not_run("data not finite"), Method::Sdp);
     };
+    // The reported P must be exactly the verified one: the power-of-two map back is exact
+    // unless it under- or overflows, which this rejects.
+    let exact_back = |q: &[f64]| {
+        let p = bal.unmap(q);
+        (bal.map(&p) == q).then_some(p)
+    };
     if opts.search == CertSearch::LyapunovFirst {
         if let Some(pb) = lyapunov_candidate(&bal) {
             if let (q, Ok(m)) = finish(&pb, &bal) {
-                return Found {
-                    p: Some(bal.unmap(&q)),
-                    margin: Some(m),
-                    claimed: true,
-                    solver: SolverOutcome::not_run("Lyapunov-equation certificate verified"),
-                    method: Method::Lyapunov,
-                };
+                if let Some(p) = exact_back(&q) {
+                    return Found {
+                        p: Some(p),
+                        margin: Some(m),
+                        claimed: true,
+                        solver: SolverOutcome::not_run("Lyapunov-equation certificate verified"),
+                        method: Method::Lyapunov,
+                    };
+                }
             }
         }
     }
@@ -561,9 +569,10 @@ pub(crate) fn search(ineqs: &[Ineq], n: usize, opts: &CertOptions) -> Found {
         return none(solver, Method::Sdp);
     };
     let (q, r) = finish(&pb, &bal);
+    let p = exact_back(&q);
     Found {
-        p: Some(bal.unmap(&q)),
-        margin: r.ok(),
+        margin: r.ok().filter(|_| p.is_some()),
+        p: Some(p.unwrap_or_else(|| bal.unmap(&q))),
         claimed: true,
         solver,
         method: Method::Sdp,
