@@ -323,7 +323,7 @@ fn verify_rounded(s: &Setup, lambda: f64, pb: &[f64], gamma: f64) -> Option<f64>
 /// strictness margins `eps`.
 fn lyapunov_ellipsoid(s: &Setup, lambda: f64) -> Option<f64> {
     let n = s.n;
-    [1e-9, 1e-6, 1e-3].iter().find_map(|&eps| {
+    [1e-6, 1e-3].iter().find_map(|&eps| {
         let x = s.ellipsoid(lambda, eps)?;
         let l = lyapeq::cholesky(&x, n)?;
         let pb = lyapeq::spd_inverse(&l, n);
