@@ -35,7 +35,7 @@ fn bench(c: &mut Criterion) {
     }
     group.finish();
     let mut group = c.benchmark_group("design+certificates");
-    group.sample_size(10);
+    group.sample_size(40);
     let full = DesignOptions::default();
     let sdp = DesignOptions {
         cert: CertOptions {
