@@ -2,7 +2,33 @@
 //! `cargo run --release -p ftofc-design-core --example prof`. Numbers in docs/PERFORMANCE.md.
 
 use std::time::Instant;
+
+/// The benchmark's spec (`benches/design.rs`) for relative degree `p`.
+fn bench_spec(p: usize) -> String {
+    let poles: Vec<String> = (0..=p)
+        .map(|i| format!("{}", -(2.0 + i as f64 * 0.5)))
+        .collect();
+    let ctl = if p > 1 { "bandwidth = 1.5\n" } else { "" };
+    format!(
+        "name = \"bench\"\np = {p}\ndt = 1e-4\n[observer]\nT = 5.0\npoles = [{}]\n[controller]\nT = 5.0\n{ctl}k2 = 2.0\ntheta = 25.0\n",
+        poles.join(", ")
+    )
+}
+
 fn main() {
+    // `prof design N`: only the benchmark's p = 8 design, N times (for callgrind or perf).
+    let args: Vec<String> = std::env::args().collect();
+    if args.get(1).map(String::as_str) == Some("design") {
+        let runs: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(100);
+        let spec = ftofc_design_core::parse_spec(&bench_spec(8), "bench").unwrap();
+        let opts = ftofc_design_core::DesignOptions::checks_only();
+        let t = Instant::now();
+        for _ in 0..runs {
+            std::hint::black_box(ftofc_design_core::design_with(&spec, &opts).unwrap());
+        }
+        println!("design p=8: {:?}", t.elapsed() / runs as u32);
+        return;
+    }
     let t = Instant::now();
     for _ in 0..100 {
         std::hint::black_box(ftofc_design_core::rational::e_over_one_plus_e());

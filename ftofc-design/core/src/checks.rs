@@ -5,9 +5,11 @@
 //! eigenvalues with a multiplicity-aware tolerance; a disagreement fails the check.
 
 use crate::eig::{cross_check, max_real, Eigenvalue};
+use crate::int::{fast_or_big, from_bigs, primitive, shift_scaled, Int};
 use crate::poly::Poly;
 use crate::rational::{e_over_one_plus_e, e_over_one_plus_e_coarse, to_f64, Enclosure, Q};
-use crate::routh::routh_hurwitz;
+use crate::routh::routh_hurwitz_int;
+use num_bigint::BigInt;
 use serde::Serialize;
 
 /// One named check with its one-line detail.
@@ -83,11 +85,14 @@ impl Bound {
     }
 }
 
-/// Enclosures of `e/(1+e)` 1e-3 and 1e-9 wide (short fractions) and the tight one, computed once.
+/// Enclosures of `e/(1+e)` 1e-1, 1e-3 and 1e-9 wide (short fractions) and the tight one,
+/// computed once. Any enclosure proves what it decides; the coarse ones keep the shifted
+/// polynomials small enough for `i128` and decide every bound that is not close to a root.
 fn e_levels() -> &'static [Enclosure] {
     static LEVELS: std::sync::OnceLock<Vec<Enclosure>> = std::sync::OnceLock::new();
     LEVELS.get_or_init(|| {
         vec![
+            e_over_one_plus_e_coarse(1),
             e_over_one_plus_e_coarse(3),
             e_over_one_plus_e_coarse(9),
             e_over_one_plus_e(),
@@ -98,16 +103,31 @@ fn e_levels() -> &'static [Enclosure] {
 /// Decides exactly whether all roots of `poly` are left of `-beta`: Routh-Hurwitz on
 /// `poly(s - hi)` proves "left", on `poly(s - lo)` proves "not left", for enclosures `[lo, hi]`
 /// of `beta` that tighten until one of them decides.
+///
+/// The shifted polynomial `v^n poly(s - u/v)` and its Routh array are computed on integers
+/// (`i128`, rerun on `BigInt` on overflow), without building rational polynomials.
 pub fn roots_left_of(poly: &Poly, beta: &Bound) -> Decision {
     for enc in beta.enclosures() {
-        if routh_hurwitz(&poly.shift(&enc.hi)).hurwitz {
+        if hurwitz_after_shift(poly, &enc.hi) {
             return Decision::Left;
         }
-        if !routh_hurwitz(&poly.shift(&enc.lo)).hurwitz {
+        if !hurwitz_after_shift(poly, &enc.lo) {
             return Decision::NotLeft;
         }
     }
     Decision::Undecided
+}
+
+/// Routh-Hurwitz on `poly(s - beta)`: true when every root of `poly` is left of `-beta`.
+fn hurwitz_after_shift(poly: &Poly, beta: &Q) -> bool {
+    fn run<I: Int>(nums: &[BigInt], beta: &Q) -> Option<bool> {
+        let c = from_bigs::<I>(nums)?;
+        let (u, v) = (I::from_big(beta.numer())?, I::from_big(beta.denom())?);
+        let shifted = primitive(&shift_scaled(&c, &u, &v)?)?;
+        Some(routh_hurwitz_int(&shifted)?.hurwitz)
+    }
+    let nums = poly.numerators();
+    fast_or_big(|| run::<i128>(nums, beta), || run::<BigInt>(nums, beta))
 }
 
 /// Exact decision plus floating cross-check for "eigenvalues left of `-beta`".

@@ -14,6 +14,7 @@ pub mod discretize;
 pub mod eig;
 pub mod error;
 pub mod gains;
+pub mod int;
 pub mod place;
 pub mod poly;
 pub mod profile;

@@ -1,10 +1,11 @@
 //! Polynomials with exact rational coefficients (ascending powers), the algebra behind pole
 //! placement, Routh-Hurwitz, shifted stability bounds and the time-varying observer gains.
 
+use crate::int::{self, derivative_gcd_degree_mod_p, fast_or_big, from_bigs, shift_scaled};
 use crate::rational::{q_int, to_f64, Q};
 use num_bigint::BigInt;
 use num_integer::Integer;
-use num_traits::{One, Signed, Zero};
+use num_traits::{One, Signed, ToPrimitive, Zero};
 use std::ops::{Add, Mul, Neg, Sub};
 
 /// A polynomial `sum_j c[j] v^j` with exact rational coefficients, stored as integer numerators
@@ -28,6 +29,12 @@ impl Poly {
             .iter()
             .map(|c| c.numer() * (&den / c.denom()))
             .collect();
+        Poly::from_parts(num, den)
+    }
+
+    /// The polynomial `sum_j num[j] v^j / den` for integer numerators and a non-zero
+    /// denominator of either sign (normalised to lowest terms).
+    pub fn from_integers(num: Vec<BigInt>, den: BigInt) -> Poly {
         Poly::from_parts(num, den)
     }
 
@@ -140,14 +147,26 @@ impl Poly {
     }
 
     /// `q(s) = self(s - beta)`: the roots move right by `beta`, so `self` has all roots left of
-    /// `-beta` exactly when `q` is Hurwitz.
+    /// `-beta` exactly when `q` is Hurwitz. Computed on the integer numerators
+    /// ([`crate::int::shift_scaled`]).
     pub fn shift(&self, beta: &Q) -> Poly {
-        // Horner in polynomials: q = (((c_n)(s - beta) + c_{n-1})(s - beta) + ...).
-        let linear = Poly::new(vec![-beta.clone(), Q::one()]);
-        let coeffs = self.coeffs();
-        coeffs.iter().rev().fold(Poly::zero(), |acc, c| {
-            &(&acc * &linear) + &Poly::constant(c.clone())
-        })
+        let Some(n) = self.degree() else {
+            return Poly::zero();
+        };
+        let (u, v) = (beta.numer(), beta.denom());
+        let num = fast_or_big(
+            || {
+                let c = from_bigs::<i128>(&self.num)?;
+                let (u, v) = (
+                    <i128 as int::Int>::from_big(u)?,
+                    <i128 as int::Int>::from_big(v)?,
+                );
+                let s = shift_scaled(&c, &u, &v)?;
+                Some(s.iter().map(|&x| BigInt::from(x)).collect())
+            },
+            || shift_scaled(&self.num, u, v),
+        );
+        Poly::from_parts(num, &self.den * num_traits::pow(v.clone(), n))
     }
 
     /// Monic polynomial `prod (v - r)` from real roots and conjugate pairs `(re, im)`, each pair
@@ -210,19 +229,45 @@ impl Poly {
 
     /// Largest root multiplicity, found exactly from repeated gcds with derivatives
     /// (`gcd(p, p')` has each root of multiplicity `k` with multiplicity `k - 1`).
+    ///
+    /// A squarefree polynomial (the common case) is recognised by one gcd modulo a prime
+    /// ([`crate::int::derivative_gcd_degree_mod_p`], a proof when it returns 0); otherwise the
+    /// gcds run exactly on the integer numerators (primitive remainder sequences,
+    /// [`crate::int::gcd`]), on `i128` with a `BigInt` rerun on overflow.
     pub fn max_root_multiplicity(&self) -> usize {
-        let mut mult = 0;
-        let mut current = self.clone();
-        while current.degree().is_some_and(|d| d > 0) {
-            mult += 1;
-            current = current.gcd(&current.derivative());
+        match self.degree() {
+            None | Some(0) => return 0,
+            Some(_) => {}
         }
-        mult
+        if derivative_gcd_degree_mod_p(&self.num) == Some(0) {
+            return 1;
+        }
+        fast_or_big(
+            || multiplicity_int(&from_bigs::<i128>(&self.num)?),
+            || multiplicity_int(&self.num),
+        )
+    }
+
+    /// The exact coefficient of `v^k` as the nearest `f64` (the value of `to_f64(&self.coeff(k))`,
+    /// reduced with machine-integer gcds when the parts fit).
+    pub fn coeff_f64(&self, k: usize) -> f64 {
+        let Some(n) = self.num.get(k) else {
+            return 0.0;
+        };
+        let reduced = (|| {
+            let (a, b) = (n.to_i128()?, self.den.to_i128()?);
+            let g = int::Int::gcd_with(&a, &b)?;
+            Some(Q::new_raw(BigInt::from(a / g), BigInt::from(b / g)))
+        })();
+        match reduced {
+            Some(q) => to_f64(&q),
+            None => to_f64(&self.coeff(k)),
+        }
     }
 
     /// Coefficients as `f64`, ascending.
     pub fn to_f64(&self) -> Vec<f64> {
-        self.coeffs().iter().map(to_f64).collect()
+        (0..self.num.len()).map(|k| self.coeff_f64(k)).collect()
     }
 
     /// `self + sign * rhs` over the common denominator.
@@ -244,6 +289,18 @@ impl Poly {
             .collect();
         Poly::from_parts(num, den)
     }
+}
+
+/// Number of gcds with the derivative until a constant: the largest root multiplicity of a
+/// non-constant `f`; `None` on `i128` overflow.
+fn multiplicity_int<I: int::Int>(f: &[I]) -> Option<usize> {
+    let mut mult = 0;
+    let mut current = f.to_vec();
+    while current.len() > 1 {
+        mult += 1;
+        current = int::gcd(&current, &int::derivative(&current)?)?;
+    }
+    Some(mult)
 }
 
 impl Add for &Poly {

@@ -1,10 +1,8 @@
 //! Exact Routh-Hurwitz test: decides, on rational coefficients, whether every root of a real
 //! polynomial lies in the open left half-plane.
 
+use crate::int::{content, fast_or_big, from_bigs, Int};
 use crate::poly::Poly;
-use num_bigint::BigInt;
-use num_integer::Integer;
-use num_traits::{One, Signed, Zero};
 
 /// Outcome of the Routh-Hurwitz test.
 #[derive(Clone, Debug, PartialEq)]
@@ -38,83 +36,91 @@ impl Routh {
 /// Runs the Routh-Hurwitz test on `poly` (ascending coefficients, any non-zero leading sign).
 /// Degree 0 (a non-zero constant) has no roots and counts as Hurwitz.
 ///
-/// The array is built fraction-free on integers: the polynomial is first scaled by the lcm of its
-/// denominators, and each new row is `|c0|`-scaled (a positive factor, so signs are unchanged)
-/// and divided by the gcd of its entries.
+/// The array is built fraction-free on the integer numerators (the polynomial times its
+/// positive common denominator), see [`routh_hurwitz_int`].
 pub fn routh_hurwitz(poly: &Poly) -> Routh {
-    let Some(n) = poly.degree() else {
-        return Routh {
+    let nums = poly.numerators();
+    fast_or_big(
+        || routh_hurwitz_int(&from_bigs::<i128>(nums)?),
+        || routh_hurwitz_int(nums),
+    )
+}
+
+/// Routh-Hurwitz on ascending integer coefficients (trailing zeros trimmed; any leading sign);
+/// `None` when an `i128` intermediate overflows.
+///
+/// Each new row is `|c0|`-scaled (a positive factor, so signs are unchanged) and divided by the
+/// gcd of its entries.
+pub fn routh_hurwitz_int<I: Int>(asc: &[I]) -> Option<Routh> {
+    let Some(n) = asc.len().checked_sub(1) else {
+        return Some(Routh {
             hurwitz: false,
             sign_changes: None,
             zero_pivot_row: Some(0),
-        };
+        });
     };
-    let flip = poly.leading().is_negative();
-    // Descending integer coefficients a_0 s^n + a_1 s^{n-1} + ... (the polynomial times its
-    // positive common denominator), normalised to a_0 > 0.
-    let nums = poly.numerators();
-    let desc: Vec<BigInt> = (0..=n)
+    let flip = asc[n].is_negative();
+    // Descending coefficients a_0 s^n + a_1 s^{n-1} + ..., normalised to a_0 > 0.
+    let desc: Vec<I> = (0..=n)
         .rev()
         .map(|k| {
             if flip {
-                -nums[k].clone()
+                asc[k].negated()
             } else {
-                nums[k].clone()
+                Some(asc[k].clone())
             }
         })
-        .collect();
+        .collect::<Option<_>>()?;
     let width = n / 2 + 1;
-    let row = |start: usize| -> Vec<BigInt> {
+    let row = |start: usize| -> Vec<I> {
         (0..width)
-            .map(|j| {
-                desc.get(start + 2 * j)
-                    .cloned()
-                    .unwrap_or_else(BigInt::zero)
-            })
+            .map(|j| desc.get(start + 2 * j).cloned().unwrap_or_else(I::zero))
             .collect()
     };
     let mut prev = row(0);
     let mut cur = row(1);
-    let mut first_column = vec![prev[0].clone()];
+    let mut sign_changes = 0;
+    let mut last_negative = prev[0].is_negative();
     for r in 1..=n {
         if cur[0].is_zero() {
-            return Routh {
+            return Some(Routh {
                 hurwitz: false,
                 sign_changes: None,
                 zero_pivot_row: Some(r),
-            };
+            });
         }
-        first_column.push(cur[0].clone());
-        let sign = if cur[0].is_negative() {
-            -BigInt::one()
-        } else {
-            BigInt::one()
-        };
-        let mut next: Vec<BigInt> = (0..width)
+        let negative = cur[0].is_negative();
+        if negative != last_negative {
+            sign_changes += 1;
+        }
+        last_negative = negative;
+        let zero = I::zero();
+        let mut next = (0..width)
             .map(|j| {
-                let a = prev.get(j + 1).cloned().unwrap_or_else(BigInt::zero);
-                let b = cur.get(j + 1).cloned().unwrap_or_else(BigInt::zero);
-                (&cur[0] * a - &prev[0] * b) * &sign
+                let a = prev.get(j + 1).unwrap_or(&zero);
+                let b = cur.get(j + 1).unwrap_or(&zero);
+                let v = cur[0].times(a)?.minus(&prev[0].times(b)?)?;
+                if negative {
+                    v.negated()
+                } else {
+                    Some(v)
+                }
             })
-            .collect();
-        let g = next.iter().fold(BigInt::zero(), |acc, v| acc.gcd(v));
+            .collect::<Option<Vec<I>>>()?;
+        let g = content(&next)?;
         if !g.is_zero() && !g.is_one() {
             for v in &mut next {
-                *v /= &g;
+                *v = v.exact_div(&g)?;
             }
         }
         prev = cur;
         cur = next;
     }
-    let sign_changes = first_column
-        .windows(2)
-        .filter(|w| w[0].is_positive() != w[1].is_positive())
-        .count();
-    Routh {
+    Some(Routh {
         hurwitz: sign_changes == 0,
         sign_changes: Some(sign_changes),
         zero_pivot_row: None,
-    }
+    })
 }
 
 #[cfg(test)]
