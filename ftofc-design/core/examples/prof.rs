@@ -1,5 +1,7 @@
 //! Per-part timing of the design pipeline at p = 8 (release):
 //! `cargo run --release -p ftofc-design-core --example prof`. Numbers in docs/PERFORMANCE.md.
+//! `... --example prof -- design N` runs only the benchmark's p = 8 design N times, e.g. under
+//! `valgrind --tool=callgrind` for deterministic instruction counts.
 
 use std::time::Instant;
 
@@ -15,7 +17,49 @@ fn bench_spec(p: usize) -> String {
     )
 }
 
+/// `prof json FILES..`: the JSON reports of the benchmark specs (p = 1..8, m = 0..2, without
+/// certificates), of stress variants (long decimals, so BigInt paths; repeated observer poles
+/// just inside and outside the Remark 4 bound) and of each spec file (with certificates), to
+/// compare reports across versions.
+fn dump_json(files: &[String]) {
+    use ftofc_design_core::{design_with, parse_spec, DesignOptions};
+    let fast = DesignOptions::checks_only();
+    let mut texts = Vec::new();
+    for p in 1..=8 {
+        for m in 0..=2 {
+            texts.push(bench_spec(p).replace("p = ", &format!("m = {m}\np = ")));
+        }
+        texts.push(
+            bench_spec(p)
+                .replace("T = 5.0", "T = 0.123456789012345")
+                .replace("bandwidth = 1.5", "bandwidth = 23.45678901234"),
+        );
+        let beta = std::f64::consts::E / (1.0 + std::f64::consts::E) * (p + 1) as f64 / 5.0;
+        let start = bench_spec(p).find("poles").unwrap();
+        let end = bench_spec(p).find("\n[controller]").unwrap();
+        for factor in [1.0 + 1e-7, 1.0 - 1e-7, 1.0 + 1e-12] {
+            let mut text = bench_spec(p);
+            text.replace_range(start..end, &format!("bandwidth = {}", beta * factor));
+            texts.push(text);
+        }
+    }
+    for text in texts {
+        let spec = parse_spec(&text, "bench").unwrap();
+        println!("{}", design_with(&spec, &fast).unwrap().to_json());
+    }
+    for f in files {
+        match ftofc_design_core::design_file(std::path::Path::new(f)) {
+            Ok(r) => println!("{}", r.to_json()),
+            Err(e) => println!("{f}: {e}"),
+        }
+    }
+}
+
 fn main() {
+    if std::env::args().nth(1).as_deref() == Some("json") {
+        dump_json(&std::env::args().skip(2).collect::<Vec<_>>());
+        return;
+    }
     // `prof design N`: only the benchmark's p = 8 design, N times (for callgrind or perf).
     let args: Vec<String> = std::env::args().collect();
     if args.get(1).map(String::as_str) == Some("design") {
@@ -78,4 +122,19 @@ fn main() {
         std::hint::black_box(poly.max_root_multiplicity());
     }
     println!("multiplicity p=8: {:?}", t.elapsed() / 10);
+    let repeated = Poly::from_roots(&vec![ftofc_design_core::rational::q_frac(-3, 2); 7], &[]);
+    let t = Instant::now();
+    for _ in 0..10 {
+        std::hint::black_box(repeated.max_root_multiplicity());
+    }
+    println!("multiplicity (s + 1.5)^7: {:?}", t.elapsed() / 10);
+    let coeffs = d.coefficients_f64();
+    let lf: Vec<f64> = l.iter().map(ftofc_design_core::rational::to_f64).collect();
+    let t = Instant::now();
+    for _ in 0..10 {
+        std::hint::black_box(
+            ftofc_design_core::discretize::check_euler(&coeffs, &lf, 5.0, 1e-4).unwrap(),
+        );
+    }
+    println!("Euler check p=8 (34 eigenproblems): {:?}", t.elapsed() / 10);
 }

@@ -78,14 +78,37 @@ struct Scaled<I> {
 /// The constants `D T_o^i L_i` (1-based `i`) of the integer form; `None` when one is not an
 /// integer (then no integer `H` can solve the system: see [`GainDerivation::verify`]).
 fn scaled_constants(t_o: &Q, den: &BigInt, l: &[Q]) -> Option<Vec<BigInt>> {
-    let mut power = Q::from_integer(den.clone());
+    let (mut num, mut below) = (den.clone(), BigInt::one());
     l.iter()
         .map(|li| {
-            power *= t_o;
-            let c = &power * li;
-            c.is_integer().then(|| c.to_integer())
+            num *= t_o.numer();
+            below *= t_o.denom();
+            let (q, r) = (&num * li.numer()).div_rem(&(&below * li.denom()));
+            r.is_zero().then_some(q)
         })
         .collect()
+}
+
+/// True when `g = (num/den) H(x/2)` exactly: `g_m den 2^m = h_m num g_den` for every `m` (no
+/// normalisation needed); `None` on `i128` overflow.
+fn is_image<J: Int, I: Int>(g: &Poly, h: &[I], num: &BigInt, den: &BigInt) -> Option<bool> {
+    let gn = g.numerators();
+    if gn.len() != h.len() {
+        return Some(false);
+    }
+    let (num, den) = (J::from_big(num)?, J::from_big(den)?);
+    let g_den = J::from_big(g.denominator())?;
+    let right_scale = num.times(&g_den)?;
+    let mut left_scale = den;
+    for (gm, hm) in gn.iter().zip(h) {
+        let left = J::from_big(gm)?.times(&left_scale)?;
+        let right = J::from_big(&hm.to_big())?.times(&right_scale)?;
+        if left != right {
+            return Some(false);
+        }
+        left_scale = left_scale.times(&J::from_i64(2))?;
+    }
+    Some(true)
 }
 
 /// `(num/den) H(x/2)` as a rational polynomial in `x`.
@@ -291,7 +314,15 @@ impl<I: Int> Scaled<I> {
             Some(constants) => {
                 let constants = constants?;
                 let d = I::from_big(&self.den)?;
-                let mut ok = gains.len() == n && self.gain_polys() == gains;
+                let mut ok = gains.len() == n;
+                for (i, (g, h)) in gains.iter().zip(&self.gains).enumerate() {
+                    let (num, den) = self.t_power(i + 1);
+                    let den = den * &self.den;
+                    ok &= fast_or_big(
+                        || is_image::<i128, I>(g, h, &num, &den),
+                        || is_image::<BigInt, I>(g, h, &num, &den),
+                    );
+                }
                 for i in 0..n {
                     if !ok {
                         break;

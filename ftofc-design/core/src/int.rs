@@ -140,6 +140,29 @@ pub fn trim<I: Int>(mut v: Vec<I>) -> Vec<I> {
     v
 }
 
+/// Brings `num / den` (a polynomial over a non-zero denominator) to lowest terms in place:
+/// trailing zeros trimmed, `den > 0`, no common factor (`den = 1` for the zero polynomial).
+pub fn lowest_terms<I: Int>(num: &mut Vec<I>, den: &mut I) -> Option<()> {
+    while num.last().is_some_and(I::is_zero) {
+        num.pop();
+    }
+    if num.is_empty() {
+        *den = I::from_i64(1);
+        return Some(());
+    }
+    let mut g = num.iter().try_fold(den.clone(), |acc, v| acc.gcd_with(v))?;
+    if den.is_negative() {
+        g = g.negated()?;
+    }
+    if !g.is_one() {
+        for v in num.iter_mut() {
+            *v = v.exact_div(&g)?;
+        }
+        *den = den.exact_div(&g)?;
+    }
+    Some(())
+}
+
 /// `a + b`.
 pub fn add<I: Int>(a: &[I], b: &[I]) -> Option<Vec<I>> {
     combine(a, b, I::plus)

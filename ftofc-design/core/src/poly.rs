@@ -5,7 +5,7 @@ use crate::int::{self, derivative_gcd_degree_mod_p, fast_or_big, from_bigs, shif
 use crate::rational::{q_int, to_f64, Q};
 use num_bigint::BigInt;
 use num_integer::Integer;
-use num_traits::{One, Signed, ToPrimitive, Zero};
+use num_traits::{One, ToPrimitive, Zero};
 use std::ops::{Add, Mul, Neg, Sub};
 
 /// A polynomial `sum_j c[j] v^j` with exact rational coefficients, stored as integer numerators
@@ -38,28 +38,22 @@ impl Poly {
         Poly::from_parts(num, den)
     }
 
-    /// Normalises `num / den` (any sign of `den`, any common factor).
-    fn from_parts(mut num: Vec<BigInt>, mut den: BigInt) -> Poly {
-        while num.last().is_some_and(Zero::is_zero) {
-            num.pop();
-        }
-        if num.is_empty() {
-            return Poly::zero();
-        }
-        if den.is_negative() {
-            den = -den;
-            for v in &mut num {
-                *v = -std::mem::take(v);
-            }
-        }
-        let g = num.iter().fold(den.clone(), |acc, v| acc.gcd(v));
-        if !g.is_one() {
-            for v in &mut num {
-                *v /= &g;
-            }
-            den /= &g;
-        }
-        Poly { num, den }
+    /// Normalises `num / den` (any sign of `den`, any common factor), with machine-integer
+    /// gcds when every part fits in `i128`.
+    fn from_parts(num: Vec<BigInt>, den: BigInt) -> Poly {
+        let small = (|| {
+            let (mut n, mut d) = (from_bigs::<i128>(&num)?, den.to_i128()?);
+            int::lowest_terms(&mut n, &mut d)?;
+            Some(Poly {
+                num: n.into_iter().map(BigInt::from).collect(),
+                den: BigInt::from(d),
+            })
+        })();
+        small.unwrap_or_else(|| {
+            let (mut num, mut den) = (num, den);
+            int::lowest_terms(&mut num, &mut den).expect("BigInt arithmetic does not overflow");
+            Poly { num, den }
+        })
     }
 
     /// The zero polynomial.
