@@ -178,3 +178,74 @@ pub fn bound_check(poly: &Poly, beta: &Bound, ev: &[Eigenvalue], mult: usize) ->
         tolerance: cc.tolerance,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rational::{q_frac, q_int};
+
+    /// `(s + c)^3 (s + 2 c)`: every root left of `-beta` exactly when `c > beta`.
+    fn cubic(c: &Q) -> Poly {
+        let roots = [-c.clone(), -c.clone(), -c.clone(), -(c * q_int(2))];
+        Poly::from_roots(&roots, &[])
+    }
+
+    #[test]
+    fn rational_bounds_are_exact() {
+        let beta = Bound::Rational(q_frac(9, 10));
+        assert_eq!(
+            roots_left_of(&cubic(&q_frac(91, 100)), &beta),
+            Decision::Left
+        );
+        // A root exactly on -beta is not left of it.
+        assert_eq!(
+            roots_left_of(&cubic(&q_frac(9, 10)), &beta),
+            Decision::NotLeft
+        );
+        let tiny = Q::new(1.into(), num_traits::pow(BigInt::from(10), 40));
+        let c = q_frac(9, 10) + &tiny;
+        assert_eq!(roots_left_of(&cubic(&c), &beta), Decision::Left);
+        let c = q_frac(9, 10) - &tiny;
+        assert_eq!(roots_left_of(&cubic(&c), &beta), Decision::NotLeft);
+    }
+
+    #[test]
+    fn e_factor_bounds_tighten_until_decided() {
+        // beta = (9/5) e/(1+e) = 1.31590544...; the tight enclosure is below 1e-30 wide.
+        let factor = q_frac(9, 5);
+        let beta = Bound::EFactor(factor.clone());
+        let tight = e_over_one_plus_e().scale(&factor);
+        let tiny = Q::new(1.into(), num_traits::pow(BigInt::from(10), 40));
+        for (c, expect) in [
+            (q_int(2), Decision::Left),
+            (q_int(1), Decision::NotLeft),
+            (q_frac(1316, 1000), Decision::Left),
+            (q_frac(1315, 1000), Decision::NotLeft),
+            (&tight.hi + &tiny, Decision::Left),
+            (&tight.lo - &tiny, Decision::NotLeft),
+            ((&tight.lo + &tight.hi) / q_int(2), Decision::Undecided),
+        ] {
+            assert_eq!(roots_left_of(&cubic(&c), &beta), expect, "c = {c}");
+        }
+    }
+
+    #[test]
+    fn shifted_routh_agrees_on_i128_and_bigint() {
+        let p = cubic(&q_frac(7, 3));
+        for beta in [q_frac(1, 2), q_frac(7, 3), q_frac(12, 5), q_frac(-1, 7)] {
+            let nums = p.numerators();
+            let small = {
+                let c = from_bigs::<i128>(nums).unwrap();
+                let (u, v) = (
+                    i128::from_big(beta.numer()).unwrap(),
+                    i128::from_big(beta.denom()).unwrap(),
+                );
+                routh_hurwitz_int(&primitive(&shift_scaled(&c, &u, &v).unwrap()).unwrap()).unwrap()
+            };
+            let big = crate::routh::routh_hurwitz(&p.shift(&beta));
+            assert_eq!(small.hurwitz, big.hurwitz, "beta = {beta}");
+            assert_eq!(small.hurwitz, beta < q_frac(7, 3), "beta = {beta}");
+            assert_eq!(hurwitz_after_shift(&p, &beta), small.hurwitz);
+        }
+    }
+}

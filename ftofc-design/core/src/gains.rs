@@ -129,9 +129,9 @@ fn signed<I: Int>(e: usize, c: i64) -> I {
     I::from_i64(if e % 2 == 0 { c } else { -c })
 }
 
-/// The integer time derivative `T_o^{r+1} d/dt (T_o^{-r} q(x/2))` divided by `mu_o`, applied
-/// to `mu_o q`: `k (1 - y) q + (y^2 - y) q'(y)` (the operator `P_1 + D` of the module docs), by
-/// its definition as polynomial products.
+/// The operator `P_1 + D` in the integer form: `(P_1 + D) (T_o^{-r} q(x/2)) =
+/// T_o^{-(r+1)} s(x/2)` with `s = k (1 - y) q + (y^2 - y) q'(y)`, here computed as polynomial
+/// products (the derivation uses the coefficient form, the verification this one).
 fn time_step<I: Int>(k: i64, q: &[I]) -> Option<Vec<I>> {
     let p1 = [I::from_i64(k), I::from_i64(-k)];
     let y_dot = [I::zero(), I::from_i64(-1), I::from_i64(1)];

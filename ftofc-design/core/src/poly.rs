@@ -384,6 +384,65 @@ mod tests {
         );
     }
 
+    /// The largest multiplicity from the rational Euclid gcd chain (the reference).
+    fn multiplicity_by_rational_gcd(f: &Poly) -> usize {
+        let mut mult = 0;
+        let mut current = f.clone();
+        while current.degree().is_some_and(|d| d > 0) {
+            mult += 1;
+            current = current.gcd(&current.derivative());
+        }
+        mult
+    }
+
+    #[test]
+    fn multiplicity_matches_rational_gcd_and_factorization() {
+        let r = |num: i64, den: i64| q_frac(num, den);
+        // Long decimals force the BigInt paths; the multiplicities are known by construction.
+        let long = crate::rational::from_decimal_f64(-1.234567890123456).unwrap();
+        let cases: Vec<(Vec<Q>, Vec<(Q, Q)>, usize)> = vec![
+            (vec![r(-3, 2); 7], vec![], 7),
+            (vec![r(-2, 1), r(-5, 2), r(-3, 1), r(-7, 2)], vec![], 1),
+            (vec![long.clone(), long.clone(), r(-1, 3)], vec![], 2),
+            (vec![long.clone(); 5], vec![(r(-1, 7), r(22, 7))], 5),
+            (vec![r(-9, 4)], vec![(long.clone(), r(3, 1)); 3], 3),
+            (vec![], vec![(r(-1, 2), r(1, 3)), (r(-1, 2), r(-1, 3))], 2),
+        ];
+        for (real, pairs, expect) in cases {
+            let f = Poly::from_roots(&real, &pairs);
+            assert_eq!(f.max_root_multiplicity(), expect, "{real:?} {pairs:?}");
+            assert_eq!(multiplicity_by_rational_gcd(&f), expect);
+        }
+        assert_eq!(p(&[7]).max_root_multiplicity(), 0);
+        assert_eq!(Poly::zero().max_root_multiplicity(), 0);
+    }
+
+    #[test]
+    fn normalisation_and_coefficients_agree_on_both_paths() {
+        let big = num_traits::pow(BigInt::from(10), 40);
+        // Same polynomial, built over a huge and a small denominator.
+        let a = Poly::from_integers(vec![&big * 3, &big * -6, &big * 9], &big * -12);
+        let b = Poly::from_integers(
+            vec![BigInt::from(-1), BigInt::from(2), BigInt::from(-3)],
+            4.into(),
+        );
+        assert_eq!(a, b);
+        assert_eq!(b.coeffs(), vec![q_frac(-1, 4), q_frac(1, 2), q_frac(-3, 4)]);
+        let c = Poly::new(vec![
+            q_frac(1, 3),
+            Q::new(1.into(), big.clone()),
+            q_frac(-22, 7),
+        ]);
+        for k in 0..4 {
+            assert_eq!(c.coeff_f64(k), to_f64(&c.coeff(k)));
+            assert_eq!(b.coeff_f64(k), to_f64(&b.coeff(k)));
+        }
+        assert_eq!(
+            Poly::from_integers(vec![BigInt::zero(); 3], 5.into()),
+            Poly::zero()
+        );
+    }
+
     #[test]
     fn derivative_and_eval() {
         let q = p(&[1, 2, 3]);
