@@ -314,7 +314,7 @@ impl<I: Int> Scaled<I> {
             Some(constants) => {
                 let constants = constants?;
                 let d = I::from_big(&self.den)?;
-                let mut ok = gains.len() == n;
+                let mut ok = gains.len() == n && constants.len() == n;
                 for (i, (g, h)) in gains.iter().zip(&self.gains).enumerate() {
                     let (num, den) = self.t_power(i + 1);
                     let den = den * &self.den;
@@ -323,7 +323,7 @@ impl<I: Int> Scaled<I> {
                         || is_image::<BigInt, I>(g, h, &num, &den),
                     );
                 }
-                for i in 0..n {
+                for (i, c) in constants.iter().enumerate() {
                     if !ok {
                         break;
                     }
@@ -331,10 +331,7 @@ impl<I: Int> Scaled<I> {
                     for j in 0..=i {
                         s = add(&s, &mul(entry(i, j), &self.gains[j])?)?;
                     }
-                    let rhs = add(
-                        &scale(&self.w_vector[i], &d)?,
-                        &trim(vec![constants[i].clone()]),
-                    )?;
+                    let rhs = add(&scale(&self.w_vector[i], &d)?, &trim(vec![c.clone()]))?;
                     ok = s == rhs;
                 }
                 ok

@@ -127,9 +127,19 @@ pub fn fast_or_big<T>(fast: impl FnOnce() -> Option<T>, big: impl FnOnce() -> Op
         .expect("BigInt arithmetic does not overflow")
 }
 
+/// Collects `len` fallible values into a vector allocated once (`collect::<Option<Vec<_>>>`
+/// cannot see the length and regrows).
+pub fn collect_exact<T>(len: usize, items: impl Iterator<Item = Option<T>>) -> Option<Vec<T>> {
+    let mut out = Vec::with_capacity(len);
+    for item in items {
+        out.push(item?);
+    }
+    Some(out)
+}
+
 /// Converts big integers, `None` when one does not fit.
 pub fn from_bigs<I: Int>(v: &[BigInt]) -> Option<Vec<I>> {
-    v.iter().map(I::from_big).collect()
+    collect_exact(v.len(), v.iter().map(I::from_big))
 }
 
 /// Drops trailing zeros (the canonical form).
@@ -175,9 +185,11 @@ pub fn sub<I: Int>(a: &[I], b: &[I]) -> Option<Vec<I>> {
 
 fn combine<I: Int>(a: &[I], b: &[I], op: impl Fn(&I, &I) -> Option<I>) -> Option<Vec<I>> {
     let zero = I::zero();
-    let out = (0..a.len().max(b.len()))
-        .map(|k| op(a.get(k).unwrap_or(&zero), b.get(k).unwrap_or(&zero)))
-        .collect::<Option<Vec<I>>>()?;
+    let len = a.len().max(b.len());
+    let out = collect_exact(
+        len,
+        (0..len).map(|k| op(a.get(k).unwrap_or(&zero), b.get(k).unwrap_or(&zero))),
+    )?;
     Some(trim(out))
 }
 
@@ -200,18 +212,19 @@ pub fn mul<I: Int>(a: &[I], b: &[I]) -> Option<Vec<I>> {
 
 /// `c a`.
 pub fn scale<I: Int>(a: &[I], c: &I) -> Option<Vec<I>> {
-    let out = a.iter().map(|x| x.times(c)).collect::<Option<Vec<I>>>()?;
+    let out = collect_exact(a.len(), a.iter().map(|x| x.times(c)))?;
     Some(trim(out))
 }
 
 /// Formal derivative.
 pub fn derivative<I: Int>(a: &[I]) -> Option<Vec<I>> {
-    let out = a
-        .iter()
-        .enumerate()
-        .skip(1)
-        .map(|(k, x)| x.times(&I::from_i64(k as i64)))
-        .collect::<Option<Vec<I>>>()?;
+    let out = collect_exact(
+        a.len().saturating_sub(1),
+        a.iter()
+            .enumerate()
+            .skip(1)
+            .map(|(k, x)| x.times(&I::from_i64(k as i64))),
+    )?;
     Some(trim(out))
 }
 
@@ -229,7 +242,7 @@ pub fn primitive<I: Int>(a: &[I]) -> Option<Vec<I>> {
     if lead.is_negative() {
         g = g.negated()?;
     }
-    a.iter().map(|x| x.exact_div(&g)).collect()
+    collect_exact(a.len(), a.iter().map(|x| x.exact_div(&g)))
 }
 
 /// Pseudo-remainder of `a` by a non-zero `b`: the remainder of `lc(b)^(deg a - deg b + 1) a`

@@ -400,7 +400,8 @@ mod tests {
         let r = |num: i64, den: i64| q_frac(num, den);
         // Long decimals force the BigInt paths; the multiplicities are known by construction.
         let long = crate::rational::from_decimal_f64(-1.234567890123456).unwrap();
-        let cases: Vec<(Vec<Q>, Vec<(Q, Q)>, usize)> = vec![
+        type Case = (Vec<Q>, Vec<(Q, Q)>, usize);
+        let cases: Vec<Case> = vec![
             (vec![r(-3, 2); 7], vec![], 7),
             (vec![r(-2, 1), r(-5, 2), r(-3, 1), r(-7, 2)], vec![], 1),
             (vec![long.clone(), long.clone(), r(-1, 3)], vec![], 2),

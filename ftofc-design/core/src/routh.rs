@@ -1,7 +1,7 @@
 //! Exact Routh-Hurwitz test: decides, on rational coefficients, whether every root of a real
 //! polynomial lies in the open left half-plane.
 
-use crate::int::{content, fast_or_big, from_bigs, Int};
+use crate::int::{collect_exact, content, fast_or_big, from_bigs, Int};
 use crate::poly::Poly;
 
 /// Outcome of the Routh-Hurwitz test.
@@ -95,8 +95,9 @@ pub fn routh_hurwitz_int<I: Int>(asc: &[I]) -> Option<Routh> {
         }
         last_negative = negative;
         let zero = I::zero();
-        let mut next = (0..width)
-            .map(|j| {
+        let mut next = collect_exact(
+            width,
+            (0..width).map(|j| {
                 let a = prev.get(j + 1).unwrap_or(&zero);
                 let b = cur.get(j + 1).unwrap_or(&zero);
                 let v = cur[0].times(a)?.minus(&prev[0].times(b)?)?;
@@ -105,8 +106,8 @@ pub fn routh_hurwitz_int<I: Int>(asc: &[I]) -> Option<Routh> {
                 } else {
                     Some(v)
                 }
-            })
-            .collect::<Option<Vec<I>>>()?;
+            }),
+        )?;
         let g = content(&next)?;
         if !g.is_zero() && !g.is_one() {
             for v in &mut next {
