@@ -128,13 +128,35 @@ fn main() {
         std::hint::black_box(repeated.max_root_multiplicity());
     }
     println!("multiplicity (s + 1.5)^7: {:?}", t.elapsed() / 10);
-    let coeffs = d.coefficients_f64();
-    let lf: Vec<f64> = l.iter().map(ftofc_design_core::rational::to_f64).collect();
+    // The benchmark's observer (poles -2, -2.5, ..., -6, T_o = 5).
+    let bench_roots: Vec<_> = (0..9)
+        .map(|i| ftofc_design_core::rational::q_frac(-4 - i, 2))
+        .collect();
+    let bench_l: Vec<_> = Poly::from_roots(&bench_roots, &[])
+        .coeffs()
+        .into_iter()
+        .rev()
+        .skip(1)
+        .collect();
+    let t = Instant::now();
+    for _ in 0..10 {
+        let d = ftofc_design_core::gains::derive(8, 9, &q_int(5), &bench_l);
+        std::hint::black_box(d.verify(&bench_l));
+    }
+    println!("derive + verify, bench spec p=8: {:?}", t.elapsed() / 10);
+    let coeffs = ftofc_design_core::gains::derive(8, 9, &q_int(5), &bench_l).coefficients_f64();
+    let lf: Vec<f64> = bench_l
+        .iter()
+        .map(ftofc_design_core::rational::to_f64)
+        .collect();
     let t = Instant::now();
     for _ in 0..10 {
         std::hint::black_box(
             ftofc_design_core::discretize::check_euler(&coeffs, &lf, 5.0, 1e-4).unwrap(),
         );
     }
-    println!("Euler check p=8 (34 eigenproblems): {:?}", t.elapsed() / 10);
+    println!(
+        "Euler check, bench spec p=8 (34 eigenproblems): {:?}",
+        t.elapsed() / 10
+    );
 }
