@@ -64,7 +64,15 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     if args.get(1).map(String::as_str) == Some("design") {
         let runs: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(100);
-        let spec = ftofc_design_core::parse_spec(&bench_spec(8), "bench").unwrap();
+        // `prof design N long`: T and the controller bandwidth with 15 significant digits
+        // (the BigInt fallbacks).
+        let mut text = bench_spec(8);
+        if args.get(3).map(String::as_str) == Some("long") {
+            text = text
+                .replace("T = 5.0", "T = 0.123456789012345")
+                .replace("bandwidth = 1.5", "bandwidth = 23.45678901234");
+        }
+        let spec = ftofc_design_core::parse_spec(&text, "bench").unwrap();
         let opts = ftofc_design_core::DesignOptions::checks_only();
         let t = Instant::now();
         for _ in 0..runs {
