@@ -1,6 +1,7 @@
 //! Per-part timing of the design pipeline at p = 8 (release):
 //! `cargo run --release -p ftofc-design-core --example prof`. Numbers in docs/PERFORMANCE.md.
-//! `... --example prof -- design N` runs only the benchmark's p = 8 design N times, e.g. under
+//! `... --example prof -- design N [P or long]` runs only the benchmark's design (p = 8 unless P is
+//! given; `long`: 15-digit decimals) N times, e.g. under
 //! `valgrind --tool=callgrind` for deterministic instruction counts.
 
 use std::time::Instant;
@@ -66,7 +67,9 @@ fn main() {
         let runs: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(100);
         // `prof design N long`: T and the controller bandwidth with 15 significant digits
         // (the BigInt fallbacks).
-        let mut text = bench_spec(8);
+        // `prof design N P`: the benchmark's spec for relative degree P instead of 8.
+        let p: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(8);
+        let mut text = bench_spec(p);
         if args.get(3).map(String::as_str) == Some("long") {
             text = text
                 .replace("T = 5.0", "T = 0.123456789012345")
@@ -78,7 +81,7 @@ fn main() {
         for _ in 0..runs {
             std::hint::black_box(ftofc_design_core::design_with(&spec, &opts).unwrap());
         }
-        println!("design p=8: {:?}", t.elapsed() / runs as u32);
+        println!("design p={p}: {:?}", t.elapsed() / runs as u32);
         return;
     }
     let t = Instant::now();
