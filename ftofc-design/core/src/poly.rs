@@ -1,10 +1,11 @@
 //! Polynomials with exact rational coefficients (ascending powers), the algebra behind pole
 //! placement, Routh-Hurwitz, shifted stability bounds and the time-varying observer gains.
 
+use crate::int::{self, derivative_gcd_degree_mod_p, fast_or_big, from_bigs, shift_scaled};
 use crate::rational::{q_int, to_f64, Q};
 use num_bigint::BigInt;
 use num_integer::Integer;
-use num_traits::{One, Signed, Zero};
+use num_traits::{One, ToPrimitive, Zero};
 use std::ops::{Add, Mul, Neg, Sub};
 
 /// A polynomial `sum_j c[j] v^j` with exact rational coefficients, stored as integer numerators
@@ -31,28 +32,28 @@ impl Poly {
         Poly::from_parts(num, den)
     }
 
-    /// Normalises `num / den` (any sign of `den`, any common factor).
-    fn from_parts(mut num: Vec<BigInt>, mut den: BigInt) -> Poly {
-        while num.last().is_some_and(Zero::is_zero) {
-            num.pop();
-        }
-        if num.is_empty() {
-            return Poly::zero();
-        }
-        if den.is_negative() {
-            den = -den;
-            for v in &mut num {
-                *v = -std::mem::take(v);
-            }
-        }
-        let g = num.iter().fold(den.clone(), |acc, v| acc.gcd(v));
-        if !g.is_one() {
-            for v in &mut num {
-                *v /= &g;
-            }
-            den /= &g;
-        }
-        Poly { num, den }
+    /// The polynomial `sum_j num[j] v^j / den` for integer numerators and a non-zero
+    /// denominator of either sign (normalised to lowest terms).
+    pub fn from_integers(num: Vec<BigInt>, den: BigInt) -> Poly {
+        Poly::from_parts(num, den)
+    }
+
+    /// Normalises `num / den` (any sign of `den`, any common factor), with machine-integer
+    /// gcds when every part fits in `i128`.
+    fn from_parts(num: Vec<BigInt>, den: BigInt) -> Poly {
+        let small = (|| {
+            let (mut n, mut d) = (from_bigs::<i128>(&num)?, den.to_i128()?);
+            int::lowest_terms(&mut n, &mut d)?;
+            Some(Poly {
+                num: n.into_iter().map(BigInt::from).collect(),
+                den: BigInt::from(d),
+            })
+        })();
+        small.unwrap_or_else(|| {
+            let (mut num, mut den) = (num, den);
+            int::lowest_terms(&mut num, &mut den).expect("BigInt arithmetic does not overflow");
+            Poly { num, den }
+        })
     }
 
     /// The zero polynomial.
@@ -140,14 +141,26 @@ impl Poly {
     }
 
     /// `q(s) = self(s - beta)`: the roots move right by `beta`, so `self` has all roots left of
-    /// `-beta` exactly when `q` is Hurwitz.
+    /// `-beta` exactly when `q` is Hurwitz. Computed on the integer numerators
+    /// ([`crate::int::shift_scaled`]).
     pub fn shift(&self, beta: &Q) -> Poly {
-        // Horner in polynomials: q = (((c_n)(s - beta) + c_{n-1})(s - beta) + ...).
-        let linear = Poly::new(vec![-beta.clone(), Q::one()]);
-        let coeffs = self.coeffs();
-        coeffs.iter().rev().fold(Poly::zero(), |acc, c| {
-            &(&acc * &linear) + &Poly::constant(c.clone())
-        })
+        let Some(n) = self.degree() else {
+            return Poly::zero();
+        };
+        let (u, v) = (beta.numer(), beta.denom());
+        let num = fast_or_big(
+            || {
+                let c = from_bigs::<i128>(&self.num)?;
+                let (u, v) = (
+                    <i128 as int::Int>::from_big(u)?,
+                    <i128 as int::Int>::from_big(v)?,
+                );
+                let s = shift_scaled(&c, &u, &v)?;
+                Some(s.iter().map(|&x| BigInt::from(x)).collect())
+            },
+            || shift_scaled(&self.num, u, v),
+        );
+        Poly::from_parts(num, &self.den * num_traits::pow(v.clone(), n))
     }
 
     /// Monic polynomial `prod (v - r)` from real roots and conjugate pairs `(re, im)`, each pair
@@ -210,19 +223,45 @@ impl Poly {
 
     /// Largest root multiplicity, found exactly from repeated gcds with derivatives
     /// (`gcd(p, p')` has each root of multiplicity `k` with multiplicity `k - 1`).
+    ///
+    /// A squarefree polynomial (the common case) is recognised by one gcd modulo a prime
+    /// ([`crate::int::derivative_gcd_degree_mod_p`], a proof when it returns 0); otherwise the
+    /// gcds run exactly on the integer numerators (primitive remainder sequences,
+    /// [`crate::int::gcd`]), on `i128` with a `BigInt` rerun on overflow.
     pub fn max_root_multiplicity(&self) -> usize {
-        let mut mult = 0;
-        let mut current = self.clone();
-        while current.degree().is_some_and(|d| d > 0) {
-            mult += 1;
-            current = current.gcd(&current.derivative());
+        match self.degree() {
+            None | Some(0) => return 0,
+            Some(_) => {}
         }
-        mult
+        if derivative_gcd_degree_mod_p(&self.num) == Some(0) {
+            return 1;
+        }
+        fast_or_big(
+            || multiplicity_int(&from_bigs::<i128>(&self.num)?),
+            || multiplicity_int(&self.num),
+        )
+    }
+
+    /// The exact coefficient of `v^k` as the nearest `f64` (the value of `to_f64(&self.coeff(k))`,
+    /// reduced with machine-integer gcds when the parts fit).
+    pub fn coeff_f64(&self, k: usize) -> f64 {
+        let Some(n) = self.num.get(k) else {
+            return 0.0;
+        };
+        let reduced = (|| {
+            let (a, b) = (n.to_i128()?, self.den.to_i128()?);
+            let g = int::Int::gcd_with(&a, &b)?;
+            Some(Q::new_raw(BigInt::from(a / g), BigInt::from(b / g)))
+        })();
+        match reduced {
+            Some(q) => to_f64(&q),
+            None => to_f64(&self.coeff(k)),
+        }
     }
 
     /// Coefficients as `f64`, ascending.
     pub fn to_f64(&self) -> Vec<f64> {
-        self.coeffs().iter().map(to_f64).collect()
+        (0..self.num.len()).map(|k| self.coeff_f64(k)).collect()
     }
 
     /// `self + sign * rhs` over the common denominator.
@@ -244,6 +283,18 @@ impl Poly {
             .collect();
         Poly::from_parts(num, den)
     }
+}
+
+/// Number of gcds with the derivative until a constant: the largest root multiplicity of a
+/// non-constant `f`; `None` on `i128` overflow.
+fn multiplicity_int<I: int::Int>(f: &[I]) -> Option<usize> {
+    let mut mult = 0;
+    let mut current = f.to_vec();
+    while current.len() > 1 {
+        mult += 1;
+        current = int::gcd(&current, &int::derivative(&current)?)?;
+    }
+    Some(mult)
 }
 
 impl Add for &Poly {
@@ -330,6 +381,66 @@ mod tests {
         assert_eq!(
             Poly::from_roots(&[], &[pair.clone(), pair]).max_root_multiplicity(),
             2
+        );
+    }
+
+    /// The largest multiplicity from the rational Euclid gcd chain (the reference).
+    fn multiplicity_by_rational_gcd(f: &Poly) -> usize {
+        let mut mult = 0;
+        let mut current = f.clone();
+        while current.degree().is_some_and(|d| d > 0) {
+            mult += 1;
+            current = current.gcd(&current.derivative());
+        }
+        mult
+    }
+
+    #[test]
+    fn multiplicity_matches_rational_gcd_and_factorization() {
+        let r = |num: i64, den: i64| q_frac(num, den);
+        // Long decimals force the BigInt paths; the multiplicities are known by construction.
+        let long = crate::rational::from_decimal_f64(-1.234567890123456).unwrap();
+        type Case = (Vec<Q>, Vec<(Q, Q)>, usize);
+        let cases: Vec<Case> = vec![
+            (vec![r(-3, 2); 7], vec![], 7),
+            (vec![r(-2, 1), r(-5, 2), r(-3, 1), r(-7, 2)], vec![], 1),
+            (vec![long.clone(), long.clone(), r(-1, 3)], vec![], 2),
+            (vec![long.clone(); 5], vec![(r(-1, 7), r(22, 7))], 5),
+            (vec![r(-9, 4)], vec![(long.clone(), r(3, 1)); 3], 3),
+            (vec![], vec![(r(-1, 2), r(1, 3)), (r(-1, 2), r(-1, 3))], 2),
+        ];
+        for (real, pairs, expect) in cases {
+            let f = Poly::from_roots(&real, &pairs);
+            assert_eq!(f.max_root_multiplicity(), expect, "{real:?} {pairs:?}");
+            assert_eq!(multiplicity_by_rational_gcd(&f), expect);
+        }
+        assert_eq!(p(&[7]).max_root_multiplicity(), 0);
+        assert_eq!(Poly::zero().max_root_multiplicity(), 0);
+    }
+
+    #[test]
+    fn normalisation_and_coefficients_agree_on_both_paths() {
+        let big = num_traits::pow(BigInt::from(10), 40);
+        // Same polynomial, built over a huge and a small denominator.
+        let a = Poly::from_integers(vec![&big * 3, &big * -6, &big * 9], &big * -12);
+        let b = Poly::from_integers(
+            vec![BigInt::from(-1), BigInt::from(2), BigInt::from(-3)],
+            4.into(),
+        );
+        assert_eq!(a, b);
+        assert_eq!(b.coeffs(), vec![q_frac(-1, 4), q_frac(1, 2), q_frac(-3, 4)]);
+        let c = Poly::new(vec![
+            q_frac(1, 3),
+            Q::new(1.into(), big.clone()),
+            q_frac(-22, 7),
+        ]);
+        for k in 0..4 {
+            assert_eq!(c.coeff_f64(k), to_f64(&c.coeff(k)));
+            assert_eq!(b.coeff_f64(k), to_f64(&b.coeff(k)));
+        }
+        assert_eq!(
+            Poly::from_integers(vec![BigInt::zero(); 3], 5.into()),
+            Poly::zero()
         );
     }
 
