@@ -1,10 +1,13 @@
 //! Argument parsing (clap) and dispatch of the subcommands.
 
 use crate::output::write_atomic;
-use clap::{Parser, Subcommand};
+use clap::{Parser, Subcommand, ValueEnum};
+use ftofc_design_core::certificate::CertSearch;
 use ftofc_design_core::error::{EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
 use ftofc_design_core::report::render_text;
-use ftofc_design_core::{design_file, design_str, DesignReport, Error, EXAMPLE1_SPEC};
+use ftofc_design_core::{
+    design_str, design_with, load_spec, DesignOptions, DesignReport, Error, EXAMPLE1_SPEC,
+};
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 
@@ -14,6 +17,7 @@ Examples:
   ftofc-design design specs/example1.toml        readable report
   ftofc-design design specs/example1.toml --json --out gains.json
   ftofc-design check specs/                      one line per spec, for CI
+  ftofc-design check specs/ --search sdp         certificates by Clarabel SDP only
   ftofc-design simulate specs/example1.toml --csv run.csv --every 100
   ftofc-design reproduce --out docs/reproduction
   ftofc-design sweep specs/example1.toml --runs 1000 --seed 1 --csv sweep.csv
@@ -44,6 +48,9 @@ enum Command {
         /// With --out: write the document even when a check fails (it records valid = false).
         #[arg(long, requires = "out")]
         allow_invalid: bool,
+        /// How the Lyapunov certificates are searched (each is re-verified exactly either way).
+        #[arg(long, value_enum, default_value_t = Search::Lyapunov)]
+        search: Search,
     },
     /// Check specs (files, or folders of *.toml): one line each.
     #[command(after_help = EXAMPLES)]
@@ -51,6 +58,9 @@ enum Command {
         /// Spec files or folders.
         #[arg(required = true)]
         paths: Vec<PathBuf>,
+        /// How the Lyapunov certificates are searched (each is re-verified exactly either way).
+        #[arg(long, value_enum, default_value_t = Search::Lyapunov)]
+        search: Search,
     },
     /// Simulate the spec's [plant] in closed loop with the macro-generated observer/controller.
     #[command(after_help = EXAMPLES)]
@@ -126,8 +136,9 @@ where
             json,
             out,
             allow_invalid,
-        }) => cmd_design(&spec, json, out.as_deref(), allow_invalid),
-        Some(Command::Check { paths }) => cmd_check(&paths),
+            search,
+        }) => cmd_design(&spec, json, out.as_deref(), allow_invalid, search),
+        Some(Command::Check { paths, search }) => cmd_check(&paths, search),
         Some(Command::Simulate {
             spec,
             csv,
@@ -176,8 +187,33 @@ fn exit_for(r: &DesignReport) -> u8 {
     }
 }
 
-fn cmd_design(spec: &Path, json: bool, out: Option<&Path>, allow_invalid: bool) -> u8 {
-    let report = match design_file(spec) {
+/// The certificate search of `design` and `check`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Search {
+    /// Lyapunov-equation candidate first, Clarabel SDP when it fails (fast; the default).
+    Lyapunov,
+    /// Clarabel SDP only (maximizes the controller's alpha; slower).
+    Sdp,
+}
+
+/// Reads, validates and designs `path` with the certificate search `search`.
+fn design_path(path: &Path, search: Search) -> Result<DesignReport, Error> {
+    let mut opts = DesignOptions::default();
+    opts.cert.search = match search {
+        Search::Lyapunov => CertSearch::LyapunovFirst,
+        Search::Sdp => CertSearch::Sdp,
+    };
+    design_with(&load_spec(path)?, &opts)
+}
+
+fn cmd_design(
+    spec: &Path,
+    json: bool,
+    out: Option<&Path>,
+    allow_invalid: bool,
+    search: Search,
+) -> u8 {
+    let report = match design_path(spec, search) {
         Ok(r) => r,
         Err(e) => return fail(&e),
     };
@@ -238,7 +274,7 @@ fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
     Ok(files)
 }
 
-fn cmd_check(paths: &[PathBuf]) -> u8 {
+fn cmd_check(paths: &[PathBuf], search: Search) -> u8 {
     let files = match collect(paths) {
         Ok(f) => f,
         Err(e) => return fail(&e),
@@ -249,7 +285,7 @@ fn cmd_check(paths: &[PathBuf]) -> u8 {
     }
     let mut code = 0;
     for f in &files {
-        match design_file(f) {
+        match design_path(f, search) {
             Ok(r) if r.valid => println!(
                 "ok      {}: {} ({} checks pass)",
                 f.display(),

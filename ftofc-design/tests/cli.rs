@@ -249,3 +249,36 @@ fn help_shows_an_example_and_bad_arguments_exit_2() {
     assert_eq!(run(&["frobnicate"]).status.code(), Some(2));
     assert_eq!(run(&["design"]).status.code(), Some(2));
 }
+
+#[test]
+fn search_flag_selects_the_certificate_search() {
+    let method = |search: &str, cert: &str| -> String {
+        let o = run(&[
+            "design",
+            "specs/example1.toml",
+            "--json",
+            "--search",
+            search,
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o).1);
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let c = &v["certificates"][cert];
+        assert_eq!(
+            c["verified"],
+            serde_json::json!(true),
+            "{search} {cert}: {c}"
+        );
+        c["method"].as_str().unwrap().to_string()
+    };
+    for cert in ["controller", "observer"] {
+        assert!(method("lyapunov", cert).starts_with("Lyapunov equation"));
+        assert!(method("sdp", cert).starts_with("Clarabel SDP"));
+    }
+    let o = run(&["check", "specs/example1.toml", "--search", "simplex"]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--search") && err.contains("lyapunov"),
+        "{err}"
+    );
+}
