@@ -6,7 +6,7 @@
 // `criterion_group!` defines an undocumented public function.
 #![allow(missing_docs)]
 
-use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use criterion::{black_box, criterion_group, Criterion};
 use ftofc_design::simulate::{Overrides, Scenario};
 use ftofc_design::sweep::{run_sweep, SweepOptions};
 use ftofc_design_core::parse_spec;
@@ -124,4 +124,39 @@ fn sweep(c: &mut Criterion) {
 }
 
 criterion_group!(benches, closed_loop, sweep);
-criterion_main!(benches);
+
+/// `FTOFC_PROFILE=generated:R` (or `hand:R`) runs that side of the Example 1 loop `R` times
+/// without criterion, for `valgrind --tool=callgrind` (instruction counts per step are the
+/// difference between two values of `R`, divided by 1e5).
+fn profile(which: &str, runs: usize) {
+    let spec = parse_spec(EX1, "example1.toml").unwrap();
+    let mut sc = Scenario::new(&spec, &Overrides::default()).unwrap();
+    sc.config.record_every = usize::MAX;
+    let r = &sc.report;
+    let l = [r.observer.l[0], r.observer.l[1], r.observer.l[2]];
+    let polys = r.observer.gain_polynomials.clone();
+    let mut acc = 0.0;
+    let mut times = Vec::with_capacity(runs);
+    for _ in 0..runs {
+        let start = std::time::Instant::now();
+        acc += match which {
+            "generated" => sc.run("profile").unwrap().metrics.j_x,
+            "hand" => scalar_loop(black_box(l), &polys, 1e-4, 5.0, 5.0, 100_000),
+            other => panic!("FTOFC_PROFILE={other}:R: expected generated or hand"),
+        };
+        times.push(start.elapsed().as_secs_f64() * 1e3);
+    }
+    times.sort_by(f64::total_cmp);
+    let (min, med) = (times.first().copied(), times.get(runs / 2).copied());
+    println!("{which} x {runs}: J_x sum {acc}; ms per run: min {min:?}, median {med:?}");
+}
+
+fn main() {
+    if let Ok(v) = std::env::var("FTOFC_PROFILE") {
+        let (which, runs) = v.split_once(':').unwrap_or((v.as_str(), "1"));
+        profile(which, runs.parse().expect("FTOFC_PROFILE=which:runs"));
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

@@ -1,11 +1,40 @@
 //! The macro-generated FT-ESO + FT-OFC for every supported `p` (the code users ship), and the
 //! glue that lets the simulation harness drive it.
 //!
-//! Nothing here re-implements the observer or the control law: [`Generated`] dispatches on `p`
-//! to one of the `#[ftofc(p = N)]` types and only converts units at the boundary.
+//! Nothing here re-implements the observer or the control law: every method of [`Generated`]
+//! forwards to the `#[ftofc(p = N)]` type's own method, and the wrappers only convert units at
+//! the boundary. [`simulate_generated`] picks the concrete type (and plant) once per run, so the
+//! harness loop calls the generated `step` directly, without a per-sample `match` on `p`.
 
-use ftofc_runtime::sim::{OutputFeedback, StateObserver};
+use ftofc_runtime::sim::{
+    simulate, Disturbance, OutputFeedback, Plant, PlantModel, SimConfig, SimError, SimResult,
+    StateObserver,
+};
 use ftofc_runtime::{ftofc, Design, DesignError};
+
+/// What the harness needs of a generated observer/controller (`f64` state).
+///
+/// Implemented for every `FtofcN` by forwarding to its inherent methods of the same names, and
+/// for [`Controller`] by dispatching on `p`.
+pub trait Generated: Sized {
+    /// Builds it for `design` (see the generated `from_design`).
+    ///
+    /// # Errors
+    /// What the generated constructor reports (`WrongP` for another `p`).
+    fn from_design(design: &Design) -> Result<Self, DesignError>;
+    /// The generated `step(y)`: physical control `u_k` (already divided by `b0`).
+    fn step(&mut self, y: f64) -> f64;
+    /// The generated `observe(y, u)`: observer update with the applied physical input `u`.
+    fn observe(&mut self, y: f64, u: f64);
+    /// Writes the generated `estimates()` into `out[..p + 1]` (fewer if `out` is shorter).
+    fn estimates_into(&self, out: &mut [f64]);
+    /// The generated `reset()`.
+    fn reset(&mut self);
+    /// The generated `time()` (s).
+    fn time(&self) -> f64;
+    /// Relative degree `p`.
+    fn p(&self) -> usize;
+}
 
 macro_rules! generated {
     ($($name:ident = $p:literal),* $(,)?) => {
@@ -14,6 +43,35 @@ macro_rules! generated {
             #[ftofc(p = $p)]
             #[derive(Debug)]
             pub struct $name;
+
+            impl Generated for $name {
+                fn from_design(design: &Design) -> Result<Self, DesignError> {
+                    $name::from_design(design)
+                }
+                #[inline]
+                fn step(&mut self, y: f64) -> f64 {
+                    $name::step(self, y)
+                }
+                #[inline]
+                fn observe(&mut self, y: f64, u: f64) {
+                    $name::observe(self, y, u)
+                }
+                #[inline]
+                fn estimates_into(&self, out: &mut [f64]) {
+                    for (o, v) in out.iter_mut().zip($name::estimates(self)) {
+                        *o = v;
+                    }
+                }
+                fn reset(&mut self) {
+                    $name::reset(self)
+                }
+                fn time(&self) -> f64 {
+                    $name::time(self)
+                }
+                fn p(&self) -> usize {
+                    $p
+                }
+            }
         )*
 
         /// One generated controller, chosen at run time by the design's `p`.
@@ -36,43 +94,66 @@ macro_rules! generated {
                     found => return Err(DesignError::WrongP { expected: 8, found }),
                 })
             }
+        }
 
-            /// `step(y)` of the generated type: the physical control `u_k` (already divided by `b0`).
+        impl Generated for Controller {
+            fn from_design(design: &Design) -> Result<Self, DesignError> {
+                Controller::new(design)
+            }
             #[inline]
-            pub fn step(&mut self, y: f64) -> f64 {
+            fn step(&mut self, y: f64) -> f64 {
                 match self { $(Controller::$name(c) => c.step(y),)* }
             }
-
-            /// Writes the generated type's `estimates()` into `out[..p + 1]`.
             #[inline]
-            pub fn estimates_into(&self, out: &mut [f64]) {
-                match self { $(Controller::$name(c) => out[..$p + 1].copy_from_slice(&c.estimates()),)* }
+            fn observe(&mut self, y: f64, u: f64) {
+                match self { $(Controller::$name(c) => c.observe(y, u),)* }
             }
-
-            /// Adds `delta` to the estimate `xih_p` (see [`OpenLoop`]).
-            fn shift_xp(&mut self, delta: f64) {
-                match self {
-                    $(Controller::$name(c) => {
-                        let mut xh = c.estimates();
-                        xh[$p - 1] += delta;
-                        c.set_estimates(xh);
-                    })*
-                }
+            #[inline]
+            fn estimates_into(&self, out: &mut [f64]) {
+                match self { $(Controller::$name(c) => Generated::estimates_into(c, out),)* }
             }
-
-            /// `reset()` of the generated type.
-            pub fn reset(&mut self) {
+            fn reset(&mut self) {
                 match self { $(Controller::$name(c) => c.reset(),)* }
             }
-
-            /// `time()` of the generated type (s).
-            pub fn time(&self) -> f64 {
+            fn time(&self) -> f64 {
                 match self { $(Controller::$name(c) => c.time(),)* }
             }
-
-            /// Relative degree `p`.
-            pub fn p(&self) -> usize {
+            fn p(&self) -> usize {
                 match self { $(Controller::$name(_) => $p,)* }
+            }
+        }
+
+        /// [`simulate`] with the generated type for `design.p()` and the concrete plant type,
+        /// chosen once (the [`Controller`] / [`PlantModel`] dispatch is kept only for a plant
+        /// whose relative degree differs from `design.p()`).
+        ///
+        /// # Errors
+        /// The outer error is the generated constructor's, the inner one the harness's.
+        pub fn simulate_generated(
+            design: &Design,
+            plant: &PlantModel,
+            disturbance: &Disturbance,
+            x0: &[f64],
+            config: &SimConfig,
+        ) -> Result<Result<SimResult, SimError>, DesignError> {
+            fn go<C: Generated, P: Plant>(
+                design: &Design,
+                plant: &P,
+                disturbance: &Disturbance,
+                x0: &[f64],
+                config: &SimConfig,
+            ) -> Result<Result<SimResult, SimError>, DesignError> {
+                let mut ctl = ClosedLoop::<C>::new(design, plant.nominal_gain())?;
+                Ok(simulate(plant, &mut ctl, disturbance, x0, config))
+            }
+            let args = (design, disturbance, x0, config);
+            match (design.p(), plant) {
+                $(($p, PlantModel::Chain(c)) if c.relative_degree() == $p => {
+                    go::<$name, _>(args.0, c, args.1, args.2, args.3)
+                })*
+                (2, PlantModel::Manipulator(m)) => go::<Ftofc2, _>(args.0, m, args.1, args.2, args.3),
+                (1, PlantModel::Example3(e)) => go::<Ftofc1, _>(args.0, e, args.1, args.2, args.3),
+                _ => go::<Controller, _>(args.0, plant, args.1, args.2, args.3),
             }
         }
     };
@@ -96,33 +177,39 @@ generated!(
 /// returns the physical `u = v / b0`. So `step` here returns `u * b_plant`, and the plant receives
 /// exactly the generated `u` (up to one rounding when `b_plant` is not a power of two).
 #[derive(Debug)]
-pub struct ClosedLoop {
-    ctl: Controller,
+pub struct ClosedLoop<C = Controller> {
+    ctl: C,
     b_plant: f64,
 }
 
-impl ClosedLoop {
+impl<C: Generated> ClosedLoop<C> {
     /// Wraps the generated controller for `design`; `b_plant` is the plant's nominal gain.
     ///
     /// # Errors
-    /// See [`Controller::new`].
+    /// See [`Generated::from_design`].
     pub fn new(design: &Design, b_plant: f64) -> Result<Self, DesignError> {
         Ok(Self {
-            ctl: Controller::new(design)?,
+            ctl: C::from_design(design)?,
             b_plant,
         })
     }
 
     /// The wrapped generated controller.
-    pub fn controller(&self) -> &Controller {
+    pub fn controller(&self) -> &C {
         &self.ctl
     }
 }
 
-impl OutputFeedback for ClosedLoop {
+impl<C: Generated> OutputFeedback for ClosedLoop<C> {
     #[inline]
     fn step(&mut self, y: f64) -> f64 {
-        self.ctl.step(y) * self.b_plant
+        let u = self.ctl.step(y);
+        // `u * 1 == u`: skip the multiplication on the loop's critical path.
+        if self.b_plant == 1.0 {
+            u
+        } else {
+            u * self.b_plant
+        }
     }
     #[inline]
     fn estimates(&self, out: &mut [f64]) {
@@ -133,38 +220,36 @@ impl OutputFeedback for ClosedLoop {
     }
 }
 
-/// The generated observer watching a plant driven by a known input (Fig. 1, open loop).
-///
-/// The generated type has no "observe with this input" entry point (its `step` always applies
-/// its own control law), so each sample runs the generated `step(y)`, which computes the gains
-/// `g(t)` and the Euler update with its own control `u_gen`, and then corrects the one term the
-/// input enters: `xih_p += dt (v_given - b0 u_gen)` through `set_estimates`. The observer
-/// equations (gains, injection, schedule) are the generated ones; only the input is replaced.
+/// The generated observer watching a plant driven by a known input (Fig. 1, open loop): each
+/// sample runs the generated `observe(y, u)` with the physical input `u = v / b_plant` that the
+/// harness applies to the plant for its normalised input `v` (bit for bit the same division).
 #[derive(Debug)]
-pub struct OpenLoop {
-    ctl: Controller,
-    b0: f64,
-    dt: f64,
+pub struct OpenLoop<C = Controller> {
+    ctl: C,
+    b_plant: f64,
 }
 
-impl OpenLoop {
-    /// Wraps the generated observer of `design`.
+impl<C: Generated> OpenLoop<C> {
+    /// Wraps the generated observer of `design`; `b_plant` is the plant's nominal gain.
     ///
     /// # Errors
-    /// See [`Controller::new`].
-    pub fn new(design: &Design) -> Result<Self, DesignError> {
+    /// See [`Generated::from_design`].
+    pub fn new(design: &Design, b_plant: f64) -> Result<Self, DesignError> {
         Ok(Self {
-            ctl: Controller::new(design)?,
-            b0: design.b0(),
-            dt: design.dt(),
+            ctl: C::from_design(design)?,
+            b_plant,
         })
+    }
+
+    /// The wrapped generated observer.
+    pub fn observer(&self) -> &C {
+        &self.ctl
     }
 }
 
-impl StateObserver for OpenLoop {
+impl<C: Generated> StateObserver for OpenLoop<C> {
     fn observe(&mut self, y: f64, v: f64) {
-        let u_gen = self.ctl.step(y);
-        self.ctl.shift_xp(self.dt * (v - self.b0 * u_gen));
+        self.ctl.observe(y, v / self.b_plant)
     }
     fn estimates(&self, out: &mut [f64]) {
         self.ctl.estimates_into(out)

@@ -2,13 +2,13 @@
 //! observer/controller, in the runtime's harness; also the scenario builder `reproduce` and
 //! `sweep` share.
 
-use crate::generated::{ClosedLoop, OpenLoop};
+use crate::generated::{simulate_generated, OpenLoop};
 use ftofc_design_core::spec::{
     DisturbanceSpec, Integrator as SpecIntegrator, PlantModel as SpecModel, PlantSpec,
 };
 use ftofc_design_core::{design, DesignReport, Error, Spec};
 use ftofc_runtime::sim::{
-    simulate, simulate_observer, BandLimitedWhite, Chain, Disturbance, Example3, Integrator,
+    simulate_observer, BandLimitedWhite, Chain, Disturbance, Example3, Integrator,
     Manipulator, ManipulatorParams, Metrics, PlantModel, SimConfig, SimError, SimResult,
 };
 use ftofc_runtime::Design;
@@ -161,22 +161,20 @@ impl Scenario {
         })
     }
 
-    /// Runs the closed loop with the generated controller.
+    /// Runs the closed loop with the generated controller (see
+    /// [`simulate_generated`](crate::generated::simulate_generated)).
     pub fn run(&self, origin: &str) -> Result<SimResult, Error> {
-        use ftofc_runtime::sim::Plant as _;
-        let mut ctl = ClosedLoop::new(&self.design, self.plant.nominal_gain()).map_err(|e| {
-            Error::Numeric {
-                origin: origin.to_string(),
-                what: e.to_string(),
-            }
-        })?;
-        simulate(
+        simulate_generated(
+            &self.design,
             &self.plant,
-            &mut ctl,
             &self.disturbance,
             &self.x0,
             &self.config,
         )
+        .map_err(|e| Error::Numeric {
+            origin: origin.to_string(),
+            what: e.to_string(),
+        })?
         .map_err(|e| sim_err(origin, e))
     }
 
@@ -186,10 +184,14 @@ impl Scenario {
         origin: &str,
         v: impl FnMut(f64) -> f64,
     ) -> Result<SimResult, Error> {
-        let mut obs = OpenLoop::new(&self.design).map_err(|e| Error::Numeric {
-            origin: origin.to_string(),
-            what: e.to_string(),
-        })?;
+        use ftofc_runtime::sim::Plant as _;
+        let mut obs: OpenLoop =
+            OpenLoop::new(&self.design, self.plant.nominal_gain()).map_err(|e| {
+                Error::Numeric {
+                    origin: origin.to_string(),
+                    what: e.to_string(),
+                }
+            })?;
         simulate_observer(
             &self.plant,
             &mut obs,

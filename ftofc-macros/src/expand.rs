@@ -105,6 +105,8 @@ pub fn expand(model: &Model) -> TokenStream {
     let private = quote!(::ftofc_runtime::__private);
 
     let xs = idents("x", n);
+    // The law never reads xih_1 (it uses y instead).
+    let law_xs = &xs[1..];
     let gs = idents("g", n);
     let ls = idents("l", n);
     let ns = idents("n", n);
@@ -316,27 +318,72 @@ pub fn expand(model: &Model) -> TokenStream {
                 /// by one explicit-Euler step `dt` with every right-hand side at sample `k`
                 /// (`t_k`, `y_k`, `xih_k`, the applied `u_k`). `u_k = clamp(v / b0, u_min,
                 /// u_max)` where `v` is the output-feedback law (SPEC section 5); the observer
-                /// sees `b0 u_k`. A non-finite `y` (or a state that would overflow) skips the
-                /// update: estimates held, last finite `u` returned, [`Self::nonfinite_count`]
-                /// incremented; time advances either way. Never allocates, never panics.
+                /// sees `b0 u_k`. `step(y)` is exactly [`Self::control`]`(y)` followed by
+                /// [`Self::observe`]`(y, u_k)`, in one code path. A non-finite `y` (or a state
+                /// that would overflow) skips the update: estimates held, last finite `u`
+                /// returned, [`Self::nonfinite_count`] incremented; time advances either way.
+                /// Never allocates, never panics.
                 #[inline]
                 #[deny(clippy::indexing_slicing, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
                 pub fn step(&mut self, y: #f) -> #f {
                     if !y.is_finite() {
-                        self.__nonfinite = self.__nonfinite.saturating_add(1);
-                        self.__advance();
+                        self.__skip();
                         return self.__u_last;
                     }
-                    let [#(#xs),*] = self.__xh;
-                    let e = y - x1;
-                    let (#(#gs),*,) = if self.__k < self.__n_o {
-                        let x = 1.0 / (self.__q_o + 0.5);
-                        #(#gain_evals)*
-                        (#(#gs),*,)
-                    } else {
-                        let [#(#ls),*] = self.__l;
-                        (#(#ls),*,)
-                    };
+                    let u = self.__law(y);
+                    self.__update(y, u)
+                }
+
+                /// The control `u_k` that [`Self::step`]`(y)` would return now, without
+                /// changing any state (for a non-finite `y`: the last finite control).
+                ///
+                /// With [`Self::observe`] it splits `step` for an actuator that may not apply
+                /// `u_k` exactly (saturation, rate limits, a manual override): compute
+                /// `control(y)`, apply what the actuator can, then `observe(y, applied)`.
+                #[inline]
+                #[deny(clippy::indexing_slicing, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+                pub fn control(&self, y: #f) -> #f {
+                    if !y.is_finite() {
+                        return self.__u_last;
+                    }
+                    self.__law(y)
+                }
+
+                /// Runs the observer on sample `y_k` with the physical input `u_k` that was
+                /// actually applied to the plant (open-loop observation, a saturated or
+                /// overridden actuator), instead of the controller's own control.
+                ///
+                /// The same update as [`Self::step`]: one explicit-Euler step `dt` at sample
+                /// `k`, the observer sees `b0 u_k`, gains `g(t_k)` on the same time schedule,
+                /// time advances by `dt`. `u` is used as given (not clamped to `u_min..u_max`)
+                /// and becomes [`Self::last_u`]. A non-finite `y` or `u` (or a state that
+                /// would overflow) skips the update: estimates held, [`Self::nonfinite_count`]
+                /// incremented, time advances. With `u` = the value `step(y)` would return, the
+                /// state afterwards is bit-for-bit the state after `step(y)`. Never allocates,
+                /// never panics.
+                #[inline]
+                #[deny(clippy::indexing_slicing, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+                pub fn observe(&mut self, y: #f, u: #f) {
+                    if !y.is_finite() {
+                        self.__skip();
+                        return;
+                    }
+                    self.__update(y, u);
+                }
+
+                /// A skipped sample: counted, time advances, nothing else changes.
+                #[inline(always)]
+                fn __skip(&mut self) {
+                    self.__nonfinite = self.__nonfinite.saturating_add(1);
+                    self.__advance();
+                }
+
+                /// The output-feedback law (SPEC section 5) at sample `k` for a finite `y`:
+                /// `clamp(v / b0, u_min, u_max)`.
+                #[inline(always)]
+                #[deny(clippy::indexing_slicing, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+                fn __law(&self, y: #f) -> #f {
+                    let [_, #(#law_xs),*] = self.__xh;
                     let rho = if self.__k < self.__n_c {
                         self.__inv_tc * (1.0 - 0.5 / (self.__q_c + 0.5))
                     } else {
@@ -347,12 +394,12 @@ pub fn expand(model: &Model) -> TokenStream {
                     let sw = if self.__inv_phi > 0.0 {
                         let r = s * self.__inv_phi;
                         if r > 1.0 { 1.0 } else if r < -1.0 { -1.0 } else { r }
-                    } else if s > 0.0 {
-                        1.0
-                    } else if s < 0.0 {
-                        -1.0
                     } else {
-                        0.0
+                        // sgn(s) (0 for s = 0 or NaN) as a difference of two selects: no branch
+                        // on the sign, which chatters in sliding mode and mispredicts.
+                        let pos: #f = if s > 0.0 { 1.0 } else { 0.0 };
+                        let neg: #f = if s < 0.0 { 1.0 } else { 0.0 };
+                        pos - neg
                     };
                     let v = -(rho + self.__k2) * s #(#a_terms)* - #x_n - self.__theta * sw;
                     let mut u = v * self.__inv_b0;
@@ -362,17 +409,39 @@ pub fn expand(model: &Model) -> TokenStream {
                     if u > self.__u_max {
                         u = self.__u_max;
                     }
+                    u
+                }
+
+                /// The observer's explicit-Euler step at sample `k` for a finite `y` and the
+                /// applied input `u`, then time advances. Skipped (and counted) if the new
+                /// state or `u` is not finite. Returns the new [`Self::last_u`] (as a value, so
+                /// `step` does not reload it from memory).
+                #[inline(always)]
+                #[deny(clippy::indexing_slicing, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+                fn __update(&mut self, y: #f, u: #f) -> #f {
+                    let [#(#xs),*] = self.__xh;
+                    let e = y - x1;
+                    let (#(#gs),*,) = if self.__k < self.__n_o {
+                        let x = 1.0 / (self.__q_o + 0.5);
+                        #(#gain_evals)*
+                        (#(#gs),*,)
+                    } else {
+                        let [#(#ls),*] = self.__l;
+                        (#(#ls),*,)
+                    };
                     let vb = u * self.__b0;
                     let dt = self.__dt;
                     #(#updates)*
-                    if (#(#ns)+* + u).is_finite() {
+                    let last = if (#(#ns)+* + u).is_finite() {
                         self.__xh = [#(#ns),*];
                         self.__u_last = u;
+                        u
                     } else {
                         self.__nonfinite = self.__nonfinite.saturating_add(1);
-                    }
+                        self.__u_last
+                    };
                     self.__advance();
-                    self.__u_last
+                    last
                 }
 
                 /// Advances time by one sample; `mu - 1/2` grows by `e^{dt/T}` (compensated
@@ -419,13 +488,15 @@ pub fn expand(model: &Model) -> TokenStream {
                     self.__k
                 }
 
-                /// Number of skipped samples (non-finite `y` or overflowing state).
+                /// Number of skipped samples (non-finite `y`, non-finite `u` given to
+                /// [`Self::observe`], or overflowing state).
                 #[inline]
                 pub fn nonfinite_count(&self) -> u64 {
                     self.__nonfinite
                 }
 
-                /// The last returned (finite) control; `0` before the first sample.
+                /// The last finite control returned by [`Self::step`] or input accepted by
+                /// [`Self::observe`]; `0` before the first sample.
                 #[inline]
                 pub fn last_u(&self) -> #f {
                     self.__u_last

@@ -13,7 +13,7 @@
 
 use std::io::{self, Write};
 
-use super::disturbance::Disturbance;
+use super::disturbance::{Disturbance, DisturbanceSampler};
 use super::error::{positive, SimError};
 use super::integrate::Integrator;
 use super::metrics::{Metrics, MetricsAccumulator, DEFAULT_TOL};
@@ -332,6 +332,10 @@ where
         super::error::finite("plant.x0", v)?;
     }
     let b0 = plant.nominal_gain();
+    // `u / b0` is on the loop's critical path; for a power-of-two `b0` (Example 1's 1, the
+    // manipulator's 1/32) multiplying by the exact reciprocal gives the same bits, and `b0 = 1`
+    // needs nothing.
+    let inv_b0 = exact_reciprocal(b0);
     let dt = config.dt;
     let every = config.record_every;
     let mut x = [0.0; MAX_STATES];
@@ -340,13 +344,15 @@ where
     let mut xi = [0.0; MAX_ORDER];
     let mut e = [0.0; MAX_ORDER];
     let mut noise = config.noise.map(NoiseSampler::new);
+    let mut dist = DisturbanceSampler::new(disturbance, dt);
     let mut traj = Trajectory::new(nx, n, steps.div_ceil(every));
     let mut acc = MetricsAccumulator::new(dt, config.tol);
     let mut until_record = 0usize;
     for k in 0..steps {
         let t = k as f64 * dt;
-        let d = disturbance.value(t);
-        // Euler asks for d(t) again; reuse it instead of recomputing sin/cos.
+        // d(t_k) by rotation, re-synchronised exactly every few samples (no sin/cos per step).
+        let d = dist.next_value();
+        // Euler asks for d(t) again; RK4 also for d(t + dt/2), d(t + dt), evaluated directly.
         let d_of = |s: f64| if s == t { d } else { disturbance.value(s) };
         let y_clean = plant.output(t, &x[..nx]);
         let y = match noise.as_mut() {
@@ -361,12 +367,16 @@ where
                 t,
             });
         }
-        let u_plant = u / b0;
+        let u_plant = match inv_b0 {
+            Some(r) if r == 1.0 => u,
+            Some(r) => u * r,
+            None => u / b0,
+        };
         plant.extended_state(t, &x[..nx], u_plant, d, &mut xi[..n]);
-        for i in 0..n {
-            e[i] = xi[i] - xh[i];
+        for ((ei, xii), xhi) in e[..n].iter_mut().zip(&xi[..n]).zip(&xh[..n]) {
+            *ei = xii - xhi;
         }
-        if !e[..n].iter().all(|v| v.is_finite()) {
+        if !all_finite(&e[..n]) {
             return Err(SimError::NonFinite {
                 what: "estimates",
                 t,
@@ -385,7 +395,7 @@ where
         config
             .integrator
             .step(plant, t, dt, u_plant, d_of, &mut x[..nx]);
-        if !x[..nx].iter().all(|v| v.is_finite()) {
+        if !all_finite(&x[..nx]) {
             return Err(SimError::NonFinite {
                 what: "plant state",
                 t: t + dt,
@@ -396,4 +406,51 @@ where
         trajectory: traj,
         metrics: acc.finish(),
     })
+}
+
+/// `1 / b` when it is exact and `v * (1 / b) == v / b` for every `v`: `b` a power of two whose
+/// reciprocal is a normal number.
+fn exact_reciprocal(b: f64) -> Option<f64> {
+    const MANTISSA: u64 = (1 << 52) - 1;
+    let r = 1.0 / b;
+    let pow2 = |v: f64| v.is_normal() && v.to_bits() & MANTISSA == 0;
+    (pow2(b) && pow2(r)).then_some(r)
+}
+
+/// Whether every entry is finite, without a branch per entry (`v * 0` is `0` for finite `v`,
+/// NaN otherwise).
+#[inline]
+fn all_finite(v: &[f64]) -> bool {
+    v.iter().fold(0.0, |acc, x| acc + x * 0.0) == 0.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exact_reciprocal_only_for_powers_of_two() {
+        assert_eq!(exact_reciprocal(1.0), Some(1.0));
+        assert_eq!(exact_reciprocal(1.0 / 32.0), Some(32.0));
+        assert_eq!(exact_reciprocal(-4.0), Some(-0.25));
+        assert_eq!(exact_reciprocal(3.0), None);
+        assert_eq!(exact_reciprocal(f64::MIN_POSITIVE / 2.0), None); // b is subnormal
+        assert_eq!(exact_reciprocal(2f64.powi(1023)), None); // 1/b is subnormal
+        for b in [1.0, 0.5, 1.0 / 32.0, 8.0, -2.0] {
+            let r = exact_reciprocal(b).unwrap();
+            for v in [1.0, -3.7, 1e-300, 7.3e300, 0.1, 1.0 / 3.0] {
+                assert_eq!((v * r).to_bits(), (v / b).to_bits(), "{v} / {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn all_finite_detects_any_non_finite_entry() {
+        assert!(all_finite(&[]));
+        assert!(all_finite(&[1.0, -0.0, f64::MAX, f64::MIN_POSITIVE / 4.0]));
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            assert!(!all_finite(&[1.0, bad, 2.0]));
+            assert!(!all_finite(&[bad]));
+        }
+    }
 }

@@ -68,6 +68,23 @@ impl Disturbance {
         Ok(())
     }
 
+    /// `d(t) = a_s sin(theta(t)) + a_c cos(theta(t))` with `theta(t) = w t + phase`, as
+    /// `(w, phase, a_s, a_c)`; every kind is of this form (`None`: all zero). The products
+    /// `a_s sin + a_c cos` reproduce [`Disturbance::value`] exactly (`a = 1/2` scales exactly,
+    /// `0 * cos` adds nothing).
+    fn harmonic(&self) -> (f64, f64, f64, f64) {
+        match *self {
+            Disturbance::None => (0.0, 0.0, 0.0, 0.0),
+            Disturbance::Example1 => (1.0, 0.0, 0.5, 0.5),
+            Disturbance::Example3 => (0.8 * PI, 0.0, 1.0, 0.0),
+            Disturbance::Sine {
+                amplitude,
+                frequency,
+                phase,
+            } => (frequency, phase, amplitude, 0.0),
+        }
+    }
+
     /// `d(t)`; `t` in seconds.
     #[inline]
     pub fn value(&self, t: f64) -> f64 {
@@ -101,6 +118,82 @@ impl Disturbance {
                 phase,
             } => amplitude * frequency * (frequency * t + phase).cos(),
         }
+    }
+}
+
+/// Samples between two exact re-synchronisations of [`DisturbanceSampler`].
+pub const RESYNC_STEPS: u32 = 64;
+
+/// `d(t_k)` at the samples `t_k = k dt`, `k = 0, 1, 2, ...`, without a `sin`/`cos` per sample.
+///
+/// Every disturbance is `a_s sin(theta) + a_c cos(theta)` with `theta(t) = w t + phase`, so
+/// `(sin theta_k, cos theta_k)` advance by a fixed rotation by `w dt`, written in the
+/// increment form `s += b c - a s`, `c -= a c + b s` (`a = 2 sin^2(w dt / 2)`, `b = sin(w dt)`)
+/// that keeps small angles accurate. Every [`RESYNC_STEPS`] samples the pair is recomputed
+/// exactly from `theta(k dt)`, so the difference from [`Disturbance::value`]`(k dt)` stays at a
+/// few rounding errors of `|a_s| + |a_c|` (about 1e-14 for the built-in kinds; tested).
+///
+/// ```
+/// use ftofc_runtime::sim::{Disturbance, DisturbanceSampler};
+/// let d = Disturbance::Example1;
+/// let mut s = DisturbanceSampler::new(&d, 1e-3);
+/// for k in 0..10_000 {
+///     let t = k as f64 * 1e-3;
+///     assert!((s.next_value() - d.value(t)).abs() < 1e-13);
+/// }
+/// ```
+#[derive(Debug, Clone)]
+pub struct DisturbanceSampler {
+    w: f64,
+    phase: f64,
+    a_s: f64,
+    a_c: f64,
+    dt: f64,
+    /// `2 sin^2(w dt / 2) = 1 - cos(w dt)`.
+    vers: f64,
+    /// `sin(w dt)`.
+    sin_h: f64,
+    sin: f64,
+    cos: f64,
+    k: u64,
+    until_sync: u32,
+}
+
+impl DisturbanceSampler {
+    /// A sampler of `d` at `t_k = k dt` starting at `k = 0`.
+    pub fn new(d: &Disturbance, dt: f64) -> Self {
+        let (w, phase, a_s, a_c) = d.harmonic();
+        let half = (0.5 * w * dt).sin();
+        Self {
+            w,
+            phase,
+            a_s,
+            a_c,
+            dt,
+            vers: 2.0 * half * half,
+            sin_h: (w * dt).sin(),
+            sin: 0.0,
+            cos: 1.0,
+            k: 0,
+            until_sync: 0,
+        }
+    }
+
+    /// `d(t_k)` for the next sample `k` (the first call gives `d(0)`).
+    #[inline]
+    pub fn next_value(&mut self) -> f64 {
+        if self.until_sync == 0 {
+            let t = self.k as f64 * self.dt;
+            (self.sin, self.cos) = (self.w * t + self.phase).sin_cos();
+            self.until_sync = RESYNC_STEPS;
+        }
+        let (s, c) = (self.sin, self.cos);
+        let v = self.a_s * s + self.a_c * c;
+        self.sin = s + (self.sin_h * c - self.vers * s);
+        self.cos = c - (self.vers * c + self.sin_h * s);
+        self.until_sync -= 1;
+        self.k += 1;
+        v
     }
 }
 

@@ -81,7 +81,9 @@ impl MetricsAccumulator {
         self.sum_e += e.iter().map(|v| v * v).sum::<f64>();
         self.peak_u = self.peak_u.max(u.abs());
         self.samples += 1;
-        let violated = e.iter().any(|v| v.is_nan() || v.abs() > self.tol);
+        // `!(|v| <= tol)` is `|v| > tol` or NaN; `&` rather than `&&`: no branch per entry.
+        let within = e.iter().fold(true, |ok, v| ok & (v.abs() <= self.tol));
+        let violated = !within;
         if violated {
             self.settled_since = None;
         } else if self.last_violated {

@@ -26,7 +26,7 @@ pub use closed_loop::{
     simulate, simulate_observer, OutputFeedback, SimConfig, SimResult, StateObserver, Trajectory,
     MAX_STEPS,
 };
-pub use disturbance::{Disturbance, DISTURBANCE_KINDS};
+pub use disturbance::{Disturbance, DisturbanceSampler, DISTURBANCE_KINDS, RESYNC_STEPS};
 pub use error::SimError;
 pub use integrate::Integrator;
 pub use metrics::{Metrics, MetricsAccumulator, DEFAULT_TOL};
