@@ -230,6 +230,8 @@ pub fn expand(model: &Model) -> TokenStream {
             __n_c: u64,
             __u_last: #f,
             __nonfinite: u64,
+            __unit_b0: bool,
+            __limited: bool,
         }
 
         const _: () = {
@@ -293,6 +295,8 @@ pub fn expand(model: &Model) -> TokenStream {
                         __n_c: design.controller_steps(),
                         __u_last: 0.0,
                         __nonfinite: 0,
+                        __unit_b0: design.b0() == 1.0,
+                        __limited: design.u_min().is_some() || design.u_max().is_some(),
                     })
                 }
 
@@ -307,7 +311,7 @@ pub fn expand(model: &Model) -> TokenStream {
                         __inv_b0: 1.0, __u_min: 0.0, __u_max: 0.0, __inv_tc: 0.0,
                         __em1_o: 0.0, __em1_c: 0.0, __q_o: 0.5, __comp_o: 0.0, __q_c: 0.5,
                         __comp_c: 0.0, __k: 0, __n_o: 0, __n_c: 0, __u_last: 0.0,
-                        __nonfinite: 0,
+                        __nonfinite: 0, __unit_b0: true, __limited: false,
                     }
                 }
 
@@ -323,7 +327,7 @@ pub fn expand(model: &Model) -> TokenStream {
                 /// that would overflow) skips the update: estimates held, last finite `u`
                 /// returned, [`Self::nonfinite_count`] incremented; time advances either way.
                 /// Never allocates, never panics.
-                #[inline]
+                #[inline(always)]
                 #[deny(clippy::indexing_slicing, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
                 pub fn step(&mut self, y: #f) -> #f {
                     if !y.is_finite() {
@@ -402,12 +406,16 @@ pub fn expand(model: &Model) -> TokenStream {
                         pos - neg
                     };
                     let v = -(rho + self.__k2) * s #(#a_terms)* - #x_n - self.__theta * sw;
-                    let mut u = v * self.__inv_b0;
-                    if u < self.__u_min {
-                        u = self.__u_min;
-                    }
-                    if u > self.__u_max {
-                        u = self.__u_max;
+                    // `v * 1` and a clamp to `(-inf, inf)` change no bit (NaN included): skip
+                    // them when they are no-ops, they sit on the control loop's critical path.
+                    let mut u = if self.__unit_b0 { v } else { v * self.__inv_b0 };
+                    if self.__limited {
+                        if u < self.__u_min {
+                            u = self.__u_min;
+                        }
+                        if u > self.__u_max {
+                            u = self.__u_max;
+                        }
                     }
                     u
                 }
@@ -429,7 +437,7 @@ pub fn expand(model: &Model) -> TokenStream {
                         let [#(#ls),*] = self.__l;
                         (#(#ls),*,)
                     };
-                    let vb = u * self.__b0;
+                    let vb = if self.__unit_b0 { u } else { u * self.__b0 };
                     let dt = self.__dt;
                     #(#updates)*
                     let last = if (#(#ns)+* + u).is_finite() {

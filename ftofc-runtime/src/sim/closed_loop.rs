@@ -16,7 +16,7 @@ use std::io::{self, Write};
 use super::disturbance::{Disturbance, DisturbanceSampler};
 use super::error::{positive, SimError};
 use super::integrate::Integrator;
-use super::metrics::{Metrics, MetricsAccumulator, DEFAULT_TOL};
+use super::metrics::{sum_sq, Metrics, MetricsAccumulator, DEFAULT_TOL};
 use super::noise::{BandLimitedWhite, NoiseSampler};
 use super::plant::{Plant, MAX_ORDER, MAX_STATES};
 
@@ -348,6 +348,8 @@ where
     let mut traj = Trajectory::new(nx, n, steps.div_ceil(every));
     let mut acc = MetricsAccumulator::new(dt, config.tol);
     let mut until_record = 0usize;
+    // x_k^T x_k, computed where x_k is produced (x0 here, then after each integration step).
+    let mut xx = sum_sq(&x[..nx]);
     for k in 0..steps {
         let t = k as f64 * dt;
         // d(t_k) by rotation, re-synchronised exactly every few samples (no sin/cos per step).
@@ -373,16 +375,22 @@ where
             None => u / b0,
         };
         plant.extended_state(t, &x[..nx], u_plant, d, &mut xi[..n]);
+        // One pass over e: the error, its finiteness (`v * 0` is 0 for finite `v`, NaN
+        // otherwise; NaN != 0), e^T e and the convergence test.
+        let (mut ee, mut nan, mut within) = (0.0, 0.0, true);
         for ((ei, xii), xhi) in e[..n].iter_mut().zip(&xi[..n]).zip(&xh[..n]) {
             *ei = xii - xhi;
+            ee += *ei * *ei;
+            nan += *ei * 0.0;
+            within &= acc.within(*ei);
         }
-        if !all_finite(&e[..n]) {
+        if nan != 0.0 {
             return Err(SimError::NonFinite {
                 what: "estimates",
                 t,
             });
         }
-        acc.push(t, &x[..nx], u, &e[..n]);
+        acc.push_sums(t, xx, u, ee, within);
         // A countdown instead of `k % every`: a 64-bit division per step is measurable.
         if until_record == 0 {
             until_record = every;
@@ -395,12 +403,19 @@ where
         config
             .integrator
             .step(plant, t, dt, u_plant, d_of, &mut x[..nx]);
-        if !all_finite(&x[..nx]) {
+        // One pass over x_{k+1}: finiteness and x^T x for the next sample's metrics.
+        let (mut sq, mut nan) = (0.0, 0.0);
+        for v in &x[..nx] {
+            sq += v * v;
+            nan += v * 0.0;
+        }
+        if nan != 0.0 {
             return Err(SimError::NonFinite {
                 what: "plant state",
                 t: t + dt,
             });
         }
+        xx = sq;
     }
     Ok(SimResult {
         trajectory: traj,
@@ -415,13 +430,6 @@ fn exact_reciprocal(b: f64) -> Option<f64> {
     let r = 1.0 / b;
     let pow2 = |v: f64| v.is_normal() && v.to_bits() & MANTISSA == 0;
     (pow2(b) && pow2(r)).then_some(r)
-}
-
-/// Whether every entry is finite, without a branch per entry (`v * 0` is `0` for finite `v`,
-/// NaN otherwise).
-#[inline]
-fn all_finite(v: &[f64]) -> bool {
-    v.iter().fold(0.0, |acc, x| acc + x * 0.0) == 0.0
 }
 
 #[cfg(test)]
@@ -441,16 +449,6 @@ mod tests {
             for v in [1.0, -3.7, 1e-300, 7.3e300, 0.1, 1.0 / 3.0] {
                 assert_eq!((v * r).to_bits(), (v / b).to_bits(), "{v} / {b}");
             }
-        }
-    }
-
-    #[test]
-    fn all_finite_detects_any_non_finite_entry() {
-        assert!(all_finite(&[]));
-        assert!(all_finite(&[1.0, -0.0, f64::MAX, f64::MIN_POSITIVE / 4.0]));
-        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-            assert!(!all_finite(&[1.0, bad, 2.0]));
-            assert!(!all_finite(&[bad]));
         }
     }
 }

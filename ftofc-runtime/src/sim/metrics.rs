@@ -29,6 +29,13 @@ pub struct Metrics {
     pub samples: usize,
 }
 
+/// `v^T v`, summed left to right (`0 + v_1^2 + v_2^2 + ...`, the same bits as
+/// `v.iter().map(|v| v * v).sum()`: squares are never `-0`).
+#[inline]
+pub(crate) fn sum_sq(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |acc, x| acc + x * x)
+}
+
 /// Default tolerance of the observer convergence time (SPEC/issue: 0.05).
 pub const DEFAULT_TOL: f64 = 0.05;
 
@@ -76,13 +83,26 @@ impl MetricsAccumulator {
     /// Adds the sample at time `t` with state `x`, control `u` and estimation error `e`.
     #[inline]
     pub fn push(&mut self, t: f64, x: &[f64], u: f64, e: &[f64]) {
-        self.sum_x += x.iter().map(|v| v * v).sum::<f64>();
+        let within = e.iter().fold(true, |ok, v| ok & self.within(*v));
+        self.push_sums(t, sum_sq(x), u, sum_sq(e), within);
+    }
+
+    /// `|v| <= tol` (false for NaN): the per-entry test of the convergence time.
+    #[inline]
+    pub(crate) fn within(&self, v: f64) -> bool {
+        v.abs() <= self.tol
+    }
+
+    /// [`MetricsAccumulator::push`] with `x^T x`, `e^T e` (as [`sum_sq`] sums them) and
+    /// "every `|e_i| <= tol`" already computed, so the harness can fuse them into its own
+    /// per-sample loops.
+    #[inline]
+    pub(crate) fn push_sums(&mut self, t: f64, xx: f64, u: f64, ee: f64, within: bool) {
+        self.sum_x += xx;
         self.sum_u += u * u;
-        self.sum_e += e.iter().map(|v| v * v).sum::<f64>();
+        self.sum_e += ee;
         self.peak_u = self.peak_u.max(u.abs());
         self.samples += 1;
-        // `!(|v| <= tol)` is `|v| > tol` or NaN; `&` rather than `&&`: no branch per entry.
-        let within = e.iter().fold(true, |ok, v| ok & (v.abs() <= self.tol));
         let violated = !within;
         if violated {
             self.settled_since = None;

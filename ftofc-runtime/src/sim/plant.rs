@@ -101,11 +101,11 @@ impl Plant for Chain {
     fn nominal_gain(&self) -> f64 {
         self.b0
     }
-    #[inline]
+    #[inline(always)]
     fn output(&self, _t: f64, x: &[f64]) -> f64 {
         x[0]
     }
-    #[inline]
+    #[inline(always)]
     fn derivative(&self, _t: f64, x: &[f64], u: f64, d: f64, dx: &mut [f64]) {
         let p = self.p;
         // LLVM turns a short copy loop into a `memmove` call, which costs more per step than
@@ -121,7 +121,7 @@ impl Plant for Chain {
         }
         dx[p - 1] = self.b * u + d;
     }
-    #[inline]
+    #[inline(always)]
     fn extended_state(&self, _t: f64, x: &[f64], u: f64, d: f64, out: &mut [f64]) {
         match self.p {
             1 => out[0] = x[0],
