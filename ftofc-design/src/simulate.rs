@@ -8,8 +8,8 @@ use ftofc_design_core::spec::{
 };
 use ftofc_design_core::{design, DesignReport, Error, Spec};
 use ftofc_runtime::sim::{
-    simulate_observer, BandLimitedWhite, Chain, Disturbance, Example3, Integrator,
-    Manipulator, ManipulatorParams, Metrics, PlantModel, SimConfig, SimError, SimResult,
+    simulate_observer, BandLimitedWhite, Chain, Disturbance, Example3, Integrator, Manipulator,
+    ManipulatorParams, Metrics, PlantModel, SimConfig, SimError, SimResult,
 };
 use ftofc_runtime::Design;
 
@@ -186,11 +186,9 @@ impl Scenario {
     ) -> Result<SimResult, Error> {
         use ftofc_runtime::sim::Plant as _;
         let mut obs: OpenLoop =
-            OpenLoop::new(&self.design, self.plant.nominal_gain()).map_err(|e| {
-                Error::Numeric {
-                    origin: origin.to_string(),
-                    what: e.to_string(),
-                }
+            OpenLoop::new(&self.design, self.plant.nominal_gain()).map_err(|e| Error::Numeric {
+                origin: origin.to_string(),
+                what: e.to_string(),
             })?;
         simulate_observer(
             &self.plant,

@@ -1,4 +1,5 @@
-//! A counting global allocator: 1e6 calls of the generated `step` allocate zero bytes.
+//! A counting global allocator: 1e6 calls of the generated `step`, `control` and `observe`
+//! allocate zero bytes.
 #![allow(unsafe_code)] // the one `unsafe impl GlobalAlloc`; see tests/Cargo.toml
 
 use ftofc_runtime::ftofc;
@@ -66,6 +67,9 @@ fn a_million_steps_allocate_nothing() {
             x[1] + 1e-4 * (u + (t.sin() + t.cos()) / 2.0),
         ];
         std::hint::black_box(c4.step(std::hint::black_box(0.1)));
+        // The split entry points: control, then observe with the applied input.
+        let u4 = c4.control(std::hint::black_box(0.2));
+        c4.observe(0.2, std::hint::black_box(u4.clamp(-1.0, 1.0)));
     }
     std::hint::black_box(c.estimates());
     assert_eq!(allocated() - start, 0, "bytes allocated during 1e6 steps");

@@ -1,5 +1,6 @@
 //! From finite inputs the outputs stay finite: 1e7 closed-loop steps of Example 1 (gains
-//! designed at compile time from specs/example1.toml), also with x0 = (10, -10).
+//! designed at compile time from specs/example1.toml), also with x0 = (10, -10), and 1e6
+//! open-loop `observe` steps with large, wild inputs.
 
 use ftofc_runtime::ftofc;
 
@@ -54,4 +55,23 @@ fn embedded_design_is_example1() {
     assert_eq!(d.l(), &[9.0, 26.0, 24.0]);
     // SPEC: at t = 0 (x = 1) every polynomial is finite; after T_o the gains are L.
     assert!(d.gain_polynomial(2).iter().all(|c| c.is_finite()));
+}
+
+#[test]
+fn open_loop_observation_with_wild_inputs_stays_finite() {
+    // observe(y, u) for a plant the observer does not control: |u| up to 1e3, y far from zero.
+    let mut c = Loop::new();
+    let dt = Loop::DESIGN.dt();
+    let mut x = [10.0f64, -10.0];
+    for k in 0..1_000_000u32 {
+        let t = f64::from(k) * dt;
+        let u = 1e3 * (7.0 * t).sin() * (0.3 * t).cos();
+        c.observe(x[0], u);
+        assert!(c.estimates().iter().all(|v| v.is_finite()), "k = {k}");
+        // A stable plant (x1'' = -x1 - x2 + u / 100) driven by the same input.
+        x = [x[0] + dt * x[1], x[1] + dt * (-x[0] - x[1] + u / 100.0)];
+        let _ = c.control(x[0]);
+    }
+    assert_eq!(c.nonfinite_count(), 0);
+    assert!(c.last_u().is_finite() && c.control(x[0]).is_finite());
 }

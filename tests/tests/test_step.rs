@@ -110,18 +110,14 @@ impl Reference {
         }
     }
 
-    fn step(&mut self, y: f64) -> f64 {
-        let (p, n) = (self.p, self.p + 1);
-        let t = self.k as f64 * self.dt;
-        let g: Vec<f64> = if t < self.t_o {
-            let x = 2.0 / (1.0 + (t / self.t_o).exp());
-            self.polys
-                .iter()
-                .map(|c| c.iter().rev().fold(0.0, |acc, ci| acc * x + ci))
-                .collect()
-        } else {
-            self.l.clone()
-        };
+    fn t(&self) -> f64 {
+        self.k as f64 * self.dt
+    }
+
+    /// The control law of SPEC section 5 at the current sample.
+    fn law(&self, y: f64) -> f64 {
+        let p = self.p;
+        let t = self.t();
         let rho = if t < self.t_c {
             (1.0 - 1.0 / (1.0 + (t / self.t_c).exp())) / self.t_c
         } else {
@@ -141,7 +137,23 @@ impl Reference {
         for i in 1..p {
             v -= self.a[i - 1] * xh[i];
         }
-        let u = (v / self.b0).clamp(self.lim.0, self.lim.1);
+        (v / self.b0).clamp(self.lim.0, self.lim.1)
+    }
+
+    /// The observer of SPEC section 4, one Euler step with the applied physical input `u`.
+    fn observe(&mut self, y: f64, u: f64) {
+        let (p, n) = (self.p, self.p + 1);
+        let t = self.t();
+        let g: Vec<f64> = if t < self.t_o {
+            let x = 2.0 / (1.0 + (t / self.t_o).exp());
+            self.polys
+                .iter()
+                .map(|c| c.iter().rev().fold(0.0, |acc, ci| acc * x + ci))
+                .collect()
+        } else {
+            self.l.clone()
+        };
+        let xh = &self.xh;
         let e = y - xh[0];
         let mut next = vec![0.0; n];
         for i in 0..n {
@@ -151,6 +163,11 @@ impl Reference {
         }
         self.xh = next;
         self.k += 1;
+    }
+
+    fn step(&mut self, y: f64) -> f64 {
+        let u = self.law(y);
+        self.observe(y, u);
         u
     }
 }
@@ -405,4 +422,137 @@ fn wrong_p_and_bad_designs_are_refused() {
             index: None
         })
     );
+}
+
+/// Everything observable about a controller, compared bit for bit.
+fn state<const N: usize>(xh: [f64; N], last_u: f64, samples: u64, nonfinite: u64) -> String {
+    let bits: Vec<u64> = xh.iter().map(|v| v.to_bits()).collect();
+    format!("{bits:?} {} {samples} {nonfinite}", last_u.to_bits())
+}
+
+/// `observe(y, u_k)` with `u_k` the output of `step(y)` (of a twin) reproduces `step` exactly,
+/// through both saturations of the time-varying gains, the limits, and skipped samples.
+macro_rules! observe_is_step {
+    ($ty:ident, $parts:expr, $steps:expr, $f:ty) => {{
+        let d = Design::from_parts($parts).unwrap();
+        let (mut a, mut b) = ($ty::new(&d).unwrap(), $ty::new(&d).unwrap());
+        for k in 0..$steps {
+            let y = if k % 97 == 13 {
+                <$f>::NAN
+            } else {
+                signal(k) as $f
+            };
+            let ub = b.control(y);
+            let ua = a.step(y);
+            assert_eq!(
+                ua.to_bits(),
+                ub.to_bits(),
+                "control(y) is step(y)'s output, k {k}"
+            );
+            b.observe(y, ua);
+            let (xa, xb) = (a.estimates(), b.estimates());
+            assert_eq!(xa.map(|v| v.to_bits()), xb.map(|v| v.to_bits()), "k {k}");
+            assert_eq!(
+                (
+                    a.last_u().to_bits(),
+                    a.samples(),
+                    a.nonfinite_count(),
+                    a.time().to_bits()
+                ),
+                (
+                    b.last_u().to_bits(),
+                    b.samples(),
+                    b.nonfinite_count(),
+                    b.time().to_bits()
+                ),
+                "k {k}"
+            );
+        }
+        assert!(a.nonfinite_count() > 0);
+    }};
+}
+
+#[test]
+fn observe_with_own_control_is_step_bit_for_bit() {
+    observe_is_step!(P1, P1_DESIGN, 2500, f64);
+    observe_is_step!(P2, p2_parts(), 2500, f64);
+    observe_is_step!(P3, P3_DESIGN, 2000, f64);
+    observe_is_step!(P2f, p2_parts(), 2500, f32);
+}
+
+#[test]
+fn control_changes_no_state() {
+    let d = Design::from_parts(P3_DESIGN).unwrap();
+    let mut c = P3::new(&d).unwrap();
+    for k in 0..50 {
+        c.step(signal(k));
+    }
+    let before = state(c.estimates(), c.last_u(), c.samples(), c.nonfinite_count());
+    let u = c.control(0.3);
+    assert_eq!(c.control(0.3).to_bits(), u.to_bits());
+    assert_eq!(
+        c.control(f64::NAN),
+        c.last_u(),
+        "non-finite y: the last control"
+    );
+    assert_eq!(
+        state(c.estimates(), c.last_u(), c.samples(), c.nonfinite_count()),
+        before
+    );
+    assert_eq!(c.step(0.3).to_bits(), u.to_bits());
+}
+
+/// With an input the controller did not choose (beyond its limits, so not clamped either),
+/// `observe` is the reference observer of SPEC section 4 with `b0 = 2` and the same schedule.
+#[test]
+fn observe_matches_reference_with_external_input() {
+    let d = Design::from_parts(P3_DESIGN).unwrap();
+    let mut c = P3::new(&d).unwrap();
+    let mut r = Reference::new(&P3_DESIGN);
+    let mut scale: f64 = 1e-12;
+    // Through the observer saturation at T_o = 0.7 s and the controller's at T_c = 1.3 s.
+    for k in 0..2000 {
+        let y = signal(k);
+        let u = 6.0 * (2.0 * k as f64 * 1e-3).sin(); // |u| up to 6, limits are [-3, 2.5]
+        c.observe(y, u);
+        r.observe(y, u);
+        for (g, w) in c.estimates().iter().zip(&r.xh) {
+            scale = scale.max(w.abs());
+            assert!(rel_close(*g, *w, scale, 1e-12), "k {k}: {g} vs {w}");
+        }
+        assert_eq!(c.last_u(), u, "the applied input, as given");
+        assert_eq!(c.samples(), k as u64 + 1);
+    }
+    // The control law then runs on the estimates the external input produced.
+    let y = 0.2;
+    assert!(rel_close(c.control(y), r.law(y), 10.0, 1e-12));
+}
+
+#[test]
+fn observe_skips_nonfinite_measurement_or_input() {
+    let d = Design::from_parts(p2_parts()).unwrap();
+    let mut c = P2::new(&d).unwrap();
+    for k in 0..10 {
+        c.observe(signal(k), 0.5);
+    }
+    let (xh, u, t) = (c.estimates(), c.last_u(), c.time());
+    assert_eq!(u, 0.5);
+    for (y, u_in) in [
+        (f64::NAN, 1.0),
+        (f64::INFINITY, 1.0),
+        (0.1, f64::NAN),
+        (0.1, f64::NEG_INFINITY),
+    ] {
+        c.observe(y, u_in);
+        assert_eq!(c.estimates(), xh);
+        assert_eq!(c.last_u(), u);
+    }
+    assert_eq!(c.nonfinite_count(), 4);
+    assert!((c.time() - (t + 4.0 * 1e-3)).abs() < 1e-15, "time advances");
+    // An input that would overflow the state is refused the same way.
+    c.observe(0.1, 1e308);
+    assert_eq!(c.estimates(), xh);
+    assert_eq!(c.nonfinite_count(), 5);
+    // And step after observe holds the last applied input on a bad sample.
+    assert_eq!(c.step(f64::NAN), 0.5);
 }

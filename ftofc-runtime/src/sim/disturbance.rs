@@ -220,3 +220,75 @@ impl FromStr for Disturbance {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rotation recurrence against `sin`/`cos` evaluated directly at every sample.
+    #[test]
+    fn sampler_stays_at_rounding_level_of_direct_evaluation() {
+        let kinds = [
+            Disturbance::None,
+            Disturbance::Example1,
+            Disturbance::Example3,
+            Disturbance::Sine {
+                amplitude: 3.0,
+                frequency: 2.5,
+                phase: -0.4,
+            },
+            Disturbance::Sine {
+                amplitude: 1.0,
+                frequency: 400.0,
+                phase: 1.0,
+            },
+            Disturbance::constant(0.7),
+        ];
+        for d in kinds {
+            let (_, _, a_s, a_c) = d.harmonic();
+            let scale = a_s.abs() + a_c.abs();
+            for (dt, steps) in [(1e-4, 200_000u64), (1e-2, 100_000), (0.37, 10_000)] {
+                let mut s = DisturbanceSampler::new(&d, dt);
+                let mut worst = 0.0f64;
+                for k in 0..steps {
+                    let t = k as f64 * dt;
+                    let (got, want) = (s.next_value(), d.value(t));
+                    // The exact re-synchronisations give the direct value bit for bit (up to
+                    // `sin` vs `sin_cos`, both correctly rounded in practice).
+                    if k % u64::from(RESYNC_STEPS) == 0 {
+                        assert!(
+                            (got - want).abs() <= 2.0 * f64::EPSILON * scale,
+                            "{d:?} k {k}"
+                        );
+                    }
+                    worst = worst.max((got - want).abs());
+                }
+                // 64 rotations of a few ulp each, plus the rounding of the phase `w t + P`
+                // that the direct form itself has (an ulp of the angle, large for large t).
+                let (w, phase, _, _) = d.harmonic();
+                let angle = w.abs() * steps as f64 * dt + phase.abs();
+                let bound = scale * f64::EPSILON * (4.0 * f64::from(RESYNC_STEPS) + 8.0 * angle);
+                assert!(worst <= bound, "{d:?} dt {dt}: {worst:e} > {bound:e}");
+            }
+        }
+    }
+
+    #[test]
+    fn harmonic_form_is_the_value() {
+        for d in [
+            Disturbance::Example1,
+            Disturbance::Example3,
+            Disturbance::Sine {
+                amplitude: -2.0,
+                frequency: 0.3,
+                phase: 2.0,
+            },
+        ] {
+            let (w, p, a_s, a_c) = d.harmonic();
+            for t in [0.0, 0.1, 1.0, 7.3, 100.0] {
+                let (s, c) = (w * t + p).sin_cos();
+                assert_eq!(a_s * s + a_c * c, d.value(t), "{d:?} at {t}");
+            }
+        }
+    }
+}
