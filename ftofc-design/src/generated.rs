@@ -310,7 +310,8 @@ mod tests {
                 // Equal up to the rounding of d(t) (the harness rotates sin/cos, this loop
                 // evaluates them).
                 let row = r.trajectory.row(k / 97);
-                let want = x.iter().chain(&own.estimates());
+                let est = own.estimates();
+                let want = x.iter().chain(&est);
                 for (got, want) in row[3..8].iter().zip(want) {
                     assert!(
                         (got - want).abs() <= 1e-11 * (1.0 + want.abs()),

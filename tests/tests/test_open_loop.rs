@@ -53,34 +53,37 @@ fn open_loop_observer_converges_on_the_analytic_plant() {
 }
 
 #[test]
-fn saturated_actuator_observation_stays_consistent() {
-    // The firmware pattern `control`, actuator, `observe(applied)` on the Example 1 plant with
-    // an actuator limited to |u| <= 2 (the design has no limits): the observer follows the
-    // plant it really drives, and its disturbance estimate tracks d(t) = (sin t + cos t)/2.
-    let mut c = Loop::new();
+fn saturated_actuator_observation_has_the_unsaturated_error_dynamics() {
+    // The firmware pattern `control`, actuator, `observe(applied)` on the Example 1 plant with an
+    // actuator limited to |u| <= 2 (the design has no limits). The input enters plant and
+    // observer alike, so the estimation error `e = (x1, x2, d) - xih` obeys the same recursion
+    // whatever is applied: it must equal, to rounding, the error of the unsaturated closed loop
+    // run with `step`. (Observing with the controller's own, unapplied control would not.)
+    let (mut sat, mut free) = (Loop::new(), Loop::new());
     let dt = Loop::DESIGN.dt();
-    let mut x = [1.0f64, -1.0];
+    let (mut xs, mut xf) = ([1.0f64, -1.0], [1.0f64, -1.0]);
     let mut saturated = 0u32;
-    let mut worst_late = 0.0f64;
+    let mut worst = 0.0f64;
     for k in 0..100_000u32 {
         let t = f64::from(k) * dt;
         let d = (t.sin() + t.cos()) / 2.0;
-        if t >= 8.0 {
-            worst_late = worst_late.max((c.estimates()[2] - d).abs());
+        let (es, ef) = (sat.estimates(), free.estimates());
+        let err = |x: [f64; 2], h: [f64; 3]| [x[0] - h[0], x[1] - h[1], d - h[2]];
+        for (a, b) in err(xs, es).iter().zip(err(xf, ef)) {
+            worst = worst.max((a - b).abs());
         }
-        let u = c.control(x[0]);
+        let u = sat.control(xs[0]);
         let applied = u.clamp(-2.0, 2.0);
         saturated += u32::from(applied != u);
-        c.observe(x[0], applied);
-        x = [x[0] + dt * x[1], x[1] + dt * (applied + d)];
+        sat.observe(xs[0], applied);
+        xs = [xs[0] + dt * xs[1], xs[1] + dt * (applied + d)];
+        let uf = free.step(xf[0]);
+        xf = [xf[0] + dt * xf[1], xf[1] + dt * (uf + d)];
     }
     assert!(
         saturated > 1000,
         "the actuator limit was active: {saturated}"
     );
-    assert!(
-        worst_late < 0.05,
-        "|Delta - xih_3| on [8, 10] s: {worst_late}"
-    );
-    assert!(x[0].abs() < 0.5, "still regulated: {x:?}");
+    assert!(worst < 1e-9, "max |e_saturated - e_free| = {worst:e}");
+    assert!(xs.iter().all(|v| v.is_finite()));
 }

@@ -549,8 +549,8 @@ fn observe_skips_nonfinite_measurement_or_input() {
     }
     assert_eq!(c.nonfinite_count(), 4);
     assert!((c.time() - (t + 4.0 * 1e-3)).abs() < 1e-15, "time advances");
-    // An input that would overflow the state is refused the same way.
-    c.observe(0.1, 1e308);
+    // A measurement that would overflow the state is refused the same way.
+    c.observe(1e308, 0.5);
     assert_eq!(c.estimates(), xh);
     assert_eq!(c.nonfinite_count(), 5);
     // And step after observe holds the last applied input on a bad sample.
