@@ -370,7 +370,7 @@ where
             });
         }
         let u_plant = match inv_b0 {
-            Some(r) if r == 1.0 => u,
+            Some(1.0) => u,
             Some(r) => u * r,
             None => u / b0,
         };
