@@ -524,8 +524,8 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
         md,
         "## Example 1: observer alone (Fig. 1)\n\n\
          Double integrator, `d = (sin t + cos t)/2`, `x(0) = (1, -1)`, `u = 0` (the paper does not state the input of\n\
-         its open-loop run), `T_o = {t_o}`, `k = p + m + 1 = {k}`. The generated observer's `step` always applies its\n\
-         own law, so the open-loop run replaces only the input term of `xih_p` (see `generated::OpenLoop`).\n\n\
+         its open-loop run), `T_o = {t_o}`, `k = p + m + 1 = {k}`. The run drives the generated type's `observe(y, u)`\n\
+         (observer update with the externally applied input, no control law; see `generated::OpenLoop`).\n\n\
          | gains | max Re eig(A_o) | Remark 4 bound -beta_o (exact) | observer conv. (tol 0.05) | J_e |\n|---|---|---|---|---|\n\
          | printed L = (0.5, 25, 5) | {:.4} | {:.4} | {} | {} |\n| designed L = (9, 26, 24) | {:.4} | {:.4} | {} | {} |\n\n![Fig. 1]({f1})\n",
         max_re(&rep_p),
