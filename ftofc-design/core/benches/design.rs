@@ -12,16 +12,9 @@ use ftofc_design_core::certificate::{CertOptions, CertSearch};
 use ftofc_design_core::{design_with, parse_spec, DesignOptions};
 use std::hint::black_box;
 
-fn spec(p: usize) -> String {
-    let poles: Vec<String> = (0..=p)
-        .map(|i| format!("{}", -(2.0 + i as f64 * 0.5)))
-        .collect();
-    let ctl = if p > 1 { "bandwidth = 1.5\n" } else { "" };
-    format!(
-        "name = \"bench\"\np = {p}\ndt = 1e-4\n[observer]\nT = 5.0\npoles = [{}]\n[controller]\nT = 5.0\n{ctl}k2 = 2.0\ntheta = 25.0\n",
-        poles.join(", ")
-    )
-}
+#[path = "support/fixtures.rs"]
+mod fixtures;
+use fixtures::bench_spec as spec;
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("design");

@@ -5,18 +5,9 @@
 use ftofc_design_core::certificate::*;
 use std::time::{Duration, Instant};
 
-fn poly(roots: &[f64]) -> Vec<f64> {
-    let mut c = vec![1.0];
-    for &r in roots {
-        let mut next = vec![0.0; c.len() + 1];
-        for (i, ci) in c.iter().enumerate() {
-            next[i] += ci;
-            next[i + 1] -= r * ci;
-        }
-        c = next;
-    }
-    c[1..].to_vec()
-}
+#[path = "../benches/support/fixtures.rs"]
+mod fixtures;
+use fixtures::poly;
 
 fn median(mut v: Vec<Duration>) -> Duration {
     v.sort();

@@ -6,17 +6,9 @@
 
 use std::time::Instant;
 
-/// The benchmark's spec (`benches/design.rs`) for relative degree `p`.
-fn bench_spec(p: usize) -> String {
-    let poles: Vec<String> = (0..=p)
-        .map(|i| format!("{}", -(2.0 + i as f64 * 0.5)))
-        .collect();
-    let ctl = if p > 1 { "bandwidth = 1.5\n" } else { "" };
-    format!(
-        "name = \"bench\"\np = {p}\ndt = 1e-4\n[observer]\nT = 5.0\npoles = [{}]\n[controller]\nT = 5.0\n{ctl}k2 = 2.0\ntheta = 25.0\n",
-        poles.join(", ")
-    )
-}
+#[path = "../benches/support/fixtures.rs"]
+mod fixtures;
+use fixtures::bench_spec;
 
 /// `prof json FILES..`: the JSON reports of the benchmark specs (p = 1..8, m = 0..2, without
 /// certificates), of stress variants (long decimals, so BigInt paths; repeated observer poles

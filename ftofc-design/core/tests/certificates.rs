@@ -2,23 +2,13 @@
 
 use ftofc_design_core::certificate::{
     controller_certificate, observer_certificate, theta_bound, verify_controller, verify_observer,
-    CertOptions, CertSearch,
+    CertOptions, CertSearch, ThetaBound,
 };
 use proptest::prelude::*;
 
-/// Coefficients `c_1..c_n` of `prod (s - r_i) = s^n + c_1 s^{n-1} + ... + c_n`.
-fn poly(roots: &[f64]) -> Vec<f64> {
-    let mut c = vec![1.0];
-    for &r in roots {
-        let mut next = vec![0.0; c.len() + 1];
-        for (i, ci) in c.iter().enumerate() {
-            next[i] += ci;
-            next[i + 1] -= r * ci;
-        }
-        c = next;
-    }
-    c[1..].to_vec()
-}
+#[path = "../benches/support/fixtures.rs"]
+mod fixtures;
+use fixtures::poly;
 
 /// Controller `a_1..a_{p-1}` from the surface poles (`a_1` is the constant term).
 fn surface(roots: &[f64]) -> Vec<f64> {
@@ -177,20 +167,17 @@ fn theta_bound_dominates_the_true_peak_gain() {
     assert!(t4.detail.contains("len(L)"));
 }
 
+/// The theta bound for p = 2, poles -1, -2, -3 (`L = (6, 11, 6)`), `a_1 = 1`, `k2 = 2`,
+/// `rho_max = 0.146`, `sigma_S = 1`, `theta = 25`.
+fn example1_theta(opts: &CertOptions) -> ThetaBound {
+    theta_bound(&[6.0, 11.0, 6.0], &[1.0], 2.0, 0.146, Some(1.0), 25.0, opts)
+}
+
 #[test]
 fn theta_bound_p2_example1_shape() {
     // p = 2, poles -1, -2, -3, a_1 = 1, k2 = 2: E = (3 + rho) e_2 + e_3; with S = 1 constant
     // the steady state is e = -A_o^{-1} b, so the bound must exceed |c^T A_o^{-1} b|.
-    let l = [6.0, 11.0, 6.0];
-    let t = theta_bound(
-        &l,
-        &[1.0],
-        2.0,
-        0.146,
-        Some(1.0),
-        25.0,
-        &CertOptions::default(),
-    );
+    let t = example1_theta(&CertOptions::default());
     assert!(t.verified, "{}", t.detail);
     // steady state for A_o = [[-6,1,0],[-11,0,1],[-6,0,0]], b = e_3: e_1 = 1/6, e_2 = 1, e_3 = 11/6
     let steady = 3.0 * 1.0 + 11.0 / 6.0;
@@ -313,17 +300,8 @@ fn lyapunov_and_sdp_certificates_both_verify() {
 fn theta_bound_agrees_between_lyapunov_and_sdp() {
     // At fixed lambda the minimal ellipsoid is the Lyapunov solution, i.e. the SDP optimum:
     // the two searches must give the same bound (up to their strictness margins).
-    let l = [6.0, 11.0, 6.0];
-    let t1 = theta_bound(
-        &l,
-        &[1.0],
-        2.0,
-        0.146,
-        Some(1.0),
-        25.0,
-        &CertOptions::default(),
-    );
-    let t2 = theta_bound(&l, &[1.0], 2.0, 0.146, Some(1.0), 25.0, &sdp_only());
+    let t1 = example1_theta(&CertOptions::default());
+    let t2 = example1_theta(&sdp_only());
     assert!(t1.verified && t2.verified, "{} / {}", t1.detail, t2.detail);
     assert!(t1.method.contains("Lyapunov equation"), "{}", t1.method);
     assert!(t2.method.contains("Clarabel SDP"), "{}", t2.method);
