@@ -270,9 +270,11 @@ fn search_flag_selects_the_certificate_search() {
         );
         c["method"].as_str().unwrap().to_string()
     };
-    for cert in ["controller", "observer"] {
-        assert!(method("lyapunov", cert).starts_with("Lyapunov equation"));
-        assert!(method("sdp", cert).starts_with("Clarabel SDP"));
+    assert!(method("lyapunov", "observer").starts_with("Lyapunov equation"));
+    assert!(method("sdp", "observer").starts_with("Clarabel SDP"));
+    // The controller's alpha is maximized by the SDP in both searches.
+    for search in ["lyapunov", "sdp"] {
+        assert!(method(search, "controller").starts_with("Clarabel SDP"));
     }
     let o = run(&["check", "specs/example1.toml", "--search", "simplex"]);
     let (_, err) = text(&o);

@@ -222,32 +222,42 @@ fn sdp_only() -> CertOptions {
 
 #[test]
 fn lyapunov_candidate_is_the_analytic_solution() {
-    // a = (2, 3): C_a = [[0, 1], [-2, -3]] is already balanced (D = I). At rho_max = 0 the
-    // candidate solves A^T P + P A = -I, P = [[5/4, 1/4], [1/4, 1/4]] (by hand), whose smallest
-    // eigenvalue 0.75 - sqrt(0.3125) = 0.19 is scaled by 2^4 into [2, 4): P = [[20, 4], [4, 4]]
-    // and alpha = 16 (the margin of -16 I), exactly.
-    let c = controller_certificate(&[2.0, 3.0], 0.0, &CertOptions::default());
-    assert!(c.verified, "{}", c.detail);
-    assert!(c.method.starts_with("Lyapunov equation"), "{}", c.method);
+    // Observer L = (3, 2) (poles -1, -2), beta_o = 0: A_o = [[-3, 1], [-2, 0]] and the candidate
+    // solves A_o^T P + P A_o = -I in balanced coordinates. By hand (D = I):
+    // P = [[1/2, -1/2], [-1/2, 1]], smallest eigenvalue (1.5 - sqrt(1.25))/2 = 0.19, scaled by
+    // 2^4 into [2, 4): P = [[8, -8], [-8, 16]] with margin eps = 16 (of -16 I), exactly.
+    let o = observer_certificate(&[3.0, 2.0], 0.0, &CertOptions::default());
+    assert!(o.verified, "{}", o.detail);
+    assert!(o.method.starts_with("Lyapunov equation"), "{}", o.method);
     assert!(
-        c.solver.status.starts_with("not run"),
+        o.solver.status.starts_with("not run"),
         "{}",
-        c.solver.status
+        o.solver.status
     );
-    assert_eq!(
-        c.p.as_ref().unwrap(),
-        &vec![vec![20.0, 4.0], vec![4.0, 4.0]]
-    );
-    let alpha = c.alpha.unwrap();
-    assert!(
-        alpha <= 16.0 && alpha > 16.0 * (1.0 - 1e-6),
-        "alpha = {alpha}"
-    );
-    // p = 2 (1 x 1): P = 1 / (2 (a_1 - rho)) scaled into [2, 4), alpha / P = 2 (a_1 - rho)
-    let c = controller_certificate(&[1.5], 0.25, &CertOptions::default());
-    let p = c.p.as_ref().unwrap()[0][0];
-    assert!((2.0..4.0).contains(&p), "P = {p}");
-    assert!((c.alpha.unwrap() / p - 2.5).abs() < 1e-5);
+    let p = o.p.as_ref().unwrap();
+    assert_eq!(p, &vec![vec![8.0, -8.0], vec![-8.0, 16.0]]);
+    let eps = o.eps.unwrap();
+    assert!(eps <= 16.0 && eps > 16.0 * (1.0 - 1e-6), "eps = {eps}");
+}
+
+#[test]
+fn controller_margin_is_maximized_by_the_sdp() {
+    // The controller certificate maximizes alpha (Clarabel SDP) in both searches; the reported
+    // alpha is the exact margin of the reported P.
+    for opts in [CertOptions::default(), sdp_only()] {
+        let c = controller_certificate(&[2.0, 3.0], 0.0, &opts);
+        assert!(c.verified, "{}", c.detail);
+        assert!(c.method.starts_with("Clarabel SDP"), "{}", c.method);
+        let alpha = verify_controller(c.p.as_ref().unwrap(), &[2.0, 3.0], 0.0).unwrap();
+        assert!((alpha - c.alpha.unwrap()).abs() <= 1e-6 * alpha);
+        // p = 2 (1 x 1): A_t(rho_max)^T P + P A_t(rho_max) = -2 (a_1 - rho) P, so
+        // alpha / P = 2 (a_1 - rho) for any P.
+        let c = controller_certificate(&[1.5], 0.25, &opts);
+        assert!(c.verified, "{}", c.detail);
+        let p = c.p.as_ref().unwrap()[0][0];
+        assert!(p >= 1.0, "P = {p}");
+        assert!((c.alpha.unwrap() / p - 2.5).abs() < 1e-5);
+    }
 }
 
 #[test]
@@ -264,13 +274,8 @@ fn lyapunov_and_sdp_certificates_both_verify() {
             let lyap = opts.search == CertSearch::LyapunovFirst;
             let c = controller_certificate(&a, rho, &opts);
             assert!(c.verified, "{}", c.detail);
-            assert_eq!(
-                c.method.starts_with("Lyapunov equation"),
-                lyap,
-                "{}",
-                c.method
-            );
-            assert_eq!(c.method.starts_with("Clarabel SDP"), !lyap, "{}", c.method);
+            // the controller's alpha is maximized by the SDP in both searches
+            assert!(c.method.starts_with("Clarabel SDP"), "{}", c.method);
             let alpha = verify_controller(c.p.as_ref().unwrap(), &a, rho).unwrap();
             assert!((alpha - c.alpha.unwrap()).abs() <= 1e-6 * alpha);
             let o = observer_certificate(&l, beta_o, &opts);

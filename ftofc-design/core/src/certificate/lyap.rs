@@ -31,9 +31,11 @@ use serde::Serialize;
 /// How a certificate is searched; every certificate is re-verified exactly either way.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CertSearch {
-    /// A Lyapunov-equation candidate first; the Clarabel SDP when it fails the exact re-check
-    /// or the floating-point test (which is also how an infeasible problem gets the solver's
-    /// status). The default.
+    /// Observer and theta: a Lyapunov-equation candidate first; the Clarabel SDP when it fails
+    /// the exact re-check or the floating-point test (which is also how an infeasible problem
+    /// gets the solver's status). Controller: the SDP maximizing `alpha` (preconditioned by the
+    /// Lyapunov solution), with the verified Lyapunov candidate as a fallback when the SDP's
+    /// answer does not verify. The default.
     LyapunovFirst,
     /// The Clarabel SDP only (the observer's `beta*` bisection still uses floating-point
     /// Lyapunov tests; Clarabel and the exact re-check run at its end point).
@@ -530,9 +532,26 @@ fn sdp_candidate(bal: &Balanced, opts: &CertOptions) -> (Option<Vec<f64>>, Solve
     (Some(pb), solver)
 }
 
+/// What a search optimizes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Goal {
+    /// Any certificate: the Lyapunov-equation candidate first (with
+    /// [`CertSearch::LyapunovFirst`]), the SDP when it fails.
+    Feasible,
+    /// The largest margin `t` with `I <= P <= kappa I`: the SDP first (preconditioned by the
+    /// Lyapunov solution), the verified Lyapunov candidate as a fallback when the SDP's answer
+    /// fails the exact re-check (with [`CertSearch::LyapunovFirst`]).
+    MaxMargin,
+}
+
 /// Searches a certificate for the given inequalities (common order `n`) as configured, maps
 /// the answer back and verifies it exactly.
 pub(crate) fn search(ineqs: &[Ineq], n: usize, opts: &CertOptions) -> Found {
+    search_for(ineqs, n, opts, Goal::Feasible)
+}
+
+/// [`search`] with an explicit [`Goal`].
+pub(crate) fn search_for(ineqs: &[Ineq], n: usize, opts: &CertOptions, goal: Goal) -> Found {
     let none = |solver: SolverOutcome, method: Method| Found {
         p: None,
         margin: None,
@@ -549,33 +568,52 @@ pub(crate) fn search(ineqs: &[Ineq], n: usize, opts: &CertOptions) -> Found {
         let p = bal.unmap(q);
         (bal.map(&p) == q).then_some(p)
     };
-    if opts.search == CertSearch::LyapunovFirst {
-        if let Some(pb) = lyapunov_candidate(&bal) {
-            if let (q, Ok(m)) = finish(&pb, &bal) {
-                if let Some(p) = exact_back(&q) {
-                    return Found {
-                        p: Some(p),
-                        margin: Some(m),
-                        claimed: true,
-                        solver: SolverOutcome::not_run("Lyapunov-equation certificate verified"),
-                        method: Method::Lyapunov,
-                    };
-                }
-            }
+    let lyapunov = || -> Option<Found> {
+        let pb = lyapunov_candidate(&bal)?;
+        let (q, m) = finish(&pb, &bal);
+        let m = m.ok()?;
+        Some(Found {
+            p: Some(exact_back(&q)?),
+            margin: Some(m),
+            claimed: true,
+            solver: SolverOutcome::not_run("Lyapunov-equation certificate verified"),
+            method: Method::Lyapunov,
+        })
+    };
+    let lyapunov_first = opts.search == CertSearch::LyapunovFirst;
+    if lyapunov_first && goal == Goal::Feasible {
+        if let Some(f) = lyapunov() {
+            return f;
         }
     }
     let (pb, solver) = sdp_candidate(&bal, opts);
-    let Some(pb) = pb else {
-        return none(solver, Method::Sdp);
-    };
-    let (q, r) = finish(&pb, &bal);
-    let p = exact_back(&q);
-    Found {
-        margin: r.ok().filter(|_| p.is_some()),
-        p: Some(p.unwrap_or_else(|| bal.unmap(&q))),
-        claimed: true,
-        solver,
-        method: Method::Sdp,
+    let sdp = pb.map(|pb| {
+        let (q, r) = finish(&pb, &bal);
+        let p = exact_back(&q);
+        Found {
+            margin: r.ok().filter(|_| p.is_some()),
+            p: Some(p.unwrap_or_else(|| bal.unmap(&q))),
+            claimed: true,
+            solver: solver.clone(),
+            method: Method::Sdp,
+        }
+    });
+    match sdp {
+        Some(f) if f.margin.is_some() => f,
+        // The SDP's answer did not verify (or there was none): a verified Lyapunov candidate
+        // still certifies, without the maximal margin.
+        _ if lyapunov_first && goal == Goal::MaxMargin => match lyapunov() {
+            Some(mut f) => {
+                f.solver = SolverOutcome {
+                    status: format!("{} (its answer not verified)", solver.status),
+                    iterations: solver.iterations,
+                };
+                f
+            }
+            None => sdp.unwrap_or_else(|| none(solver, Method::Sdp)),
+        },
+        Some(f) => f,
+        None => none(solver, Method::Sdp),
     }
 }
 
@@ -587,17 +625,28 @@ const METHOD_SDP: &str = "Clarabel SDP (PSD cone) in balanced coordinates (D = d
 of 2; preconditioned by the Lyapunov-equation solution when one exists), P rounded to a dyadic \
 grid, mapped back exactly, re-verified by exact rational LDL^T";
 
-fn method_name(m: Method, lyap: &str, opts: &CertOptions) -> String {
-    match m {
-        Method::Lyapunov => format!(
-            "Lyapunov equation {lyap} = -I in balanced coordinates (D = diag of powers of 2, \
+fn method_name(m: Method, lyap: &str, opts: &CertOptions, goal: Goal) -> String {
+    let lyapunov_first = opts.search == CertSearch::LyapunovFirst;
+    match (m, goal) {
+        (Method::Lyapunov, _) => {
+            let fallback = if goal == Goal::MaxMargin {
+                " (the SDP's maximal-margin answer was not verified)"
+            } else {
+                ""
+            };
+            format!(
+                "Lyapunov equation {lyap} = -I in balanced coordinates (D = diag of powers of 2, \
 Kronecker solve), P rounded to a dyadic grid, mapped back exactly, re-verified by exact \
-rational LDL^T"
-        ),
-        Method::Sdp if opts.search == CertSearch::LyapunovFirst => {
+rational LDL^T{fallback}"
+            )
+        }
+        (Method::Sdp, Goal::MaxMargin) => {
+            format!("{METHOD_SDP}; margin maximized with I <= P <= kappa I")
+        }
+        (Method::Sdp, Goal::Feasible) if lyapunov_first => {
             format!("{METHOD_SDP} (the Lyapunov-equation candidate was not verified)")
         }
-        Method::Sdp => METHOD_SDP.into(),
+        (Method::Sdp, Goal::Feasible) => METHOD_SDP.into(),
     }
 }
 
@@ -651,7 +700,7 @@ pub fn controller_certificate(
         };
     }
     let ineqs = controller_ineqs(a, rho_max);
-    let found = search(&ineqs, d, opts);
+    let found = search_for(&ineqs, d, opts, Goal::MaxMargin);
     let detail = match (&found.margin, found.claimed) {
         (Some(m), _) => format!(
             "P >= I with A_t(rho)^T P + P A_t(rho) <= -alpha I, alpha = {:.4e}, on rho in [0, {:.6}] (exact check)",
@@ -670,7 +719,12 @@ pub fn controller_certificate(
         alpha: found.margin,
         verified: found.margin.is_some(),
         vacuous: false,
-        method: method_name(found.method, "A_t(rho_max)^T P + P A_t(rho_max)", opts),
+        method: method_name(
+            found.method,
+            "A_t(rho_max)^T P + P A_t(rho_max)",
+            opts,
+            Goal::MaxMargin,
+        ),
         solver: found.solver,
         detail,
     }
@@ -805,7 +859,8 @@ pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> Obser
             method_name(
                 found.method,
                 "(A_o + beta_o I)^T P + P (A_o + beta_o I)",
-                opts
+                opts,
+                Goal::Feasible,
             )
         ),
         solver: found.solver,
