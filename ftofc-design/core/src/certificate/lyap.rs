@@ -11,7 +11,8 @@
 //!   `s_max`, `(A_b + s_max/2 I)^T P_b + P_b (A_b + s_max/2 I) = -I` ([`super::lyapeq`]). Since
 //!   `P_b > 0`, the smaller shifts then hold with room to spare; such a `P` exists exactly when
 //!   `A + s_max/2 I` is Hurwitz, which is also when any certificate exists.
-//! - Clarabel SDP (when the candidate fails, or always with [`CertSearch::Sdp`]): maximize `t`
+//! - Clarabel SDP (for the controller, whose margin is maximized; otherwise when the candidate
+//!   fails, or always with [`CertSearch::Sdp`]): maximize `t`
 //!   subject to `I <= P_b <= kappa I` and the inequalities, with `t >= t_min` so that a problem
 //!   without a certificate is reported by Clarabel as infeasible.
 //!
