@@ -37,36 +37,23 @@ fn sweep_is_deterministic_across_threads_and_draws_inside_the_ranges() {
     let b = dir.path().join("b.csv");
     let c = dir.path().join("c.csv");
     let sp = s.to_str().unwrap();
-    let oa = run(&[
-        "sweep",
-        sp,
-        "--runs",
-        "24",
-        "--seed",
-        "7",
-        "--threads",
-        "1",
-        "--csv",
-        a.to_str().unwrap(),
-    ]);
+    // 24 runs of the spec with `seed`, written to `csv`; `threads` when given.
+    let sweep = |seed: &str, threads: Option<&str>, csv: &std::path::Path| {
+        let mut args = vec!["sweep", sp, "--runs", "24", "--seed", seed];
+        if let Some(t) = threads {
+            args.extend(["--threads", t]);
+        }
+        args.extend(["--csv", csv.to_str().unwrap()]);
+        run(&args)
+    };
+    let oa = sweep("7", Some("1"), &a);
     assert_eq!(
         oa.status.code(),
         Some(0),
         "{}",
         String::from_utf8_lossy(&oa.stderr)
     );
-    let ob = run(&[
-        "sweep",
-        sp,
-        "--runs",
-        "24",
-        "--seed",
-        "7",
-        "--threads",
-        "2",
-        "--csv",
-        b.to_str().unwrap(),
-    ]);
+    let ob = sweep("7", Some("2"), &b);
     assert_eq!(ob.status.code(), Some(0));
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
     let summary = |o: &[u8]| {
@@ -77,16 +64,7 @@ fn sweep_is_deterministic_across_threads_and_draws_inside_the_ranges() {
             .join("\n")
     };
     assert_eq!(summary(&oa.stdout), summary(&ob.stdout));
-    run(&[
-        "sweep",
-        sp,
-        "--runs",
-        "24",
-        "--seed",
-        "8",
-        "--csv",
-        c.to_str().unwrap(),
-    ]);
+    sweep("8", None, &c);
     assert_ne!(std::fs::read(&a).unwrap(), std::fs::read(&c).unwrap());
     let (h, r) = rows(&a);
     assert_eq!(

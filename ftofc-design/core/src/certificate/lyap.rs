@@ -192,10 +192,6 @@ fn status_name(s: SolverStatus) -> String {
     format!("{s:?}")
 }
 
-fn transpose(a: &[f64], n: usize) -> Vec<f64> {
-    (0..n * n).map(|k| a[(k % n) * n + k / n]).collect()
-}
-
 /// `-(A^T E + E A + s E)` for a basis matrix `E` (`E = e_i e_j^T + e_j e_i^T`), sparse form.
 fn lyap_term(a: &[f64], at: &[f64], e: &[f64], s: f64, n: usize) -> Vec<f64> {
     let mut out = vec![0.0; n * n];
@@ -435,7 +431,7 @@ fn lyapunov_candidate(bal: &Balanced) -> Option<Vec<f64>> {
 /// `P_b` with `(A_b + h I)^T P_b + P_b (A_b + h I) = -I`, and its Cholesky factor, when it is
 /// numerically positive definite.
 fn lyap_shifted(ab: &[f64], n: usize, h: f64) -> Option<(Vec<f64>, Vec<f64>)> {
-    let mut f = transpose(ab, n);
+    let mut f = lyapeq::transpose(ab, n);
     for i in 0..n {
         f[i * n + i] += h;
     }
@@ -496,7 +492,7 @@ fn sdp_candidate(bal: &Balanced, opts: &CertOptions) -> (Option<Vec<f64>>, Solve
         },
     ];
     for (ab, s) in &mats {
-        let abt = transpose(ab, n);
+        let abt = lyapeq::transpose(ab, n);
         let mut terms: Vec<(usize, Vec<f64>)> = basis
             .iter()
             .map(|(v, e)| (*v, lyap_term(ab, &abt, e, *s, n)))

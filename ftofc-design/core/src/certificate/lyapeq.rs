@@ -6,7 +6,7 @@
 //! pivoting; the orders here are small enough that this beats a Schur-based Bartels-Stewart
 //! solve and needs no eigen-decomposition.
 
-use super::sdp::{sym_count, sym_index};
+use super::sdp::{sym_count, sym_index, sym_value};
 
 /// Solves `F X + X F^T = R` for symmetric `X` (row-major `n x n`; `R` is symmetrized). `None`
 /// when the operator is (numerically) singular, i.e. `F` has eigenvalues `l_i + l_j = 0`.
@@ -27,15 +27,7 @@ pub(crate) fn lyap(f: &[f64], r: &[f64], n: usize) -> Option<Vec<f64>> {
         }
     }
     let x = solve_dense(&mut k, &mut rhs, nu)?;
-    let mut out = vec![0.0; n * n];
-    for j in 0..n {
-        for i in 0..=j {
-            let v = x[sym_index(i, j)];
-            out[i * n + j] = v;
-            out[j * n + i] = v;
-        }
-    }
-    Some(out)
+    Some(sym_value(&x, n))
 }
 
 /// Solves `K x = b` in place (Gaussian elimination, partial pivoting); `None` if singular.

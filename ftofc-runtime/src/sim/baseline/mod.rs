@@ -110,8 +110,7 @@ impl StateObserver for Eso {
 /// assert_eq!(c.observer.gains(), &[30.0, 300.0, 1000.0]);
 /// ```
 pub fn linear_eso_sliding(w0: f64, dt: f64, law: SlidingLaw) -> Result<EsoController, SimError> {
-    let p = law.relative_degree();
-    EsoController::new(Eso::linear_bandwidth(p, w0, dt)?, ControlLaw::Sliding(law))
+    with_sliding_law(law, |p| Eso::linear_bandwidth(p, w0, dt))
 }
 
 /// Gao's linear ADRC: LESO of bandwidth `w0` + `u = -sum k_i xih_i - xih_{p+1}` with the PD
@@ -129,11 +128,7 @@ pub fn fixed_time_eso_sliding(
     dt: f64,
     law: SlidingLaw,
 ) -> Result<EsoController, SimError> {
-    let p = law.relative_degree();
-    EsoController::new(
-        Eso::fixed_time_bandwidth(p, w0, dt)?,
-        ControlLaw::Sliding(law),
-    )
+    with_sliding_law(law, |p| Eso::fixed_time_bandwidth(p, w0, dt))
 }
 
 /// Linear ESO of final bandwidth `w0` with the exponential gain ramp `ramp` + SPEC section 5 law,
@@ -155,9 +150,15 @@ pub fn ramped_eso_sliding(
     dt: f64,
     law: SlidingLaw,
 ) -> Result<EsoController, SimError> {
-    let p = law.relative_degree();
-    EsoController::new(
-        Eso::linear_bandwidth(p, w0, dt)?.with_gain_ramp(ramp),
-        ControlLaw::Sliding(law),
-    )
+    with_sliding_law(law, |p| {
+        Ok(Eso::linear_bandwidth(p, w0, dt)?.with_gain_ramp(ramp))
+    })
+}
+
+/// The observer `observer(p)` for the law's relative degree `p`, closed by the SPEC section 5 law.
+fn with_sliding_law(
+    law: SlidingLaw,
+    observer: impl FnOnce(usize) -> Result<Eso, SimError>,
+) -> Result<EsoController, SimError> {
+    EsoController::new(observer(law.relative_degree())?, ControlLaw::Sliding(law))
 }
