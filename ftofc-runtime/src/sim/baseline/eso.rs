@@ -299,29 +299,20 @@ impl Eso {
     }
 
     /// `xih_i += dt (xih_{i+1} + [i = p] u + r^i l_i phi_i)`, ascending and in place: `xh[i]`
-    /// reads `xh[i + 1]` before that is overwritten. Without a ramp `r = 1` and the gains are
-    /// used as they are (no multiplication).
+    /// reads `xh[i + 1]` before that is overwritten. Without a ramp `r = 1`.
     #[inline]
     fn advance(&mut self, u: f64, phi: impl Fn(usize) -> f64) {
         let (p, dt) = (self.p, self.dt);
-        let r = self.ramp.map(|g| g.scale(self.k as f64 * dt));
+        // r^i l_i, accumulated; `1.0 * l` is `l` exactly, so constant gains are unchanged.
+        let r = self.ramp.map_or(1.0, |g| g.scale(self.k as f64 * dt));
         let mut ri = 1.0;
-        let mut gain = |i: usize| match r {
-            None => self.gains[i],
-            Some(r) => {
-                ri *= r;
-                ri * self.gains[i]
-            }
-        };
-        let mut l = [0.0; MAX_STATES + 1];
-        for (i, li) in l.iter_mut().enumerate().take(p + 1) {
-            *li = gain(i);
-        }
-        for (i, li) in l.iter().enumerate().take(p) {
+        for (i, l) in self.gains[..p].iter().enumerate() {
+            ri *= r;
             let input = if i + 1 == p { u } else { 0.0 };
-            self.xh[i] += dt * (self.xh[i + 1] + input + li * phi(i));
+            self.xh[i] += dt * (self.xh[i + 1] + input + ri * l * phi(i));
         }
-        self.xh[p] += dt * l[p] * phi(p);
+        ri *= r;
+        self.xh[p] += dt * (ri * self.gains[p]) * phi(p);
         self.k = self.k.saturating_add(1);
     }
 }
