@@ -455,9 +455,14 @@ fn decay_feasible(ab: &[f64], n: usize, beta: f64, kappa: f64) -> bool {
 /// identity (`A_w = L^T A_b L^{-T}`, `P_b = L P_w L^T`): a congruence, so the same problem,
 /// but well scaled for the interior-point method (the answer is re-verified exactly against
 /// `A_b` anyway, so the floating-point transformation needs no exactness).
-fn sdp_candidate(bal: &Balanced, opts: &CertOptions) -> (Option<Vec<f64>>, SolverOutcome) {
+/// `lyap` is [`lyapunov_candidate`]`(bal)`, computed once by the caller.
+fn sdp_candidate(
+    bal: &Balanced,
+    lyap: Option<&[f64]>,
+    opts: &CertOptions,
+) -> (Option<Vec<f64>>, SolverOutcome) {
     let n = bal.n;
-    let pre = lyapunov_candidate(bal).and_then(|p| lyapeq::cholesky(&p, n));
+    let pre = lyap.and_then(|p| lyapeq::cholesky(p, n));
     let mats: Vec<(Vec<f64>, f64)> = bal
         .ab
         .iter()
@@ -565,9 +570,10 @@ pub(crate) fn search_for(ineqs: &[Ineq], n: usize, opts: &CertOptions, goal: Goa
         let p = bal.unmap(q);
         (bal.map(&p) == q).then_some(p)
     };
+    let candidate = lyapunov_candidate(&bal);
     let lyapunov = || -> Option<Found> {
-        let pb = lyapunov_candidate(&bal)?;
-        let (q, m) = finish(&pb, &bal);
+        let pb = candidate.as_deref()?;
+        let (q, m) = finish(pb, &bal);
         let m = m.ok()?;
         Some(Found {
             p: Some(exact_back(&q)?),
@@ -583,7 +589,7 @@ pub(crate) fn search_for(ineqs: &[Ineq], n: usize, opts: &CertOptions, goal: Goa
             return f;
         }
     }
-    let (pb, solver) = sdp_candidate(&bal, opts);
+    let (pb, solver) = sdp_candidate(&bal, candidate.as_deref(), opts);
     let sdp = pb.map(|pb| {
         let (q, r) = finish(&pb, &bal);
         let p = exact_back(&q);
