@@ -123,9 +123,10 @@ macro_rules! generated {
             }
         }
 
-        /// [`simulate`] with the generated type for `design.p()` and the concrete plant type,
-        /// chosen once (the [`Controller`] / [`PlantModel`] dispatch is kept only for a plant
-        /// whose relative degree differs from `design.p()`).
+        /// [`simulate`] with the generated type for `design.p()` and the concrete plant type
+        /// (a chain as [`FixedChain`](ftofc_runtime::sim::FixedChain)), chosen once (the
+        /// [`Controller`] / [`PlantModel`] dispatch is kept only for a plant whose relative
+        /// degree differs from `design.p()`).
         ///
         /// # Errors
         /// The outer error is the generated constructor's, the inner one the harness's.
@@ -148,9 +149,12 @@ macro_rules! generated {
             }
             let args = (design, disturbance, x0, config);
             match (design.p(), plant) {
-                $(($p, PlantModel::Chain(c)) if c.relative_degree() == $p => {
-                    go::<$name, _>(args.0, c, args.1, args.2, args.3)
-                })*
+                // The chain with its order as a constant: the loop keeps the plant state in
+                // registers (same equations, same bits).
+                $(($p, PlantModel::Chain(c)) if c.relative_degree() == $p => match c.fixed::<$p>() {
+                    Some(f) => go::<$name, _>(args.0, &f, args.1, args.2, args.3),
+                    None => go::<$name, _>(args.0, c, args.1, args.2, args.3),
+                },)*
                 (2, PlantModel::Manipulator(m)) => go::<Ftofc2, _>(args.0, m, args.1, args.2, args.3),
                 (1, PlantModel::Example3(e)) => go::<Ftofc1, _>(args.0, e, args.1, args.2, args.3),
                 _ => go::<Controller, _>(args.0, plant, args.1, args.2, args.3),

@@ -2,7 +2,7 @@
 #![cfg(feature = "std")]
 
 use ftofc_runtime::sim::{
-    simulate, BandLimitedWhite, Chain, Disturbance, Example3, Integrator, Manipulator,
+    simulate, BandLimitedWhite, Chain, Disturbance, Example3, FixedChain, Integrator, Manipulator,
     ManipulatorParams, MetricsAccumulator, ModelKind, OutputFeedback, Plant, PlantModel, SimConfig,
     SimError,
 };
@@ -405,4 +405,35 @@ fn spec_tables_deserialize_with_kind_tags() {
     let n: BandLimitedWhite =
         serde_json::from_str(r#"{"power":1e-6,"sample_time":0.001,"seed":3}"#).unwrap();
     assert_eq!(n, BandLimitedWhite::new(1e-6, 1e-3, 3).unwrap());
+}
+
+/// The chain of order `P` simulated as a [`Chain`] and as a [`FixedChain`] (Euler and RK4,
+/// true gain off the nominal one): the compile-time order changes no bit.
+fn assert_fixed_chain_matches<const P: usize>() {
+    let chain = Chain::new(P, 2.0).unwrap().with_true_gain(2.5).unwrap();
+    let fixed: FixedChain<P> = chain.fixed::<P>().unwrap();
+    assert!(chain.fixed::<9>().is_none());
+    let x0: Vec<f64> = (0..P).map(|i| 1.0 - 0.3 * i as f64).collect();
+    for integrator in [Integrator::Euler, Integrator::Rk4] {
+        let cfg = SimConfig {
+            integrator,
+            record_every: 13,
+            ..SimConfig::new(1e-3, 0.5)
+        };
+        let d = Disturbance::Example1;
+        let a = simulate(&chain, &mut Proportional(3.0), &d, &x0, &cfg).unwrap();
+        let b = simulate(&fixed, &mut Proportional(3.0), &d, &x0, &cfg).unwrap();
+        assert_eq!(a, b, "p = {P}, {integrator:?}");
+        assert!(a.metrics.j_x > 0.0);
+    }
+}
+
+#[test]
+fn fixed_chain_is_bit_identical_to_chain() {
+    assert_fixed_chain_matches::<1>();
+    assert_fixed_chain_matches::<2>();
+    assert_fixed_chain_matches::<3>();
+    assert_fixed_chain_matches::<4>();
+    assert_fixed_chain_matches::<5>();
+    assert_fixed_chain_matches::<8>();
 }

@@ -32,6 +32,6 @@ pub use integrate::Integrator;
 pub use metrics::{Metrics, MetricsAccumulator, DEFAULT_TOL};
 pub use noise::BandLimitedWhite;
 pub use plant::{
-    Chain, Example3, Manipulator, ManipulatorParams, ModelKind, Plant, PlantModel, MAX_ORDER,
-    MAX_STATES, MODEL_NAMES,
+    Chain, Example3, FixedChain, Manipulator, ManipulatorParams, ModelKind, Plant, PlantModel,
+    MAX_ORDER, MAX_STATES, MODEL_NAMES,
 };

@@ -77,6 +77,29 @@ impl Chain {
     pub fn true_gain(&self) -> f64 {
         self.b
     }
+
+    /// The same chain with its order `P` fixed at compile time, if `P` is this chain's order.
+    ///
+    /// Equations and results are identical; the harness's loop then knows every state
+    /// dimension statically and can keep the plant state in registers (the simulation
+    /// dispatches to it once per run).
+    ///
+    /// ```
+    /// use ftofc_runtime::sim::{Chain, Plant};
+    /// let c = Chain::new(2, 1.0).unwrap();
+    /// assert!(c.fixed::<3>().is_none());
+    /// let f = c.fixed::<2>().unwrap();
+    /// let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
+    /// c.derivative(0.0, &[1.0, -1.0], 3.0, 0.5, &mut a);
+    /// f.derivative(0.0, &[1.0, -1.0], 3.0, 0.5, &mut b);
+    /// assert_eq!(a, b);
+    /// ```
+    pub fn fixed<const P: usize>(&self) -> Option<FixedChain<P>> {
+        (self.p == P).then_some(FixedChain {
+            b0: self.b0,
+            b: self.b,
+        })
+    }
 }
 
 fn nonzero(field: &'static str, v: f64) -> Result<f64, SimError> {
@@ -91,48 +114,77 @@ fn nonzero(field: &'static str, v: f64) -> Result<f64, SimError> {
     }
 }
 
+/// A [`Chain`] whose order `P` is a compile-time constant (see [`Chain::fixed`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixedChain<const P: usize> {
+    b0: f64,
+    b: f64,
+}
+
+/// `dx` of the chain of order `p`: `dx_i = x_{i+1}`, `dx_p = b u + d`.
+#[inline(always)]
+fn chain_derivative(p: usize, b: f64, x: &[f64], u: f64, d: f64, dx: &mut [f64]) {
+    // LLVM turns a short copy loop into a `memmove` call, which costs more per step than
+    // the moves; the common small orders are spelled out.
+    match p {
+        1 => {}
+        2 => dx[0] = x[1],
+        3 => {
+            dx[0] = x[1];
+            dx[1] = x[2];
+        }
+        _ => dx[..p - 1].copy_from_slice(&x[1..p]),
+    }
+    dx[p - 1] = b * u + d;
+}
+
+/// The chain's extended state: `(x_1, ..., x_p, (b - b0) u + d)`.
+#[inline(always)]
+fn chain_extended_state(p: usize, b: f64, b0: f64, x: &[f64], u: f64, d: f64, out: &mut [f64]) {
+    match p {
+        1 => out[0] = x[0],
+        2 => {
+            out[0] = x[0];
+            out[1] = x[1];
+        }
+        _ => out[..p].copy_from_slice(&x[..p]),
+    }
+    out[p] = (b - b0) * u + d;
+}
+
+/// The [`Plant`] methods of a chain of order `$p` with gains `$s.b`, `$s.b0`.
+macro_rules! chain_plant {
+    ($s:ident, $p:expr) => {
+        fn state_dim(&$s) -> usize {
+            $p
+        }
+        fn relative_degree(&$s) -> usize {
+            $p
+        }
+        fn nominal_gain(&$s) -> f64 {
+            $s.b0
+        }
+        #[inline(always)]
+        fn output(&$s, _t: f64, x: &[f64]) -> f64 {
+            x[0]
+        }
+        #[inline(always)]
+        fn derivative(&$s, _t: f64, x: &[f64], u: f64, d: f64, dx: &mut [f64]) {
+            chain_derivative($p, $s.b, x, u, d, dx)
+        }
+        #[inline(always)]
+        fn extended_state(&$s, _t: f64, x: &[f64], u: f64, d: f64, out: &mut [f64]) {
+            chain_extended_state($p, $s.b, $s.b0, x, u, d, out)
+        }
+    };
+}
+
 impl Plant for Chain {
-    fn state_dim(&self) -> usize {
-        self.p
-    }
-    fn relative_degree(&self) -> usize {
-        self.p
-    }
-    fn nominal_gain(&self) -> f64 {
-        self.b0
-    }
-    #[inline(always)]
-    fn output(&self, _t: f64, x: &[f64]) -> f64 {
-        x[0]
-    }
-    #[inline(always)]
-    fn derivative(&self, _t: f64, x: &[f64], u: f64, d: f64, dx: &mut [f64]) {
-        let p = self.p;
-        // LLVM turns a short copy loop into a `memmove` call, which costs more per step than
-        // the moves; the common small orders are spelled out.
-        match p {
-            1 => {}
-            2 => dx[0] = x[1],
-            3 => {
-                dx[0] = x[1];
-                dx[1] = x[2];
-            }
-            _ => dx[..p - 1].copy_from_slice(&x[1..p]),
-        }
-        dx[p - 1] = self.b * u + d;
-    }
-    #[inline(always)]
-    fn extended_state(&self, _t: f64, x: &[f64], u: f64, d: f64, out: &mut [f64]) {
-        match self.p {
-            1 => out[0] = x[0],
-            2 => {
-                out[0] = x[0];
-                out[1] = x[1];
-            }
-            p => out[..p].copy_from_slice(&x[..p]),
-        }
-        out[self.p] = (self.b - self.b0) * u + d;
-    }
+    chain_plant!(self, self.p);
+}
+
+impl<const P: usize> Plant for FixedChain<P> {
+    chain_plant!(self, P);
 }
 
 /// Parameters of the one-link manipulator of Example 2 (SPEC section 6).
