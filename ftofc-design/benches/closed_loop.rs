@@ -125,7 +125,7 @@ fn sweep(c: &mut Criterion) {
 
 criterion_group!(benches, closed_loop, sweep);
 
-/// `FTOFC_PROFILE=generated:R` (or `hand:R`) runs that side of the Example 1 loop `R` times
+/// `FTOFC_PROFILE=generated:R` (or `hand:R`, or `paired:R` alternating the two) runs that side of the Example 1 loop `R` times
 /// without criterion, for `valgrind --tool=callgrind` (instruction counts per step are the
 /// difference between two values of `R`, divided by 1e5).
 fn profile(which: &str, runs: usize) {
@@ -136,19 +136,31 @@ fn profile(which: &str, runs: usize) {
     let l = [r.observer.l[0], r.observer.l[1], r.observer.l[2]];
     let polys = r.observer.gain_polynomials.clone();
     let mut acc = 0.0;
-    let mut times = Vec::with_capacity(runs);
-    for _ in 0..runs {
+    // "paired" alternates the two, so both see the same machine conditions.
+    let mut times: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+    for i in 0..runs {
+        let side = match which {
+            "paired" if i % 2 == 0 => "generated",
+            "paired" => "hand",
+            w => w,
+        };
         let start = std::time::Instant::now();
-        acc += match which {
+        acc += match side {
             "generated" => sc.run("profile").unwrap().metrics.j_x,
             "hand" => scalar_loop(black_box(l), &polys, 1e-4, 5.0, 5.0, 100_000),
-            other => panic!("FTOFC_PROFILE={other}:R: expected generated or hand"),
+            other => panic!("FTOFC_PROFILE={other}:R: expected generated, hand or paired"),
         };
-        times.push(start.elapsed().as_secs_f64() * 1e3);
+        times[usize::from(side == "hand")].push(start.elapsed().as_secs_f64() * 1e3);
     }
-    times.sort_by(f64::total_cmp);
-    let (min, med) = (times.first().copied(), times.get(runs / 2).copied());
-    println!("{which} x {runs}: J_x sum {acc}; ms per run: min {min:?}, median {med:?}");
+    println!("{which} x {runs}: J_x sum {acc}");
+    for (side, t) in ["generated", "hand"].iter().zip(&mut times) {
+        if t.is_empty() {
+            continue;
+        }
+        t.sort_by(f64::total_cmp);
+        let (min, med) = (t[0], t[t.len() / 2]);
+        println!("  {side}: ms per run: min {min:.3}, median {med:.3}");
+    }
 }
 
 fn main() {
