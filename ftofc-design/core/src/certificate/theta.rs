@@ -8,8 +8,10 @@
 //! `[[A_o^T P + P A_o + lambda P, P b], [b^T P, -lambda]] < 0`, then `V = e^T P e / sigma_S^2`
 //! obeys `V' < -lambda (V - 1)`: the ellipsoid `V <= 1` is invariant and attracts every
 //! trajectory exponentially, and on it `|E| <= sigma_S sqrt(c^T P^{-1} c)`. We minimize
-//! `gamma >= c^T P^{-1} c` (Schur complement, at `rho = 0` and `rho = rho_max`; the bound is
-//! convex in `rho`) for fixed `lambda` and line-search `lambda` in `(0, 2 beta*)`.
+//! `gamma >= c^T P^{-1} c` (Schur complement, at `rho = 0` and at `rho_up`, a double just above
+//! the exact `rho_max`; `c` is affine and the bound convex in `rho`, so the two ends cover
+//! `[0, rho_max]`) for fixed `lambda` and line-search `lambda` in `(0, 2 beta*)`. The exact
+//! re-check uses `c(0)` and `c(rho_up)` formed in rational arithmetic, not their `f64` roundings.
 //!
 //! For fixed `lambda` (with `b b^T / lambda` the input term, `X = P^{-1}`) the LMI reads
 //! `(A_o + lambda/2 I) X + X (A_o + lambda/2 I)^T + b b^T / lambda < 0`, and every feasible `X`
@@ -25,7 +27,7 @@
 
 use super::balance;
 use super::dyadic::{ceil_bits, truncate_bits, DyadicMat};
-use super::exact::{ratio_to_f64, rational_upper};
+use super::exact::{ratio_to_f64, rational, rational_upper};
 use super::lyap::{
     companion_observer, decay_upper, round_grid, CertOptions, CertSearch, SolverOutcome,
 };
@@ -33,6 +35,7 @@ use super::lyapeq;
 use super::sdp::{self, Block, LmiProblem};
 use clarabel::solver::SolverStatus;
 use num_bigint::BigInt;
+use num_rational::BigRational;
 use serde::Serialize;
 
 /// Result of [`theta_bound`].
@@ -73,20 +76,64 @@ pub struct ThetaBound {
 /// assert_eq!(error_functional(&[], 2.0, 0.5), vec![0.0, 1.0]);
 /// ```
 pub fn error_functional(a: &[f64], k2: f64, rho: f64) -> Vec<f64> {
+    error_functional_in(a, k2, rho, 0.0, 1.0)
+}
+
+/// [`error_functional`] in any arithmetic (`f64` for the search, exact rationals for the
+/// re-check), with the same operations in the same order.
+fn error_functional_in<T>(a: &[T], k2: T, rho: T, zero: T, one: T) -> Vec<T>
+where
+    T: Clone + core::ops::Add<Output = T> + core::ops::Mul<Output = T>,
+{
     let p = a.len() + 1;
-    let mut c = vec![0.0; p + 1];
-    c[p] = 1.0;
+    let mut c = vec![zero; p + 1];
+    c[p] = one;
     for (i, ai) in a.iter().enumerate() {
-        c[i + 1] += ai;
+        c[i + 1] = c[i + 1].clone() + ai.clone();
     }
     if p >= 2 {
         let g = rho + k2;
-        c[p - 1] += g;
+        c[p - 1] = c[p - 1].clone() + g.clone();
         for i in 2..p {
-            c[i - 1] += g * a[i - 1];
+            c[i - 1] = c[i - 1].clone() + g.clone() * a[i - 1].clone();
         }
     }
     c
+}
+
+/// The exact coefficient vectors `D c(rho)` for each `rho` (balanced coordinates, `D =
+/// diag(2^k)`), as dyadic `(mantissa, exponent)` pairs: `c(rho)` is formed in rational
+/// arithmetic from the given `f64` values, so the re-check certifies the bound for the true
+/// `c` at these `rho`, not for its floating-point rounding.
+fn exact_balanced_cs(a: &[f64], k2: f64, rhos: &[f64], k: &[i32]) -> Option<ExactCs> {
+    let q = |x: f64| rational(x);
+    let aq = a.iter().map(|&x| q(x)).collect::<Option<Vec<_>>>()?;
+    let (zero, one) = (
+        BigRational::from_integer(0.into()),
+        BigRational::from_integer(1.into()),
+    );
+    rhos.iter()
+        .map(|&rho| {
+            let c = error_functional_in(&aq, q(k2)?, q(rho)?, zero.clone(), one.clone());
+            c.iter()
+                .zip(k)
+                .map(|(ci, &ki)| dyadic_parts(ci).map(|(m, e)| (m, e + i64::from(ki))))
+                .collect()
+        })
+        .collect()
+}
+
+/// Exact balanced coefficient vectors, one per `rho` (see [`exact_balanced_cs`]).
+type ExactCs = Vec<Vec<(BigInt, i64)>>;
+
+/// `x = m 2^e` for a rational whose denominator is a power of two (`None` otherwise).
+fn dyadic_parts(x: &BigRational) -> Option<(BigInt, i64)> {
+    let d = x.denom();
+    let t = d.bits().checked_sub(1)?;
+    if *d != BigInt::from(1) << t {
+        return None;
+    }
+    Some((x.numer().clone(), -i64::try_from(t).ok()?))
 }
 
 /// The problem in balanced coordinates: `A_b = D^{-1} A_o D`, `b_b = D^{-1} e_n`, `c_b = D c`.
@@ -255,7 +302,7 @@ fn solve_fixed(s: &Setup, lambda: f64, margin: f64) -> (Option<(Vec<f64>, f64)>,
 /// Exact check, in balanced coordinates, of the ellipsoid LMI (strict) and of
 /// `c^T P^{-1} c < gamma` for each `c` (via `[[gamma, c^T], [c, P]] > 0`). Returns the verified
 /// `gamma` (the smallest of a few candidates above the floating-point value that passes).
-fn verify(s: &Setup, lambda: f64, pb: &[f64], gamma: f64) -> Option<f64> {
+fn verify(s: &Setup, cs: &ExactCs, lambda: f64, pb: &[f64], gamma: f64) -> Option<f64> {
     let n = s.n;
     let m = n + 1;
     let pr = DyadicMat::from_f64(pb, n)?;
@@ -279,19 +326,10 @@ fn verify(s: &Setup, lambda: f64, pb: &[f64], gamma: f64) -> Option<f64> {
     if !DyadicMat::from_parts(m, parts).is_positive_definite() {
         return None;
     }
-    let cparts: Vec<Vec<(BigInt, i64)>> = s
-        .cbs
-        .iter()
-        .map(|c| {
-            c.iter()
-                .map(|&x| super::dyadic::decode(x).map(|(a, e)| (BigInt::from(a), e)))
-                .collect::<Option<Vec<_>>>()
-        })
-        .collect::<Option<Vec<_>>>()?;
     for f in [1.0 + 1e-9, 1.0 + 1e-6, 1.0 + 1e-3, 1.1, 2.0] {
         let g = ceil_bits(gamma * f, 30);
         let (gm, ge) = super::dyadic::decode(g)?;
-        let all = cparts.iter().all(|c| {
+        let all = cs.iter().all(|c| {
             let mut parts = Vec::with_capacity(m * m);
             for i in 0..m {
                 for j in 0..m {
@@ -313,21 +351,21 @@ fn verify(s: &Setup, lambda: f64, pb: &[f64], gamma: f64) -> Option<f64> {
 }
 
 /// Rounds a candidate `P_b` (coarse grid first) and verifies it exactly.
-fn verify_rounded(s: &Setup, lambda: f64, pb: &[f64], gamma: f64) -> Option<f64> {
+fn verify_rounded(s: &Setup, cs: &ExactCs, lambda: f64, pb: &[f64], gamma: f64) -> Option<f64> {
     [40, 53]
         .iter()
-        .find_map(|&bits| verify(s, lambda, &round_grid(pb, s.n, bits), gamma))
+        .find_map(|&bits| verify(s, cs, lambda, &round_grid(pb, s.n, bits), gamma))
 }
 
 /// The Lyapunov-equation ellipsoid at `lambda`, exactly verified: `P_b = X^{-1}` for a few
 /// strictness margins `eps`.
-fn lyapunov_ellipsoid(s: &Setup, lambda: f64) -> Option<f64> {
+fn lyapunov_ellipsoid(s: &Setup, cs: &ExactCs, lambda: f64) -> Option<f64> {
     let n = s.n;
     [1e-6, 1e-3].iter().find_map(|&eps| {
         let x = s.ellipsoid(lambda, eps)?;
         let l = lyapeq::cholesky(&x, n)?;
         let pb = lyapeq::spd_inverse(&l, n);
-        verify_rounded(s, lambda, &pb, s.gamma(&x))
+        verify_rounded(s, cs, lambda, &pb, s.gamma(&x))
     })
 }
 
@@ -395,6 +433,10 @@ pub fn theta_bound(
         error_functional(a, k2, rho_up),
     ];
     let setup = Setup::new(&ao, &cs, n);
+    // The same c(0), c(rho_up) exactly (a, k2 and rho_up are finite here).
+    let Some(exact_cs) = exact_balanced_cs(a, k2, &[0.0, rho_up], &setup.k) else {
+        return fail("a, k2 and rho_max must be finite".into());
+    };
     // Golden-section search on lambda in (0, 2 beta) with the minimal ellipsoid per lambda.
     let eval = |lam: f64| {
         setup
@@ -442,7 +484,7 @@ exact rational LDL^T",
     let mut method = lyap_method;
     let mut solver = SolverOutcome::not_run("Lyapunov-equation ellipsoid verified");
     if opts.search == CertSearch::LyapunovFirst {
-        verified = lyapunov_ellipsoid(&setup, lam);
+        verified = lyapunov_ellipsoid(&setup, &exact_cs, lam);
     }
     if verified.is_none() {
         let (ans, out) = match setup.whitened(lam) {
@@ -475,7 +517,7 @@ exact rational LDL^T",
                 ..fail("no invariant ellipsoid found by the solver".into())
             };
         };
-        verified = verify_rounded(&setup, lam, &pb, g);
+        verified = verify_rounded(&setup, &exact_cs, lam, &pb, g);
         if verified.is_none() {
             return ThetaBound {
                 solver,
@@ -521,3 +563,48 @@ const ELLIPSOID_MARGIN: f64 = 1e-4;
 
 /// Golden-section steps of the `lambda` line search (each one Lyapunov solve).
 const GOLDEN_STEPS: usize = 16;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn q(x: f64) -> BigRational {
+        rational(x).unwrap()
+    }
+
+    fn value((m, e): &(BigInt, i64)) -> BigRational {
+        let two = BigRational::from_integer(2.into());
+        BigRational::from_integer(m.clone()) * two.pow(i32::try_from(*e).unwrap())
+    }
+
+    /// p = 3: `c = (0, a1 + (rho + k2) a2, a2 + rho + k2, 1)`, by hand in rationals; the exact
+    /// vector (balanced by `2^k`) matches it, and differs from the `f64` one where that rounds.
+    #[test]
+    fn exact_error_functional_is_the_rational_one() {
+        let (a, k2, rho) = ([0.1, 0.3], 0.7, 0.2);
+        let k = [3, -1, 0, 2];
+        let cs = exact_balanced_cs(&a, k2, &[0.0, rho], &k).unwrap();
+        for (c, r) in cs.iter().zip([0.0, rho]) {
+            let g = q(r) + q(k2);
+            let want = [q(0.0), q(a[0]) + g.clone() * q(a[1]), q(a[1]) + g, q(1.0)];
+            for ((got, w), ki) in c.iter().zip(&want).zip(k) {
+                let two = BigRational::from_integer(2.into());
+                assert_eq!(value(got), w.clone() * two.pow(ki));
+            }
+        }
+        // The floating-point vector is a rounding of it (so the old re-check certified a
+        // neighbouring c, not this one).
+        let cf = error_functional(&a, k2, rho);
+        let exact_c1 = q(a[0]) + (q(rho) + q(k2)) * q(a[1]);
+        assert_ne!(q(cf[1]), exact_c1);
+        assert!((ratio_to_f64(&exact_c1) - cf[1]).abs() < 1e-15);
+    }
+
+    #[test]
+    fn dyadic_parts_only_for_power_of_two_denominators() {
+        assert_eq!(dyadic_parts(&q(0.75)), Some((BigInt::from(3), -2)));
+        assert_eq!(dyadic_parts(&q(12.0)), Some((BigInt::from(12), 0)));
+        let third = BigRational::new(1.into(), 3.into());
+        assert_eq!(dyadic_parts(&third), None);
+    }
+}
