@@ -332,3 +332,19 @@ fn infeasible_problem_falls_back_to_the_sdp_for_its_status() {
         assert!(c.solver.status.contains("Infeasible"), "{:?}", c.solver);
     }
 }
+
+#[test]
+fn theta_bound_p8_sdp_ellipsoid_verifies_and_agrees() {
+    // p = 8, observer poles -2, -2.5, ..., -6, surface roots all -1.5: whitening the badly
+    // scaled companion matrix is ill-conditioned, and the SDP's ellipsoid mapped back in
+    // floating point failed the exact re-check; mapped back exactly it passes.
+    let obs: Vec<f64> = (0..9).map(|i| -(2.0 + 0.5 * f64::from(i))).collect();
+    let l = poly(&obs);
+    let a = surface(&[-1.5; 7]);
+    let run = |opts: &CertOptions| theta_bound(&l, &a, 2.0, 0.146, Some(1.0), 25.0, opts);
+    let (t1, t2) = (run(&CertOptions::default()), run(&sdp_only()));
+    assert!(t1.verified && t2.verified, "{} / {}", t1.detail, t2.detail);
+    assert!(t2.method.contains("Clarabel SDP"), "{}", t2.method);
+    let (b1, b2) = (t1.bound.unwrap(), t2.bound.unwrap());
+    assert!((b1 - b2).abs() < 1e-3 * b1, "{b1} vs {b2}");
+}

@@ -302,13 +302,12 @@ fn solve_fixed(s: &Setup, lambda: f64, margin: f64) -> (Option<(Vec<f64>, f64)>,
 /// Exact check, in balanced coordinates, of the ellipsoid LMI (strict) and of
 /// `c^T P^{-1} c < gamma` for each `c` (via `[[gamma, c^T], [c, P]] > 0`). Returns the verified
 /// `gamma` (the smallest of a few candidates above the floating-point value that passes).
-fn verify(s: &Setup, cs: &ExactCs, lambda: f64, pb: &[f64], gamma: f64) -> Option<f64> {
+fn verify(s: &Setup, cs: &ExactCs, lambda: f64, pr: &DyadicMat, gamma: f64) -> Option<f64> {
     let n = s.n;
     let m = n + 1;
-    let pr = DyadicMat::from_f64(pb, n)?;
     let ar = DyadicMat::from_f64(&s.ab, n)?;
     let y = pr.mul(&ar);
-    let lyap = y.transpose().add_scaled(1.0, &y)?.add_scaled(lambda, &pr)?;
+    let lyap = y.transpose().add_scaled(1.0, &y)?.add_scaled(lambda, pr)?;
     let kb = -(s.k[n - 1] as i64); // b_b = 2^{-k_n} e_n
     let (lm, le) = super::dyadic::decode(lambda)?;
     // -[[lyap, P b], [b^T P, -lambda]] > 0
@@ -350,11 +349,22 @@ fn verify(s: &Setup, cs: &ExactCs, lambda: f64, pb: &[f64], gamma: f64) -> Optio
     None
 }
 
+/// `S^T P S` in exact arithmetic, `S` and `P` the given `f64` matrices taken exactly: for
+/// `S = L^{-1}` (as computed) and `P = P_w` it is the whitened certificate in balanced
+/// coordinates, without the rounding of a floating-point map back. Any invertible `S` gives a
+/// congruent `P_b`, so only the exact re-check decides whether it is a certificate.
+fn exact_congruence(s: &[f64], p: &[f64], n: usize) -> Option<DyadicMat> {
+    let s = DyadicMat::from_f64(s, n)?;
+    let p = DyadicMat::from_f64(p, n)?;
+    Some(s.transpose().mul(&p).mul(&s))
+}
+
 /// Rounds a candidate `P_b` (coarse grid first) and verifies it exactly.
 fn verify_rounded(s: &Setup, cs: &ExactCs, lambda: f64, pb: &[f64], gamma: f64) -> Option<f64> {
-    [40, 53]
-        .iter()
-        .find_map(|&bits| verify(s, cs, lambda, &round_grid(pb, s.n, bits), gamma))
+    [40, 53].iter().find_map(|&bits| {
+        let pr = DyadicMat::from_f64(&round_grid(pb, s.n, bits), s.n)?;
+        verify(s, cs, lambda, &pr, gamma)
+    })
 }
 
 /// The Lyapunov-equation ellipsoid at `lambda`, exactly verified: `P_b = X^{-1}` for a few
@@ -487,21 +497,29 @@ exact rational LDL^T",
         verified = lyapunov_ellipsoid(&setup, &exact_cs, lam);
     }
     if verified.is_none() {
-        let (ans, out) = match setup.whitened(lam) {
+        // `exact`: the whitened answer mapped back exactly, for when the floating-point map
+        // back (ill-conditioned at large p) loses the margin.
+        let (ans, out, exact) = match setup.whitened(lam) {
             Some((w, l, g0)) => {
                 // P_b = L^{-T} P_w L^{-1}, gamma = g0 gamma_w
                 let (ans, out) = solve_fixed(&w, lam, opts.margin_min);
                 let li = lyapeq::lower_inverse(&l, n);
                 let lit = lyapeq::transpose(&li, n);
+                let exact = ans
+                    .as_ref()
+                    .and_then(|(pw, _)| exact_congruence(&li, pw, n));
                 let ans = ans.map(|(pw, g)| {
                     (
                         lyapeq::matmul(&lyapeq::matmul(&lit, &pw, n), &li, n),
                         g * g0,
                     )
                 });
-                (ans, out)
+                (ans, out, exact)
             }
-            None => solve_fixed(&setup, lam, opts.margin_min),
+            None => {
+                let (ans, out) = solve_fixed(&setup, lam, opts.margin_min);
+                (ans, out, None)
+            }
         };
         solver = out;
         method = if opts.search == CertSearch::LyapunovFirst {
@@ -517,7 +535,8 @@ exact rational LDL^T",
                 ..fail("no invariant ellipsoid found by the solver".into())
             };
         };
-        verified = verify_rounded(&setup, &exact_cs, lam, &pb, g);
+        verified = verify_rounded(&setup, &exact_cs, lam, &pb, g)
+            .or_else(|| verify(&setup, &exact_cs, lam, exact.as_ref()?, g));
         if verified.is_none() {
             return ThetaBound {
                 solver,
