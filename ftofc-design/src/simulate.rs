@@ -18,7 +18,8 @@ use ftofc_runtime::Design;
 pub struct Overrides {
     /// Initial state instead of `plant.x0`.
     pub x0: Option<Vec<f64>>,
-    /// Chain: true input gain `b = b0 * factor`; manipulator: uncertainty factor `r`.
+    /// Chain: true input gain `b = b_plant * factor` (`b_plant` = `plant.b0`, default the
+    /// controller's `b0`); manipulator: uncertainty factor `r`.
     pub uncertainty: Option<f64>,
     /// Noise seed instead of `plant.noise.seed` (ignored without noise).
     pub noise_seed: Option<u64>,
@@ -115,9 +116,12 @@ impl Scenario {
         let b0 = spec.controller.b0.value;
         let plant: PlantModel = match pl.model {
             SpecModel::Chain => {
+                // The plant's true gain (`plant.b0`, default the controller's `b0`), scaled by
+                // the sweep's draw.
+                let b_true = pl.b0.unwrap_or(b0);
                 let b = match ov.uncertainty {
-                    Some(f) => b0 * f,
-                    None => pl.b0.unwrap_or(b0),
+                    Some(f) => b_true * f,
+                    None => b_true,
                 };
                 Chain::new(spec.p, b0)
                     .and_then(|c| c.with_true_gain(b))

@@ -351,3 +351,30 @@ fn gains_failing_a_check_need_allow_invalid() {
     assert_eq!(o.status.code(), Some(0), "{:?}", text(&o));
     assert!(out.exists());
 }
+
+/// The sweep's gain draw scales the plant's true gain `plant.b0`, not the controller's
+/// nominal `b0`: with `plant.b0 = 1.5`, factor 1 is the spec's own plant and factor 2 is
+/// `b = 3`.
+#[test]
+fn sweep_gain_factor_scales_the_plants_true_gain() {
+    use ftofc_design::simulate::{Overrides, Scenario};
+    use ftofc_runtime::sim::PlantModel;
+    let text = chain_spec(
+        2,
+        "model = \"chain\"\nx0 = [1.0, 0.0]\nt_final = 0.01\nb0 = 1.5",
+    );
+    let spec = ftofc_design_core::parse_spec(&text, "b.toml").unwrap();
+    let gain = |f: Option<f64>| {
+        let ov = Overrides {
+            uncertainty: f,
+            ..Overrides::default()
+        };
+        match Scenario::new(&spec, &ov).unwrap().plant {
+            PlantModel::Chain(c) => c.true_gain(),
+            other => panic!("{other:?}"),
+        }
+    };
+    assert_eq!(gain(None), 1.5);
+    assert_eq!(gain(Some(1.0)), 1.5);
+    assert_eq!(gain(Some(2.0)), 3.0);
+}
