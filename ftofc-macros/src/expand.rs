@@ -338,8 +338,10 @@ pub fn expand(model: &Model) -> TokenStream {
                     self.__update(y, u)
                 }
 
-                /// The control `u_k` that [`Self::step`]`(y)` would return now, without
-                /// changing any state (for a non-finite `y`: the last finite control).
+                /// The control `u_k` that [`Self::step`]`(y)` would return now, bit for bit,
+                /// without changing any state: the law's output, or the last finite control
+                /// when `step` would skip the sample (non-finite `y`, a law output or an
+                /// observer update that is not finite). Never NaN or infinite.
                 ///
                 /// With [`Self::observe`] it splits `step` for an actuator that may not apply
                 /// `u_k` exactly (saturation, rate limits, a manual override): compute
@@ -350,7 +352,11 @@ pub fn expand(model: &Model) -> TokenStream {
                     if !y.is_finite() {
                         return self.__u_last;
                     }
-                    self.__law(y)
+                    let u = self.__law(y);
+                    match self.__next(y, u) {
+                        ::core::option::Option::Some(_) => u,
+                        ::core::option::Option::None => self.__u_last,
+                    }
                 }
 
                 /// Runs the observer on sample `y_k` with the physical input `u_k` that was
@@ -421,12 +427,11 @@ pub fn expand(model: &Model) -> TokenStream {
                 }
 
                 /// The observer's explicit-Euler step at sample `k` for a finite `y` and the
-                /// applied input `u`, then time advances. Skipped (and counted) if the new
-                /// state or `u` is not finite. Returns the new [`Self::last_u`] (as a value, so
-                /// `step` does not reload it from memory).
+                /// applied input `u`: the new estimates, or `None` if one of them or `u` is not
+                /// finite (then the sample is skipped). Changes nothing.
                 #[inline(always)]
                 #[deny(clippy::indexing_slicing, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-                fn __update(&mut self, y: #f, u: #f) -> #f {
+                fn __next(&self, y: #f, u: #f) -> ::core::option::Option<[#f; #n]> {
                     let [#(#xs),*] = self.__xh;
                     let e = y - x1;
                     let (#(#gs),*,) = if self.__k < self.__n_o {
@@ -440,13 +445,30 @@ pub fn expand(model: &Model) -> TokenStream {
                     let vb = if self.__unit_b0 { u } else { u * self.__b0 };
                     let dt = self.__dt;
                     #(#updates)*
-                    let last = if (#(#ns)+* + u).is_finite() {
-                        self.__xh = [#(#ns),*];
-                        self.__u_last = u;
-                        u
+                    // `v * 0` is 0 for a finite `v` and NaN otherwise: one test for all of
+                    // them that, unlike testing their sum, cannot overflow.
+                    if #(#ns * 0.0 +)* u * 0.0 == 0.0 {
+                        ::core::option::Option::Some([#(#ns),*])
                     } else {
-                        self.__nonfinite = self.__nonfinite.saturating_add(1);
-                        self.__u_last
+                        ::core::option::Option::None
+                    }
+                }
+
+                /// [`Self::__next`], stored (or the sample counted as skipped), then time
+                /// advances. Returns the new [`Self::last_u`] (as a value, so `step` does not
+                /// reload it from memory).
+                #[inline(always)]
+                fn __update(&mut self, y: #f, u: #f) -> #f {
+                    let last = match self.__next(y, u) {
+                        ::core::option::Option::Some(xh) => {
+                            self.__xh = xh;
+                            self.__u_last = u;
+                            u
+                        }
+                        ::core::option::Option::None => {
+                            self.__nonfinite = self.__nonfinite.saturating_add(1);
+                            self.__u_last
+                        }
                     };
                     self.__advance();
                     last

@@ -75,3 +75,52 @@ fn open_loop_observation_with_wild_inputs_stays_finite() {
     assert_eq!(c.nonfinite_count(), 0);
     assert!(c.last_u().is_finite() && c.control(x[0]).is_finite());
 }
+
+#[ftofc(p = 1, float = f32)]
+struct Small;
+
+#[ftofc(p = 1)]
+struct Wide;
+
+fn design_p1() -> ftofc_runtime::Design {
+    ftofc_runtime::Design::from_parts(ftofc_runtime::DesignParts {
+        p: 1,
+        l: &[3.0, 2.0],
+        gain_polynomials: &[&[3.0, 0.1], &[2.0, 0.1, 0.1]],
+        ..ftofc_runtime::DesignParts::EMPTY
+    })
+    .unwrap()
+}
+
+/// A finite `y` whose control overflows f32 (`-(rho + k2) y` with `y = 3e38`, `k2 = 2`):
+/// `control` returns what `step` returns, the last finite control, never `-inf`.
+#[test]
+fn control_never_returns_a_non_finite_value_and_matches_step() {
+    let mut c = Small::new(&design_p1()).unwrap();
+    for y in [0.5f32, -0.25] {
+        let u = c.control(y);
+        assert_eq!(u.to_bits(), c.step(y).to_bits());
+    }
+    let last = c.last_u();
+    assert!(last.is_finite() && last != 0.0);
+    let before = c.estimates();
+    let u = c.control(3e38);
+    assert!(u.is_finite(), "control gave {u}");
+    assert_eq!(u.to_bits(), last.to_bits());
+    assert_eq!(c.step(3e38).to_bits(), u.to_bits());
+    assert_eq!(c.nonfinite_count(), 1);
+    assert_eq!(c.estimates(), before);
+}
+
+/// New estimates that are each finite are stored even when their sum would overflow
+/// (`1e308 + 1e308`): the skip test is per value, not on the sum.
+#[test]
+fn large_but_finite_estimates_are_not_skipped() {
+    let mut c = Wide::new(&design_p1()).unwrap();
+    c.set_estimates([1e308, 1e308]);
+    // e = y - xih_1 = 0: xih_1 += dt (xih_2 + u), xih_2 unchanged.
+    c.observe(1e308, 0.0);
+    assert_eq!(c.nonfinite_count(), 0);
+    let dt = 1e-4;
+    assert_eq!(c.estimates(), [1e308 + dt * 1e308, 1e308]);
+}
