@@ -61,6 +61,7 @@ fn field_of(e: &SimError) -> String {
         SimError::Invalid { field, .. }
         | SimError::UnknownName { field, .. }
         | SimError::Length { field, .. } => field.to_string(),
+        SimError::TooManyRows { .. } => "every".to_string(),
         SimError::NonFinite { what, .. } => what.to_string(),
     }
 }

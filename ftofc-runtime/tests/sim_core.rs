@@ -437,3 +437,23 @@ fn fixed_chain_is_bit_identical_to_chain() {
     assert_fixed_chain_matches::<5>();
     assert_fixed_chain_matches::<8>();
 }
+
+/// A recording larger than `MAX_RECORDED_VALUES` is refused before the run (it used to abort
+/// on the allocation): 1e9 steps of a p = 1 chain, 8 values per row.
+#[test]
+fn oversized_recording_is_refused_up_front() {
+    use ftofc_runtime::sim::MAX_RECORDED_VALUES;
+    let plant = Chain::new(1, 1.0).unwrap();
+    let cfg = SimConfig::new(1e-3, 1e6);
+    let e = simulate(&plant, &mut Proportional(1.0), &Disturbance::None, &[1.0], &cfg)
+        .unwrap_err();
+    match e {
+        SimError::TooManyRows { rows, row_len } => {
+            assert_eq!((rows, row_len), (1_000_000_000, 8));
+            assert!(rows * row_len > MAX_RECORDED_VALUES);
+        }
+        other => panic!("{other}"),
+    }
+    let msg = e.to_string();
+    assert!(msg.contains("1000000000 rows") && msg.contains("every"), "{msg}");
+}

@@ -71,6 +71,11 @@ pub struct SimConfig {
 /// Largest accepted number of steps (guards against `t_final / dt` typos).
 pub const MAX_STEPS: usize = 1 << 32;
 
+/// Largest number of trajectory values (rows times columns) a run records: 5e7 values, 400 MB
+/// of `f64` (its CSV is about twice that). A longer recording is refused before the run with
+/// [`SimError::TooManyRows`]; metrics need no recording (`record_every = usize::MAX`).
+pub const MAX_RECORDED_VALUES: usize = 50_000_000;
+
 impl SimConfig {
     /// Euler, no noise, every step recorded, `tol = 0.05`.
     pub fn new(dt: f64, t_final: f64) -> Self {
@@ -345,7 +350,12 @@ where
     let mut e = [0.0; MAX_ORDER];
     let mut noise = config.noise.map(NoiseSampler::new);
     let mut dist = DisturbanceSampler::new(disturbance, dt);
-    let mut traj = Trajectory::new(nx, n, steps.div_ceil(every));
+    let rows = steps.div_ceil(every);
+    let row_len = 3 + nx + 2 * n;
+    if rows.saturating_mul(row_len) > MAX_RECORDED_VALUES {
+        return Err(SimError::TooManyRows { rows, row_len });
+    }
+    let mut traj = Trajectory::new(nx, n, rows);
     let mut acc = MetricsAccumulator::new(dt, config.tol);
     let mut until_record = 0usize;
     // x_k^T x_k, computed where x_k is produced (x0 here, then after each integration step).

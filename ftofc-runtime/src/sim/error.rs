@@ -41,6 +41,14 @@ pub enum SimError {
         /// Given length.
         got: usize,
     },
+    /// The run would record more than [`MAX_RECORDED_VALUES`](super::MAX_RECORDED_VALUES)
+    /// trajectory values (rows times columns); it is refused before it starts.
+    TooManyRows {
+        /// Rows the run would record (`ceil(N / every)`).
+        rows: usize,
+        /// Values per row.
+        row_len: usize,
+    },
     /// The closed loop produced a non-finite value (diverged) at time `t`.
     NonFinite {
         /// What became non-finite: `"plant state"`, `"control u"` or `"estimates"`.
@@ -66,6 +74,13 @@ impl fmt::Display for SimError {
                 expected,
                 got,
             } => write!(f, "{field} has length {got}, expected {expected}"),
+            SimError::TooManyRows { rows, row_len } => write!(
+                f,
+                "the run would record {rows} rows of {row_len} values, more than {} values in \
+                 memory: record fewer rows with a larger `every` (CLI --every) or a shorter \
+                 plant.t_final",
+                super::MAX_RECORDED_VALUES
+            ),
             SimError::NonFinite { what, t } => write!(
                 f,
                 "{what} became non-finite at t = {t} s (the loop diverged; reduce dt or gains)"

@@ -24,7 +24,7 @@ pub mod rng;
 
 pub use closed_loop::{
     simulate, simulate_observer, OutputFeedback, SimConfig, SimResult, StateObserver, Trajectory,
-    MAX_STEPS,
+    MAX_RECORDED_VALUES, MAX_STEPS,
 };
 pub use disturbance::{Disturbance, DisturbanceSampler, DISTURBANCE_KINDS, RESYNC_STEPS};
 pub use error::SimError;
