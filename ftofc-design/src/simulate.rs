@@ -215,14 +215,16 @@ pub fn fmt_time(t: Option<f64>) -> String {
     }
 }
 
-/// The metrics block `simulate` prints.
+/// The metrics block `simulate` prints (`J_u` and `peak |u|` are of the normalised control
+/// `u = b0 u_plant`, as in the CSV; for `b0 = 1` the applied input).
 pub fn render_metrics(m: &Metrics) -> String {
     format!(
         "J_x = {:.6e}   (sum over samples {:.6e})\n\
          J_u = {:.6e}   (sum over samples {:.6e})\n\
          J_e = {:.6e}   (sum over samples {:.6e})\n\
          observer convergence time (|e_i| <= {}): {}\n\
-         peak |u| = {:.6e}\n",
+         peak |u| = {:.6e}\n\
+         (u is the normalised control b0 * u_plant, the input of xi_p' = u + Delta; the CSV's u too)\n",
         m.j_x,
         m.sum_x,
         m.j_u,
