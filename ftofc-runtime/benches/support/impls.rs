@@ -152,14 +152,15 @@ impl<const N: usize> Scalar<N> {
             v -= xh[p] + self.theta * sw;
             let u = (v * self.inv_b0).max(self.u_min).min(self.u_max);
             let mut next = xh;
-            let mut sum = u;
+            // 0 when u and every new estimate are finite, NaN otherwise (as the generated code).
+            let mut bad = u * 0.0;
             for i in 0..N {
                 let drift = if i + 1 < N { xh[i + 1] } else { 0.0 };
                 let input = if i + 1 == p { self.b0 * u } else { 0.0 };
                 next[i] = xh[i] + self.dt * (drift + input + g[i] * e);
-                sum += next[i];
+                bad += next[i] * 0.0;
             }
-            if sum.is_finite() {
+            if bad == 0.0 {
                 self.xh = next;
                 self.u_last = u;
             }
