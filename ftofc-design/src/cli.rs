@@ -1,6 +1,6 @@
 //! Argument parsing (clap) and dispatch of the subcommands.
 
-use crate::output::write_atomic;
+use crate::output::{check_destination, errln, stdout_failure, write_atomic};
 use clap::{Parser, Subcommand, ValueEnum};
 use ftofc_design_core::certificate::CertSearch;
 use ftofc_design_core::error::{EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
@@ -9,6 +9,7 @@ use ftofc_design_core::{
     design_str, design_with, load_spec, DesignOptions, DesignReport, Error, EXAMPLE1_SPEC,
 };
 use std::ffi::OsString;
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 const EXAMPLES: &str = "\
@@ -20,9 +21,11 @@ Examples:
   ftofc-design check specs/ --search sdp         certificates by Clarabel SDP only
   ftofc-design simulate specs/example1.toml --csv run.csv --every 100
   ftofc-design reproduce --out docs/reproduction
-  ftofc-design sweep specs/example1.toml --runs 1000 --seed 1 --csv sweep.csv
+  ftofc-design sweep specs/example1-sweep.toml --runs 1000 --seed 1 --csv sweep.csv
 
-Exit codes: 0 all valid, 1 a check failed, 2 a spec or argument could not be read/parsed/validated.";
+Exit codes: 0 all valid, 1 a check failed (sweep: a run diverged), 2 a spec or argument could not
+be read/parsed/validated or an output could not be written. A closed stdout (`| head`) stops
+quietly with exit 0.";
 
 /// Design, verify and export finite-time output-feedback controller gains.
 #[derive(Parser, Debug)]
@@ -88,6 +91,11 @@ enum Command {
         out: PathBuf,
     },
     /// Monte Carlo sweep: random initial states, noise seeds and model uncertainty ([sweep] table).
+    ///
+    /// Prints percentiles of the indices over the runs. Exits 1 when any run diverged (the
+    /// summary and the CSV are still written, diverged runs marked), 0 otherwise. Without a
+    /// [sweep] range and without [plant] noise nothing varies, and the sweep says that all runs
+    /// are identical.
     #[command(after_help = EXAMPLES)]
     Sweep {
         /// The spec file (TOML) with [plant] and optionally [sweep].
@@ -111,7 +119,25 @@ enum Command {
 }
 
 /// Parses `args` (including the program name) and runs; returns the process exit code.
+///
+/// Output goes to the process's stdout; see [`run_with`].
 pub fn run<I, T>(args: I) -> u8
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let stdout = std::io::stdout();
+    let mut lock = stdout.lock();
+    run_with(args, &mut lock)
+}
+
+/// As [`run`], with everything the subcommands print to stdout written to `stdout` (clap's
+/// `--help` and `--version` still go to the process's stdout).
+///
+/// A failing `stdout` never panics: a closed pipe stops the command quietly with exit 0 (the
+/// reader has what it wants, as with `| head`); any other error prints
+/// `error: cannot write to stdout: ...` on stderr and exits 2.
+pub fn run_with<I, T>(args: I, stdout: &mut dyn Write) -> u8
 where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
@@ -119,41 +145,57 @@ where
     let cli = match Cli::try_parse_from(args) {
         Ok(c) => c,
         Err(e) => {
+            // clap reports its own write errors; they are ignored here (no panic either way).
             let _ = e.print();
             return if e.use_stderr() { EXIT_BAD_INPUT } else { 0 };
         }
     };
-    match cli.command {
+    match dispatch(cli.command, stdout).and_then(|code| stdout.flush().map(|()| code)) {
+        Ok(code) => code,
+        Err(e) => stdout_failure(&e),
+    }
+}
+
+/// Runs one subcommand; `Err` only when writing to `out` failed.
+fn dispatch(command: Option<Command>, out: &mut dyn Write) -> io::Result<u8> {
+    match command {
         None => match design_str(EXAMPLE1_SPEC, "specs/example1.toml (embedded)") {
             Ok(r) => {
-                print!("{}", render_text(&r, "specs/example1.toml (embedded)"));
-                exit_for(&r)
+                write!(out, "{}", render_text(&r, "specs/example1.toml (embedded)"))?;
+                Ok(exit_for(&r))
             }
-            Err(e) => fail(&e),
+            Err(e) => Ok(fail(&e)),
         },
         Some(Command::Design {
             spec,
             json,
-            out,
+            out: file,
             allow_invalid,
             search,
-        }) => cmd_design(&spec, json, out.as_deref(), allow_invalid, search),
-        Some(Command::Check { paths, search }) => cmd_check(&paths, search),
+        }) => cmd_design(out, &spec, json, file.as_deref(), allow_invalid, search),
+        Some(Command::Check { paths, search }) => cmd_check(out, &paths, search),
         Some(Command::Simulate {
             spec,
             csv,
             every,
             tol,
             allow_invalid,
-        }) => cmd_simulate(&spec, csv.as_deref(), every as usize, tol, allow_invalid),
-        Some(Command::Reproduce { out }) => match crate::reproduce::reproduce(&out) {
+        }) => cmd_simulate(
+            out,
+            &spec,
+            csv.as_deref(),
+            usize::try_from(every).unwrap_or(usize::MAX),
+            tol,
+            allow_invalid,
+        ),
+        Some(Command::Reproduce { out: dir }) => match crate::reproduce::reproduce(&dir) {
             Ok(files) => {
                 for f in files {
-                    println!("wrote {}", f.display());
+                    writeln!(out, "wrote {}", f.display())?;
                 }
-                0
+                Ok(0)
             }
-            Err(e) => fail(&e),
+            Err(e) => Ok(fail(&e)),
         },
         Some(Command::Sweep {
             spec,
@@ -164,18 +206,18 @@ where
             allow_invalid,
         }) => {
             let opts = crate::sweep::SweepOptions {
-                runs: runs as usize,
+                runs: usize::try_from(runs).unwrap_or(usize::MAX),
                 seed,
-                threads: threads.map(|t| t as usize),
+                threads: threads.map(|t| usize::try_from(t).unwrap_or(usize::MAX)),
                 allow_invalid,
             };
-            crate::sweep::cmd_sweep(&spec, &opts, csv.as_deref())
+            crate::sweep::cmd_sweep(out, &spec, &opts, csv.as_deref())
         }
     }
 }
 
 fn fail(e: &Error) -> u8 {
-    eprintln!("error: {e}");
+    errln!("error: {e}");
     e.exit_code()
 }
 
@@ -207,44 +249,51 @@ fn design_path(path: &Path, search: Search) -> Result<DesignReport, Error> {
 }
 
 fn cmd_design(
+    w: &mut dyn Write,
     spec: &Path,
     json: bool,
     out: Option<&Path>,
     allow_invalid: bool,
     search: Search,
-) -> u8 {
+) -> io::Result<u8> {
+    // A bad destination is refused before the (possibly slow) design.
+    if let Some(path) = out {
+        if let Err(e) = check_destination(path, Some("--json without --out")) {
+            return Ok(fail(&e));
+        }
+    }
     let report = match design_path(spec, search) {
         Ok(r) => r,
-        Err(e) => return fail(&e),
+        Err(e) => return Ok(fail(&e)),
     };
     let origin = spec.display().to_string();
     match out {
         Some(path) => {
             if !report.valid && !allow_invalid {
-                eprint!("{}", render_text(&report, &origin));
-                eprintln!(
+                crate::output::eprint(format_args!("{}", render_text(&report, &origin)));
+                errln!(
                     "error: {}: not written: the gain set fails {} (use --allow-invalid to write it anyway)",
                     path.display(),
                     failed_names(&report)
                 );
-                return EXIT_CHECK_FAILED;
+                return Ok(EXIT_CHECK_FAILED);
             }
             let mut doc = report.to_json();
             doc.push('\n');
             if let Err(e) = write_atomic(path, doc.as_bytes()) {
-                return fail(&e);
+                return Ok(fail(&e));
             }
             if json {
-                print!("{doc}");
+                write!(w, "{doc}")?;
             } else {
-                print!("{}", render_text(&report, &origin));
-                println!("wrote {}", path.display());
+                write!(w, "{}", render_text(&report, &origin))?;
+                writeln!(w, "wrote {}", path.display())?;
             }
         }
-        None if json => println!("{}", report.to_json()),
-        None => print!("{}", render_text(&report, &origin)),
+        None if json => writeln!(w, "{}", report.to_json())?,
+        None => write!(w, "{}", render_text(&report, &origin))?,
     }
-    exit_for(&report)
+    Ok(exit_for(&report))
 }
 
 fn failed_names(r: &DesignReport) -> String {
@@ -274,43 +323,45 @@ fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
     Ok(files)
 }
 
-fn cmd_check(paths: &[PathBuf], search: Search) -> u8 {
+fn cmd_check(w: &mut dyn Write, paths: &[PathBuf], search: Search) -> io::Result<u8> {
     let files = match collect(paths) {
         Ok(f) => f,
-        Err(e) => return fail(&e),
+        Err(e) => return Ok(fail(&e)),
     };
     if files.is_empty() {
-        eprintln!("error: no *.toml specs found in the given paths");
-        return EXIT_BAD_INPUT;
+        errln!("error: no *.toml specs found in the given paths");
+        return Ok(EXIT_BAD_INPUT);
     }
     let mut code = 0;
     for f in &files {
         match design_path(f, search) {
-            Ok(r) if r.valid => println!(
+            Ok(r) if r.valid => writeln!(
+                w,
                 "ok      {}: {} ({} checks pass)",
                 f.display(),
                 r.name,
                 r.checks.len()
-            ),
+            )?,
             Ok(r) => {
-                println!(
+                writeln!(
+                    w,
                     "INVALID {}: {}: failed {}",
                     f.display(),
                     r.name,
                     failed_names(&r)
-                );
+                )?;
                 for c in r.failed() {
-                    println!("          {}: {}", c.name, c.detail);
+                    writeln!(w, "          {}: {}", c.name, c.detail)?;
                 }
                 code = code.max(EXIT_CHECK_FAILED);
             }
             Err(e) => {
-                println!("ERROR   {e}");
+                writeln!(w, "ERROR   {e}")?;
                 code = EXIT_BAD_INPUT;
             }
         }
     }
-    code
+    Ok(code)
 }
 
 /// Refuses (exit 1) a design that failed a check unless `allow_invalid`; prints a note otherwise.
@@ -319,69 +370,81 @@ pub(crate) fn gate_invalid(r: &DesignReport, origin: &str, allow_invalid: bool) 
         return Ok(());
     }
     if allow_invalid {
-        eprintln!(
+        errln!(
             "warning: {origin}: running gains that fail {} (--allow-invalid)",
             failed_names(r)
         );
         Ok(())
     } else {
-        eprint!("{}", render_text(r, origin));
-        eprintln!("error: {origin}: not simulated: the gain set fails {} (use --allow-invalid to run it anyway)", failed_names(r));
+        crate::output::eprint(format_args!("{}", render_text(r, origin)));
+        errln!("error: {origin}: not simulated: the gain set fails {} (use --allow-invalid to run it anyway)", failed_names(r));
         Err(EXIT_CHECK_FAILED)
     }
 }
 
 fn cmd_simulate(
+    w: &mut dyn Write,
     spec_path: &Path,
     csv: Option<&Path>,
     every: usize,
     tol: f64,
     allow_invalid: bool,
-) -> u8 {
+) -> io::Result<u8> {
     use crate::simulate::{render_metrics, Overrides, Scenario};
     if !(tol.is_finite() && tol > 0.0) {
-        eprintln!("error: --tol: must be a finite number > 0, got {tol}");
-        return EXIT_BAD_INPUT;
+        errln!("error: --tol: must be a finite number > 0, got {tol}");
+        return Ok(EXIT_BAD_INPUT);
+    }
+    // A bad destination is refused before the simulation.
+    if let Some(path) = csv {
+        if let Err(e) = check_destination(path, None) {
+            return Ok(fail(&e));
+        }
     }
     let spec = match ftofc_design_core::load_spec(spec_path) {
         Ok(s) => s,
-        Err(e) => return fail(&e),
+        Err(e) => return Ok(fail(&e)),
     };
     let origin = spec.origin.clone();
     if let Err(e) = crate::simulate::plant_table(&spec) {
-        return fail(&e);
+        return Ok(fail(&e));
     }
     let mut sc = match Scenario::new(&spec, &Overrides::default()) {
         Ok(s) => s,
-        Err(e) => return fail(&e),
+        Err(e) => return Ok(fail(&e)),
     };
     if let Err(code) = gate_invalid(&sc.report, &origin, allow_invalid) {
-        return code;
+        return Ok(code);
     }
     sc.config.tol = tol;
     sc.config.record_every = if csv.is_some() { every } else { usize::MAX };
     let r = match sc.run(&origin) {
         Ok(r) => r,
-        Err(e) => return fail(&e),
+        Err(e) => return Ok(fail(&e)),
     };
-    let pl = spec.plant.as_ref().map(|p| p.model.name()).unwrap_or("");
-    println!(
-        "simulated {} ({}): p = {}, plant {pl}, {:?} integration, dt = {}, t_final = {} s, {} samples",
-        spec.name, origin, spec.p, sc.config.integrator, sc.config.dt, sc.config.t_final, r.metrics.samples
-    );
-    print!("{}", render_metrics(&r.metrics));
+    // The CSV is the result: it is written before anything is printed, so a closed stdout
+    // cannot lose it.
     if let Some(path) = csv {
         let mut buf = Vec::new();
         if let Err(source) = r.trajectory.write_csv(&mut buf) {
-            return fail(&Error::Write {
+            return Ok(fail(&Error::Write {
                 path: path.to_path_buf(),
                 source,
-            });
+            }));
         }
         if let Err(e) = write_atomic(path, &buf) {
-            return fail(&e);
+            return Ok(fail(&e));
         }
-        println!("wrote {} ({} rows)", path.display(), r.trajectory.len());
     }
-    0
+    let pl = spec.plant.as_ref().map(|p| p.model.name()).unwrap_or("");
+    writeln!(
+        w,
+        "simulated {} ({}): p = {}, plant {pl}, {:?} integration, dt = {}, t_final = {} s, {} samples",
+        spec.name, origin, spec.p, sc.config.integrator, sc.config.dt, sc.config.t_final, r.metrics.samples
+    )?;
+    write!(w, "{}", render_metrics(&r.metrics))?;
+    if let Some(path) = csv {
+        writeln!(w, "wrote {} ({} rows)", path.display(), r.trajectory.len())?;
+    }
+    Ok(0)
 }

@@ -1,33 +1,249 @@
-//! Atomic file output: write to a temporary file beside the destination, then rename, so a
-//! reader never sees a partial file.
+//! File and stdout output.
+//!
+//! Files are written atomically: to a temporary file beside the destination, then renamed over
+//! it, so a reader never sees a partial file. A destination that is a symbolic link is resolved
+//! first (the whole chain), and the final target is replaced; the link itself stays. A
+//! destination that exists but is not a regular file (a FIFO, a device, a socket, a folder) is
+//! refused: renaming over it would replace the node instead of writing to it.
+//!
+//! [`check_destination`] runs the same checks without writing, so the subcommands can refuse a
+//! bad destination before any work.
 
 use ftofc_design_core::Error;
-use std::io::Write;
-use std::path::Path;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
 
-/// Writes `contents` to `path` atomically (temp file in the same folder + rename).
-pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), Error> {
-    let err = |source| Error::Write {
+/// How many symbolic links a destination chain may hold (Linux's `MAXSYMLINKS`).
+const MAX_SYMLINKS: usize = 40;
+
+fn write_err(path: &Path, msg: String) -> Error {
+    Error::Write {
+        path: path.to_path_buf(),
+        source: io::Error::other(msg),
+    }
+}
+
+fn io_err(path: &Path, source: io::Error) -> Error {
+    Error::Write {
         path: path.to_path_buf(),
         source,
-    };
-    let dir = match path.parent() {
+    }
+}
+
+/// The folder a file `path` lives in (`.` for a bare file name).
+fn parent_of(path: &Path) -> PathBuf {
+    match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// A name for the kind of a non-regular file.
+fn kind_of(ft: std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if ft.is_fifo() {
+            return "a FIFO";
+        }
+        if ft.is_char_device() {
+            return "a character device";
+        }
+        if ft.is_block_device() {
+            return "a block device";
+        }
+        if ft.is_socket() {
+            return "a socket";
+        }
+    }
+    if ft.is_dir() {
+        "a folder"
+    } else if ft.is_file() {
+        "a regular file"
+    } else {
+        "an unknown kind of file"
+    }
+}
+
+/// Whether `e` says a path does not exist (or lies under a non-folder, so cannot exist).
+fn missing(e: &io::Error) -> bool {
+    matches!(
+        e.kind(),
+        io::ErrorKind::NotFound | io::ErrorKind::NotADirectory
+    )
+}
+
+/// Follows the symbolic-link chain of `path`; returns the final target (which may not exist yet).
+fn resolve(path: &Path) -> Result<PathBuf, Error> {
+    let mut p = path.to_path_buf();
+    for _ in 0..MAX_SYMLINKS {
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let target = std::fs::read_link(&p).map_err(|e| io_err(path, e))?;
+                p = if target.is_absolute() {
+                    target
+                } else {
+                    parent_of(&p).join(target)
+                };
+            }
+            Ok(_) => return Ok(p),
+            // Missing, or under a path that is not a folder: reported by `check_destination`.
+            Err(e) if missing(&e) => return Ok(p),
+            Err(e) => return Err(io_err(path, e)),
+        }
+    }
+    Err(write_err(
+        path,
+        format!("more than {MAX_SYMLINKS} levels of symbolic links"),
+    ))
+}
+
+/// Checks that `path` can be written by [`write_atomic`] without writing anything: its folder
+/// exists and is a folder, and the destination (after following symbolic links) either does not
+/// exist or is a regular file. Returns the resolved destination.
+///
+/// `stdout_hint` names the option that prints the same output to stdout (e.g. `--json`), for
+/// the message when the destination is not a regular file.
+pub fn check_destination(path: &Path, stdout_hint: Option<&str>) -> Result<PathBuf, Error> {
+    let target = resolve(path)?;
+    let shown = if target == path {
+        String::new()
+    } else {
+        format!(" (resolves to {})", target.display())
     };
-    let file_name = path
+    let late = match std::fs::symlink_metadata(&target) {
+        Ok(m) if m.is_file() => None,
+        Ok(m) => {
+            let hint = match stdout_hint {
+                Some(h) => format!("; to stream the output, write to stdout instead ({h})"),
+                None => "; give the path of a regular file".to_string(),
+            };
+            return Err(write_err(
+                path,
+                format!(
+                    "not a regular file{shown}: it is {}, and outputs are only written to regular files (atomically){hint}",
+                    kind_of(m.file_type())
+                ),
+            ));
+        }
+        Err(e) if e.kind() == io::ErrorKind::NotFound => None,
+        // Reported after the folder check, whose message is clearer (e.g. "not a folder").
+        Err(e) => Some(e),
+    };
+    let dir = parent_of(&target);
+    match std::fs::metadata(&dir) {
+        Ok(m) if m.is_dir() => match late {
+            None => Ok(target),
+            Some(e) => Err(io_err(path, e)),
+        },
+        Ok(_) => Err(write_err(
+            path,
+            format!("{}{shown} is not a folder", dir.display()),
+        )),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Err(write_err(
+            path,
+            format!("the folder {}{shown} does not exist", dir.display()),
+        )),
+        Err(e) => Err(io_err(path, e)),
+    }
+}
+
+/// Checks that `dir` can be used as an output folder without creating anything: it is a folder,
+/// or it does not exist and its nearest existing ancestor is a folder (so it can be created).
+pub fn check_output_dir(dir: &Path) -> Result<(), Error> {
+    let mut p = dir.to_path_buf();
+    loop {
+        match std::fs::metadata(&p) {
+            Ok(m) if m.is_dir() => return Ok(()),
+            Ok(m) => {
+                let what = if p == dir {
+                    String::new()
+                } else {
+                    format!("{}: ", p.display())
+                };
+                return Err(write_err(
+                    dir,
+                    format!(
+                        "{what}not a directory (it is {}); the output folder must be a folder or a path that can be created",
+                        kind_of(m.file_type())
+                    ),
+                ));
+            }
+            Err(e) if missing(&e) => match p.parent() {
+                Some(up) if !up.as_os_str().is_empty() => p = up.to_path_buf(),
+                // A relative path whose first component is missing: created in ".".
+                _ => return Ok(()),
+            },
+            Err(e) => return Err(io_err(dir, e)),
+        }
+    }
+}
+
+/// Writes `contents` to `path` atomically (temp file in the same folder + rename).
+///
+/// A symbolic link is followed to its final target, which is replaced (the link stays); an
+/// existing target keeps its permissions. A destination that is not a regular file, or whose
+/// folder is missing, is refused with [`Error::Write`] and nothing is written.
+pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), Error> {
+    let target = check_destination(path, None)?;
+    let dir = parent_of(&target);
+    let file_name = target
         .file_name()
         .map(|f| f.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
-    let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
+    let perms = std::fs::metadata(&target).ok().map(|m| m.permissions());
+    let mut attempt = 0u32;
+    let (tmp, mut f) = loop {
+        let tmp = dir.join(format!(".{file_name}.{}.{attempt}.tmp", std::process::id()));
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+        {
+            Ok(f) => break (tmp, f),
+            Err(e) if e.kind() == io::ErrorKind::AlreadyExists && attempt < 100 => attempt += 1,
+            Err(e) => return Err(io_err(path, e)),
+        }
+    };
     let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
         f.write_all(contents)?;
+        if let Some(p) = perms {
+            f.set_permissions(p)?;
+        }
         f.sync_all()?;
-        std::fs::rename(&tmp, path)
+        drop(f);
+        std::fs::rename(&tmp, &target)
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
-    result.map_err(err)
+    result.map_err(|e| io_err(path, e))
 }
+
+/// Prints `args` to stderr; a failing stderr is ignored (there is nowhere left to report it),
+/// unlike `eprint!`, which panics.
+pub fn eprint(args: std::fmt::Arguments<'_>) {
+    let _ = io::stderr().write_fmt(args);
+}
+
+/// What the CLI does when writing to stdout fails with `e`; returns the exit code.
+///
+/// A closed pipe (`ftofc-design check specs | head -1`) means the reader has all it wants: the
+/// command stops quietly with exit 0, as it would if it were killed by `SIGPIPE` in a shell that
+/// ignores that. Any other error (a full disk) is reported on stderr with exit 2.
+pub fn stdout_failure(e: &io::Error) -> u8 {
+    if e.kind() == io::ErrorKind::BrokenPipe {
+        0
+    } else {
+        eprint(format_args!("error: cannot write to stdout: {e}\n"));
+        ftofc_design_core::error::EXIT_BAD_INPUT
+    }
+}
+
+/// `eprintln!` that ignores a failing stderr instead of panicking (see [`eprint`]).
+macro_rules! errln {
+    ($($arg:tt)*) => {
+        $crate::output::eprint(format_args!("{}\n", format_args!($($arg)*)))
+    };
+}
+pub(crate) use errln;

@@ -5,7 +5,7 @@
 //! with its built-in text metrics), so the committed `docs/reproduction/` can be regenerated
 //! byte for byte and a test checks that.
 
-use crate::output::write_atomic;
+use crate::output::{check_destination, check_output_dir, write_atomic};
 use crate::simulate::{fmt_time, Overrides, Scenario};
 use ftofc_design_core::spec::NoiseSpec;
 use ftofc_design_core::{parse_spec, Error, Spec};
@@ -461,8 +461,38 @@ fn inv_mu_o(t: f64, t_o: f64, k: usize) -> f64 {
     (2.0 / (1.0 + (tt / t_o).exp())).powi(k as i32)
 }
 
-/// Writes `out/report.md` and the figures; returns the files written.
+/// The files `reproduce` writes into its output folder, in the order it writes them.
+pub const OUTPUTS: [&str; 12] = [
+    "fig01-ex1-open-loop-observer.svg",
+    "fig02-ex1-states.svg",
+    "fig03-ex1-control.svg",
+    "fig04-ex1-errors.svg",
+    "fig05-ex1-initial-conditions.svg",
+    "fig06-ex1-noise-states.svg",
+    "fig07-ex1-noise-control.svg",
+    "fig08-ex2-tracking.svg",
+    "fig09-ex2-torque.svg",
+    "fig10-ex3-states.svg",
+    "fig11-ex3-zero-dynamics.svg",
+    "report.md",
+];
+
+/// Refuses, before anything is created or written, an output folder that is not a folder (and
+/// cannot be created) or that holds a destination of [`OUTPUTS`] that is not a regular file.
+pub fn check_outputs(out: &Path) -> Result<(), Error> {
+    check_output_dir(out)?;
+    if out.is_dir() {
+        for name in OUTPUTS {
+            check_destination(&out.join(name), None)?;
+        }
+    }
+    Ok(())
+}
+
+/// Writes `out/report.md` and the figures ([`OUTPUTS`]); returns the files written. Every
+/// destination is checked ([`check_outputs`]) before any work.
 pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
+    check_outputs(out)?;
     std::fs::create_dir_all(out).map_err(|source| Error::Write {
         path: out.to_path_buf(),
         source,
@@ -470,6 +500,12 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
     let mut files = Vec::new();
     let mut fig = |name: &str, title: &str, panels: Vec<Panel>| -> Result<String, Error> {
         let path = out.join(name);
+        if !OUTPUTS.contains(&name) {
+            return Err(Error::Write {
+                path,
+                source: std::io::Error::other("internal error: figure missing from OUTPUTS"),
+            });
+        }
         figure(&path, title, &panels)?;
         files.push(path);
         Ok(name.to_string())

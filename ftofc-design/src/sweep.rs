@@ -5,15 +5,15 @@
 //! Run `i` draws from its own stream `SplitMix64(splitmix64_at(seed, i))`, so results do not
 //! depend on the thread count or scheduling.
 
-use crate::output::write_atomic;
+use crate::output::{check_destination, errln, write_atomic};
 use crate::simulate::{plant_table, Overrides, Scenario};
-use ftofc_design_core::error::EXIT_BAD_INPUT;
+use ftofc_design_core::error::{EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
 use ftofc_design_core::{Error, Spec};
 use ftofc_runtime::sim::rng::{splitmix64_at, SplitMix64};
 use ftofc_runtime::sim::Metrics;
 use rayon::prelude::*;
 use std::fmt::Write as _;
-use std::io::IsTerminal;
+use std::io::{self, IsTerminal, Write};
 use std::path::Path;
 
 /// Options of one sweep.
@@ -214,31 +214,85 @@ pub fn to_csv(results: &[RunResult], nx: usize) -> String {
     s
 }
 
-/// The `sweep` subcommand; returns the exit code.
-pub fn cmd_sweep(spec_path: &Path, opts: &SweepOptions, csv: Option<&Path>) -> u8 {
+/// What varies between the runs of a sweep of `spec`, or `None` when nothing does (no `[sweep]`
+/// range is wider than a point and the plant has no noise): then every run is identical.
+pub fn varied(spec: &Spec) -> Option<String> {
+    let noise = spec.plant.as_ref().is_some_and(|p| p.noise.is_some());
+    let mut parts = Vec::new();
+    if let Some(sw) = &spec.sweep {
+        if sw.x0_spread.iter().any(|&s| s > 0.0) {
+            parts.push(format!("x0 spread {:?}", sw.x0_spread));
+        }
+        match sw.gain_range {
+            Some((lo, hi)) if hi > lo => parts.push(format!("uncertainty range [{lo}, {hi}]")),
+            Some((lo, _)) => parts.push(format!("fixed uncertainty {lo}")),
+            None => {}
+        }
+        let varies =
+            sw.x0_spread.iter().any(|&s| s > 0.0) || sw.gain_range.is_some_and(|(lo, hi)| hi > lo);
+        if !varies && !noise {
+            return None;
+        }
+    } else if !noise {
+        return None;
+    }
+    if noise {
+        parts.push("noise seeds".into());
+    }
+    Some(parts.join(", "))
+}
+
+/// The `sweep` subcommand, printing to `w`; returns the exit code: 0 when every run stayed
+/// finite, 1 ([`EXIT_CHECK_FAILED`]) when any run diverged (the summary and the CSV are still
+/// written: they are the result), 2 for bad input. `Err` only when writing to `w` failed.
+pub fn cmd_sweep(
+    w: &mut dyn Write,
+    spec_path: &Path,
+    opts: &SweepOptions,
+    csv: Option<&Path>,
+) -> io::Result<u8> {
     let fail = |e: &Error| {
-        eprintln!("error: {e}");
+        errln!("error: {e}");
         e.exit_code()
     };
+    if opts.threads == Some(0) || opts.runs == 0 {
+        errln!("error: --runs and --threads must be >= 1");
+        return Ok(EXIT_BAD_INPUT);
+    }
+    // A bad destination is refused before the runs.
+    if let Some(path) = csv {
+        if let Err(e) = check_destination(path, None) {
+            return Ok(fail(&e));
+        }
+    }
     let spec = match ftofc_design_core::load_spec(spec_path) {
         Ok(s) => s,
-        Err(e) => return fail(&e),
+        Err(e) => return Ok(fail(&e)),
     };
     let nx = match plant_table(&spec) {
         Ok(p) => p.x0.len(),
-        Err(e) => return fail(&e),
+        Err(e) => return Ok(fail(&e)),
     };
-    if opts.threads == Some(0) || opts.runs == 0 {
-        eprintln!("error: --runs and --threads must be >= 1");
-        return EXIT_BAD_INPUT;
-    }
     let report = match ftofc_design_core::design(&spec) {
         Ok(r) => r,
-        Err(e) => return fail(&e),
+        Err(e) => return Ok(fail(&e)),
     };
     if let Err(code) = crate::cli::gate_invalid(&report, &spec.origin, opts.allow_invalid) {
-        return code;
+        return Ok(code);
     }
+    let randomised = match varied(&spec) {
+        Some(v) => format!("randomised: {v}"),
+        None => {
+            if opts.runs > 1 {
+                errln!(
+                    "warning: {}: nothing varies between runs (no [sweep] range and no [plant] noise): all {} runs are identical",
+                    spec.origin,
+                    opts.runs
+                );
+            }
+            "nothing varies (no [sweep] range and no [plant] noise): all runs are identical".into()
+        }
+    };
     let bar = if std::io::stderr().is_terminal() {
         let b = indicatif::ProgressBar::new(opts.runs as u64);
         if let Ok(style) = indicatif::ProgressStyle::with_template(
@@ -254,27 +308,34 @@ pub fn cmd_sweep(spec_path: &Path, opts: &SweepOptions, csv: Option<&Path>) -> u
         Ok(r) => r,
         Err(e) => {
             bar.abandon();
-            return fail(&e);
+            return Ok(fail(&e));
         }
     };
     bar.finish_and_clear();
-    let randomised = match &spec.sweep {
-        Some(sw) => format!(
-            "x0 spread {:?}, uncertainty range {:?}",
-            sw.x0_spread, sw.gain_range
-        ),
-        None => "no [sweep] table: only noise seeds vary".into(),
-    };
-    println!(
-        "sweep of {} ({}): seed {}, {randomised}",
-        spec.name, spec.origin, opts.seed
-    );
-    print!("{}", summary(&results));
+    // The CSV is the result: it is written before anything is printed, so a closed stdout
+    // cannot lose it.
     if let Some(path) = csv {
         if let Err(e) = write_atomic(path, to_csv(&results, nx).as_bytes()) {
-            return fail(&e);
+            return Ok(fail(&e));
         }
-        println!("wrote {}", path.display());
     }
-    0
+    writeln!(
+        w,
+        "sweep of {} ({}): seed {}, {randomised}",
+        spec.name, spec.origin, opts.seed
+    )?;
+    write!(w, "{}", summary(&results))?;
+    if let Some(path) = csv {
+        writeln!(w, "wrote {}", path.display())?;
+    }
+    let diverged = results.iter().filter(|r| r.metrics.is_none()).count();
+    if diverged > 0 {
+        errln!(
+            "error: {}: {diverged} of {} runs diverged (exit {EXIT_CHECK_FAILED})",
+            spec.origin,
+            results.len()
+        );
+        return Ok(EXIT_CHECK_FAILED);
+    }
+    Ok(0)
 }
