@@ -138,3 +138,76 @@ fn sweep_table_errors_name_the_field() {
     let o = run(&["sweep", "specs/example1.toml", "--runs", "0"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn a_sweep_with_diverged_runs_exits_1_and_still_writes_its_result() {
+    let dir = tempfile::tempdir().unwrap();
+    // True input gain b = b0 * U(1e5, 1e12): the per-step loop gain dt * b * k2 >= 1e-3 * 1e5 = 100
+    // lies far outside explicit Euler's stability region (|1 - dt b k| < 1), so every run diverges.
+    let s = spec(dir.path(), "[sweep]\ngain_range = [1e5, 1e12]\n");
+    let csv = dir.path().join("d.csv");
+    let o = run(&[
+        "sweep",
+        s.to_str().unwrap(),
+        "--runs",
+        "6",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{out}{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(out.contains("6 runs, 6 diverged"), "{out}");
+    assert!(err.contains("6 of 6 runs diverged"), "{err}");
+    let (h, r) = rows(&csv);
+    let d = h.iter().position(|x| x == "diverged").unwrap();
+    assert_eq!(r.len(), 6);
+    assert!(r.iter().all(|row| row[d] == "true"), "{r:?}");
+}
+
+#[test]
+fn a_sweep_where_nothing_varies_says_all_runs_are_identical() {
+    let dir = tempfile::tempdir().unwrap();
+    // SPEC without its noise line and without [sweep]; then with a [sweep] table of zero width.
+    let quiet = SPEC.replace(
+        "noise = { kind = \"band_limited_white\", power = 1e-8, sample_time = 1e-2, seed = 3 }\n",
+        "",
+    );
+    assert_ne!(quiet, SPEC);
+    for extra in [
+        "",
+        "[sweep]\nx0_spread = [0.0, 0.0]\ngain_range = [1.1, 1.1]\n",
+    ] {
+        let s = dir.path().join("q.toml");
+        std::fs::write(&s, format!("{quiet}{extra}")).unwrap();
+        let csv = dir.path().join("q.csv");
+        let o = run(&[
+            "sweep",
+            s.to_str().unwrap(),
+            "--runs",
+            "3",
+            "--csv",
+            csv.to_str().unwrap(),
+        ]);
+        let out = String::from_utf8_lossy(&o.stdout);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(0), "{extra}: {out}{err}");
+        assert!(out.contains("all runs are identical"), "{extra}: {out}");
+        assert!(!out.contains("noise seeds"), "there is no noise: {out}");
+        assert!(err.contains("all 3 runs are identical"), "{extra}: {err}");
+        // The runs are indeed identical: rows equal but for the run index.
+        let (_, r) = rows(&csv);
+        assert_eq!(r.len(), 3);
+        assert!(r.iter().all(|row| row[1..] == r[0][1..]), "{r:?}");
+    }
+    // With noise (SPEC as is), the noise seeds vary and nothing claims the runs are identical.
+    let s = spec(dir.path(), "");
+    let o = run(&["sweep", s.to_str().unwrap(), "--runs", "2"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{out}");
+    assert!(
+        out.contains("noise seeds") && !out.contains("identical"),
+        "{out}"
+    );
+}
