@@ -18,6 +18,12 @@ pub const MAX_GAIN: f64 = 1e12;
 pub const MAX_TIME: f64 = 1e6;
 /// Largest accepted `m`.
 pub const MAX_M: i64 = 32;
+/// Smallest accepted positive boundary layer `phi` (units of `sigma`): the law computes
+/// `1/phi`, which this keeps `<= 1e12` (the range of every other gain, [`MAX_GAIN`]) and so
+/// finite in `f32` and `f64` with room. `phi = 0` (`sgn`) is accepted too.
+pub const MIN_PHI: f64 = 1e-12;
+/// Largest number of simulation steps `round(t_final / dt)` (the simulator's limit, `2^32`).
+pub const MAX_STEPS: f64 = 4_294_967_296.0;
 
 /// A number from the spec: its `f64` value and the exact rational of its decimal.
 #[derive(Clone, Debug, PartialEq)]
@@ -503,12 +509,76 @@ impl Ctx<'_> {
 }
 
 /// Parses and validates a spec from TOML text. `origin` names it in messages.
+///
+/// A type error or a missing or unknown key names the dotted field it is in (`observer.T:
+/// invalid type: string "five", expected f64`), followed by the parser's line excerpt.
 pub fn parse_spec(text: &str, origin: &str) -> Result<Spec> {
-    let raw: RawSpec = toml::from_str(text).map_err(|e| Error::Parse {
-        origin: origin.to_string(),
-        message: e.to_string().trim_end().replace('\n', "\n  "),
+    let raw: RawSpec = deserialize(text).map_err(|(field, e)| {
+        let full = e.to_string();
+        let message = match field {
+            // A missing field of the top level, or a syntax error: no field to name.
+            None => full.trim_end().replace('\n', "\n  "),
+            Some(field) => {
+                // The excerpt ("TOML parse error at line .., column ..", the line, a caret)
+                // without the message it ends with, which now leads, after the field.
+                let excerpt = full.trim_end();
+                let excerpt = excerpt
+                    .strip_suffix(e.message().trim_end())
+                    .unwrap_or(excerpt)
+                    .trim_end();
+                if excerpt.is_empty() {
+                    format!("{field}: {}", e.message().trim_end())
+                } else {
+                    format!(
+                        "{field}: {}\n  {}",
+                        e.message().trim_end(),
+                        excerpt.replace('\n', "\n  ")
+                    )
+                }
+            }
+        };
+        Error::Parse {
+            origin: origin.to_string(),
+            message,
+        }
     })?;
     validate(raw, origin)
+}
+
+/// Deserializes `text`, returning on error the dotted path of the field where it happened
+/// (`None` at the top level) with the parser's error.
+fn deserialize<T: serde::de::DeserializeOwned>(
+    text: &str,
+) -> std::result::Result<T, (Option<String>, toml::de::Error)> {
+    let de = toml::Deserializer::new(text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = dotted(e.path());
+        (path, e.into_inner())
+    })
+}
+
+/// `observer.poles[1].re` for a serde path; `None` for the empty (top-level) path.
+fn dotted(path: &serde_path_to_error::Path) -> Option<String> {
+    use serde_path_to_error::Segment;
+    let mut out = String::new();
+    for seg in path.iter() {
+        match seg {
+            Segment::Seq { index } => out.push_str(&format!("[{index}]")),
+            Segment::Map { key } | Segment::Enum { variant: key } => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out.push_str(key);
+            }
+            Segment::Unknown => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out.push('?');
+            }
+        }
+    }
+    (!out.is_empty()).then_some(out)
 }
 
 /// Reads, parses and validates a spec file.
@@ -554,6 +624,15 @@ fn validate(raw: RawSpec, origin: &str) -> Result<Spec> {
     let k2 = cx.non_negative("controller.k2", c.k2, MAX_GAIN)?;
     let theta = cx.non_negative("controller.theta", c.theta, MAX_GAIN)?;
     let phi = cx.non_negative("controller.phi", c.phi.unwrap_or(0.0), MAX_GAIN)?;
+    if phi.value != 0.0 && phi.value < MIN_PHI {
+        return cx.err(
+            "controller.phi",
+            format!(
+                "must be 0 (sgn) or >= {MIN_PHI:e} (the controller computes 1/phi, which must stay <= {MAX_GAIN:e}), got {:e}",
+                phi.value
+            ),
+        );
+    }
     let b0 = cx.bounded("controller.b0", c.b0.unwrap_or(1.0), MAX_GAIN)?;
     if b0.value.abs() < 1e-12 {
         return cx.err(
@@ -582,7 +661,10 @@ fn validate(raw: RawSpec, origin: &str) -> Result<Spec> {
     if dt.value > shortest {
         return cx.err("dt", format!("must be <= min(observer.T, controller.T) = {shortest} so the gain schedule is sampled, got {}", dt.value));
     }
-    let plant = raw.plant.map(|pl| validate_plant(&cx, pl, p)).transpose()?;
+    let plant = raw
+        .plant
+        .map(|pl| validate_plant(&cx, pl, p, dt.value))
+        .transpose()?;
     let sweep = match raw.sweep {
         None => None,
         Some(sw) => match &plant {
@@ -622,7 +704,7 @@ fn validate(raw: RawSpec, origin: &str) -> Result<Spec> {
     Ok(spec)
 }
 
-fn validate_plant(cx: &Ctx, pl: RawPlant, p: usize) -> Result<PlantSpec> {
+fn validate_plant(cx: &Ctx, pl: RawPlant, p: usize, dt: f64) -> Result<PlantSpec> {
     let model = match pl.model.as_str() {
         "chain" => PlantModel::Chain,
         "manipulator" => PlantModel::Manipulator,
@@ -662,6 +744,17 @@ fn validate_plant(cx: &Ctx, pl: RawPlant, p: usize) -> Result<PlantSpec> {
         cx.bounded(&format!("plant.x0[{i}]"), v, MAX_GAIN)?;
     }
     cx.positive("plant.t_final", pl.t_final, MAX_TIME)?;
+    let steps = (pl.t_final / dt).round();
+    if !(1.0..=MAX_STEPS).contains(&steps) {
+        return cx.err(
+            "plant.t_final",
+            format!(
+                "t_final / dt must round to a step count in 1..=2^32 (t_final >= dt/2), got t_final = {:e} with dt = {dt:e} ({:e} steps)",
+                pl.t_final,
+                pl.t_final / dt
+            ),
+        );
+    }
     let disturbance = match &pl.disturbance {
         None => DisturbanceSpec::None,
         Some(toml::Value::String(s)) => match s.as_str() {
@@ -675,7 +768,11 @@ fn validate_plant(cx: &Ctx, pl: RawPlant, p: usize) -> Result<PlantSpec> {
             }
         },
         Some(toml::Value::Table(t)) => {
-            let kind = t.get("kind").and_then(|k| k.as_str()).unwrap_or("");
+            let kind = match t.get("kind") {
+                None => return cx.err("plant.disturbance.kind", "is required in a table disturbance; known kinds: sine ({ kind = \"sine\", amplitude, frequency, phase })"),
+                Some(toml::Value::String(k)) => k.as_str(),
+                Some(other) => return cx.err("plant.disturbance.kind", format!("must be a string, got {}; known kinds: sine", other.type_str())),
+            };
             if kind != "sine" {
                 return cx.err("plant.disturbance.kind", format!("unknown kind `{kind}`; a table disturbance is {{ kind = \"sine\", amplitude, frequency, phase }}"));
             }
@@ -701,7 +798,11 @@ fn validate_plant(cx: &Ctx, pl: RawPlant, p: usize) -> Result<PlantSpec> {
     let noise = match &pl.noise {
         None => None,
         Some(toml::Value::Table(t)) => {
-            let kind = t.get("kind").and_then(|k| k.as_str()).unwrap_or("");
+            let kind = match t.get("kind") {
+                None => return cx.err("plant.noise.kind", "is required in a noise table; known kinds: band_limited_white"),
+                Some(toml::Value::String(k)) => k.as_str(),
+                Some(other) => return cx.err("plant.noise.kind", format!("must be a string, got {}; known kinds: band_limited_white", other.type_str())),
+            };
             if kind != "band_limited_white" {
                 return cx.err("plant.noise.kind", format!("unknown kind `{kind}`; known: band_limited_white"));
             }
@@ -718,6 +819,9 @@ fn validate_plant(cx: &Ctx, pl: RawPlant, p: usize) -> Result<PlantSpec> {
             };
             let power = cx.non_negative("plant.noise.power", num("power")?, MAX_GAIN)?.value;
             let sample_time = cx.positive("plant.noise.sample_time", num("sample_time")?, MAX_TIME)?.value;
+            if sample_time < dt {
+                return cx.err("plant.noise.sample_time", format!("must be >= dt = {dt} (each noise sample is held for at least one simulation step), got {sample_time:e}"));
+            }
             let seed = match t.get("seed") {
                 None => 0,
                 Some(toml::Value::Integer(s)) if *s >= 0 => *s as u64,
@@ -737,10 +841,19 @@ fn validate_plant(cx: &Ctx, pl: RawPlant, p: usize) -> Result<PlantSpec> {
             )
         }
     };
-    let b0 = pl
-        .b0
-        .map(|v| cx.bounded("plant.b0", v, MAX_GAIN).map(|n| n.value))
-        .transpose()?;
+    let b0 = match pl.b0 {
+        None => None,
+        Some(v) => {
+            let b = cx.bounded("plant.b0", v, MAX_GAIN)?.value;
+            if b == 0.0 {
+                return cx.err(
+                    "plant.b0",
+                    "the true input gain must be non-zero (finite, |b0| <= 1e12), got 0",
+                );
+            }
+            Some(b)
+        }
+    };
     let seed = match pl.seed {
         None => 0,
         Some(s) if s >= 0 => s as u64,
