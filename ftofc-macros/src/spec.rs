@@ -153,23 +153,220 @@ pub fn load(lit: &syn::LitStr, p: usize, float: FloatTy) -> syn::Result<Embedded
         u_min: opt(lit, &doc, "u_min")?,
         u_max: opt(lit, &doc, "u_max")?,
     };
-    let scalars = [e.dt, e.t_o, e.w_o, e.t_c, e.w_c, e.k2, e.theta, e.phi, e.b0];
-    let all =
-        e.l.iter()
-            .chain(e.polys.iter().flatten())
-            .chain(&e.a)
-            .chain(&scalars);
-    for v in all {
-        let fits = match float {
-            FloatTy::F64 => v.is_finite(),
-            FloatTy::F32 => v.is_finite() && v.abs() < f64::from(f32::MAX),
-        };
-        if !fits {
+    check_float(lit, &e, float)?;
+    Ok(e)
+}
+
+/// How a value converted by the generated `from_design` fares in the float type.
+fn fits(v: f64, float: FloatTy) -> bool {
+    match float {
+        FloatTy::F64 => v.is_finite(),
+        // Exactly the runtime's conversion (`v as f32`, round to nearest): finite iff it fits.
+        #[allow(clippy::cast_possible_truncation)]
+        FloatTy::F32 => (v as f32).is_finite(),
+    }
+}
+
+/// A positive value that the conversion would flush to zero (only `f32` can: every value the
+/// spec loader accepts is a normal `f64`).
+fn underflows(v: f64, float: FloatTy) -> bool {
+    match float {
+        FloatTy::F64 => v != 0.0 && v.abs() < f64::MIN_POSITIVE,
+        #[allow(clippy::cast_possible_truncation)]
+        FloatTy::F32 => v != 0.0 && (v as f32) == 0.0,
+    }
+}
+
+/// Every value the generated `from_design` converts to the float type, with the field its
+/// error would name: the design's numbers and the derived `1/phi` (when `phi > 0`), `1/b0`,
+/// `1/T_c` and the per-sample growth factors `e^{dt/T} - 1` (as `Design::from_parts`
+/// computes them, to within a few ulp). Keep in step with `from_design` in `expand.rs`.
+fn converted(e: &Embedded) -> Vec<(String, f64)> {
+    let mut out = Vec::new();
+    for (i, v) in e.l.iter().enumerate() {
+        out.push((format!("observer.L[{i}]"), *v));
+    }
+    for (i, c) in e.polys.iter().enumerate() {
+        for (j, v) in c.iter().enumerate() {
+            out.push((format!("observer.gain_polynomials[{i}][{j}]"), *v));
+        }
+    }
+    for (i, v) in e.a.iter().enumerate() {
+        out.push((format!("controller.a[{i}]"), *v));
+    }
+    out.push(("dt".into(), e.dt));
+    out.push(("controller.k2".into(), e.k2));
+    out.push(("controller.theta".into(), e.theta));
+    out.push(("controller.b0".into(), e.b0));
+    if e.phi > 0.0 {
+        out.push(("controller.phi (as 1/phi)".into(), 1.0 / e.phi));
+    }
+    out.push(("controller.b0 (as 1/b0)".into(), 1.0 / e.b0));
+    out.push(("controller.T (as 1/T_c)".into(), 1.0 / e.t_c));
+    out.push((
+        "observer.T (as the growth e^(dt/T_o) - 1)".into(),
+        (e.dt / e.t_o).exp_m1(),
+    ));
+    out.push((
+        "controller.T (as the growth e^(dt/T_c) - 1)".into(),
+        (e.dt / e.t_c).exp_m1(),
+    ));
+    out
+}
+
+/// Refuses at compile time any design that the generated `from_design` would refuse (a
+/// value, or a derived value such as `1/phi`, not finite in the float type) or would run with
+/// a positive step, rate or growth flushed to zero, so that `new()` never falls back.
+fn check_float(lit: &syn::LitStr, e: &Embedded, float: FloatTy) -> syn::Result<()> {
+    let ty = match float {
+        FloatTy::F32 => "f32",
+        FloatTy::F64 => "f64",
+    };
+    let shown = &e.shown;
+    let hint = match float {
+        FloatTy::F32 => "use float = f64 or change the spec",
+        FloatTy::F64 => "change the spec",
+    };
+    for (field, v) in converted(e) {
+        if !fits(v, float) {
             return Err(err(
                 lit,
-                format!("design `{shown}` has a value {v} that does not fit the float type"),
+                format!(
+                    "design `{shown}` does not fit the float type {ty}: {field} = {v:e} is not a finite {ty} (the generated code would overflow); {hint}"
+                ),
             ));
         }
     }
-    Ok(e)
+    let positive = [
+        ("dt", e.dt),
+        ("controller.T (as 1/T_c)", 1.0 / e.t_c),
+        (
+            "observer.T (as the growth e^(dt/T_o) - 1)",
+            (e.dt / e.t_o).exp_m1(),
+        ),
+        (
+            "controller.T (as the growth e^(dt/T_c) - 1)",
+            (e.dt / e.t_c).exp_m1(),
+        ),
+    ];
+    for (field, v) in positive {
+        if underflows(v, float) {
+            return Err(err(
+                lit,
+                format!(
+                    "design `{shown}` does not fit the float type {ty}: {field} = {v:e} flushes to 0 in {ty} (the generated schedule would not advance); {hint}"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A p = 2 design whose numbers all fit `f32`; each test breaks one.
+    fn design() -> Embedded {
+        Embedded {
+            path: String::new(),
+            shown: "t.toml".into(),
+            m: 0,
+            dt: 1e-4,
+            t_o: 5.0,
+            w_o: 1.0,
+            l: vec![9.0, 26.0, 24.0],
+            polys: vec![vec![1.0, 2.0], vec![1.0, 2.0, 3.0], vec![1.0, 2.0, 3.0, 4.0]],
+            t_c: 5.0,
+            w_c: 1.0,
+            a: vec![1.0],
+            k2: 2.0,
+            theta: 25.0,
+            phi: 0.0,
+            b0: 1.0,
+            u_min: None,
+            u_max: None,
+        }
+    }
+
+    fn check(e: &Embedded, float: FloatTy) -> Result<(), String> {
+        let lit = syn::LitStr::new("t.toml", proc_macro2::Span::call_site());
+        check_float(&lit, e, float).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn a_fitting_design_passes_both_types() {
+        let mut e = design();
+        check(&e, FloatTy::F32).unwrap();
+        e.phi = 1e-12;
+        check(&e, FloatTy::F32).unwrap();
+        check(&e, FloatTy::F64).unwrap();
+    }
+
+    #[test]
+    fn reciprocal_of_a_tiny_phi_is_refused_in_f32_only() {
+        let mut e = design();
+        e.phi = 1e-39;
+        let msg = check(&e, FloatTy::F32).unwrap_err();
+        assert!(
+            msg.contains("controller.phi (as 1/phi)") && msg.contains("is not a finite f32"),
+            "{msg}"
+        );
+        check(&e, FloatTy::F64).unwrap();
+        e.phi = 1e-320;
+        let msg = check(&e, FloatTy::F64).unwrap_err();
+        assert!(
+            msg.contains("controller.phi (as 1/phi)") && msg.contains("is not a finite f64"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn each_derived_or_direct_value_is_named() {
+        type Break = fn(&mut Embedded);
+        let cases: [(Break, &str); 8] = [
+            (|e| e.b0 = 1e-39, "controller.b0 (as 1/b0)"),
+            (|e| e.b0 = 1e39, "controller.b0 = "),
+            (
+                |e| {
+                    e.t_c = 1e-39;
+                    e.dt = 1e-39;
+                },
+                "controller.T (as 1/T_c)",
+            ),
+            (|e| e.l[2] = 1e39, "observer.L[2]"),
+            (|e| e.polys[1][2] = -1e39, "observer.gain_polynomials[1][2]"),
+            (|e| e.a[0] = 1e39, "controller.a[0]"),
+            (|e| e.k2 = 1e39, "controller.k2"),
+            (|e| e.theta = 1e39, "controller.theta"),
+        ];
+        for (breaks, field) in cases {
+            let mut e = design();
+            breaks(&mut e);
+            let msg = check(&e, FloatTy::F32).unwrap_err();
+            assert!(msg.contains(field) && msg.contains("f32"), "{field}: {msg}");
+            check(&e, FloatTy::F64).unwrap();
+        }
+    }
+
+    #[test]
+    fn growth_factors_that_overflow_or_flush_to_zero_are_refused() {
+        let mut e = design();
+        e.dt = 1e300;
+        e.t_o = 1e-300;
+        let msg = check(&e, FloatTy::F64).unwrap_err();
+        assert!(msg.contains("observer.T (as the growth"), "{msg}");
+        let mut e = design();
+        e.dt = 1e-50;
+        let msg = check(&e, FloatTy::F32).unwrap_err();
+        assert!(msg.contains("dt = ") && msg.contains("flushes to 0"), "{msg}");
+        check(&e, FloatTy::F64).unwrap();
+    }
+
+    #[test]
+    fn values_just_below_f32_max_fit() {
+        let mut e = design();
+        e.k2 = f64::from(f32::MAX);
+        check(&e, FloatTy::F32).unwrap();
+    }
 }

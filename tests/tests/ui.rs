@@ -35,6 +35,12 @@ fn ui() {
         "specs/ui/broken.toml",
         "name = \"broken\"\np = 2\nm = 0\ndt = 1e-4\n\n[controller]\nT = 5.0\na = [1.0]\nk2 = 2.0\ntheta = 25.0\n",
     );
+    // A valid design except for phi = 1e-39, whose 1/phi = 1e39 would overflow f32.
+    place(
+        &project,
+        "specs/ui/tiny-phi.toml",
+        "name = \"tiny-phi\"\np = 2\ndt = 1e-4\n\n[observer]\nT = 5.0\npoles = [-2.0, -3.0, -4.0]\n\n[controller]\nT = 5.0\na = [1.0]\nk2 = 2.0\ntheta = 25.0\nphi = 1e-39\n",
+    );
     let t = trybuild::TestCases::new();
     t.compile_fail("tests/ui/*.rs");
 }
