@@ -276,7 +276,11 @@ mod tests {
             t_o: 5.0,
             w_o: 1.0,
             l: vec![9.0, 26.0, 24.0],
-            polys: vec![vec![1.0, 2.0], vec![1.0, 2.0, 3.0], vec![1.0, 2.0, 3.0, 4.0]],
+            polys: vec![
+                vec![1.0, 2.0],
+                vec![1.0, 2.0, 3.0],
+                vec![1.0, 2.0, 3.0, 4.0],
+            ],
             t_c: 5.0,
             w_c: 1.0,
             a: vec![1.0],
@@ -359,7 +363,10 @@ mod tests {
         let mut e = design();
         e.dt = 1e-50;
         let msg = check(&e, FloatTy::F32).unwrap_err();
-        assert!(msg.contains("dt = ") && msg.contains("flushes to 0"), "{msg}");
+        assert!(
+            msg.contains("dt = ") && msg.contains("flushes to 0"),
+            "{msg}"
+        );
         check(&e, FloatTy::F64).unwrap();
     }
 

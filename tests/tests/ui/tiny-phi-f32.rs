@@ -6,6 +6,4 @@ use ftofc_runtime::ftofc;
 #[ftofc(p = 2, float = f32, spec = "specs/ui/tiny-phi.toml")]
 pub struct Loop;
 
-fn main() {
-    let _ = Loop::new();
-}
+fn main() {}
