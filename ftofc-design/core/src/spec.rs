@@ -225,7 +225,7 @@ pub struct Spec {
 /// ```toml
 /// [sweep]
 /// x0_spread = [0.5, 0.5]   # x0[i] uniform in [x0[i] - s[i], x0[i] + s[i]]
-/// gain_range = [0.8, 1.2]  # chain: true input gain b = b0 * U(lo, hi);
+/// gain_range = [0.8, 1.2]  # chain: true input gain b = plant.b0 * U(lo, hi);
 ///                          # manipulator: uncertainty factor r ~ U(lo, hi), within [0, 1]
 /// ```
 #[derive(Clone, Debug, PartialEq)]
