@@ -445,8 +445,14 @@ fn oversized_recording_is_refused_up_front() {
     use ftofc_runtime::sim::MAX_RECORDED_VALUES;
     let plant = Chain::new(1, 1.0).unwrap();
     let cfg = SimConfig::new(1e-3, 1e6);
-    let e = simulate(&plant, &mut Proportional(1.0), &Disturbance::None, &[1.0], &cfg)
-        .unwrap_err();
+    let e = simulate(
+        &plant,
+        &mut Proportional(1.0),
+        &Disturbance::None,
+        &[1.0],
+        &cfg,
+    )
+    .unwrap_err();
     match e {
         SimError::TooManyRows { rows, row_len } => {
             assert_eq!((rows, row_len), (1_000_000_000, 8));
@@ -455,5 +461,8 @@ fn oversized_recording_is_refused_up_front() {
         other => panic!("{other}"),
     }
     let msg = e.to_string();
-    assert!(msg.contains("1000000000 rows") && msg.contains("every"), "{msg}");
+    assert!(
+        msg.contains("1000000000 rows") && msg.contains("every"),
+        "{msg}"
+    );
 }
