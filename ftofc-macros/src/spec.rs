@@ -178,38 +178,41 @@ fn underflows(v: f64, float: FloatTy) -> bool {
 }
 
 /// Every value the generated `from_design` converts to the float type, with the field its
-/// error would name: the design's numbers and the derived `1/phi` (when `phi > 0`), `1/b0`,
+/// error would name and whether it must stay positive (a step, rate or growth that `f32` would
+/// flush to zero): the design's numbers and the derived `1/phi` (when `phi > 0`), `1/b0`,
 /// `1/T_c` and the per-sample growth factors `e^{dt/T} - 1` (as `Design::from_parts`
 /// computes them, to within a few ulp). Keep in step with `from_design` in `expand.rs`.
-fn converted(e: &Embedded) -> Vec<(String, f64)> {
+fn converted(e: &Embedded) -> Vec<(String, f64, bool)> {
     let mut out = Vec::new();
     for (i, v) in e.l.iter().enumerate() {
-        out.push((format!("observer.L[{i}]"), *v));
+        out.push((format!("observer.L[{i}]"), *v, false));
     }
     for (i, c) in e.polys.iter().enumerate() {
         for (j, v) in c.iter().enumerate() {
-            out.push((format!("observer.gain_polynomials[{i}][{j}]"), *v));
+            out.push((format!("observer.gain_polynomials[{i}][{j}]"), *v, false));
         }
     }
     for (i, v) in e.a.iter().enumerate() {
-        out.push((format!("controller.a[{i}]"), *v));
+        out.push((format!("controller.a[{i}]"), *v, false));
     }
-    out.push(("dt".into(), e.dt));
-    out.push(("controller.k2".into(), e.k2));
-    out.push(("controller.theta".into(), e.theta));
-    out.push(("controller.b0".into(), e.b0));
+    out.push(("dt".into(), e.dt, true));
+    out.push(("controller.k2".into(), e.k2, false));
+    out.push(("controller.theta".into(), e.theta, false));
+    out.push(("controller.b0".into(), e.b0, false));
     if e.phi > 0.0 {
-        out.push(("controller.phi (as 1/phi)".into(), 1.0 / e.phi));
+        out.push(("controller.phi (as 1/phi)".into(), 1.0 / e.phi, false));
     }
-    out.push(("controller.b0 (as 1/b0)".into(), 1.0 / e.b0));
-    out.push(("controller.T (as 1/T_c)".into(), 1.0 / e.t_c));
+    out.push(("controller.b0 (as 1/b0)".into(), 1.0 / e.b0, false));
+    out.push(("controller.T (as 1/T_c)".into(), 1.0 / e.t_c, true));
     out.push((
         "observer.T (as the growth e^(dt/T_o) - 1)".into(),
         (e.dt / e.t_o).exp_m1(),
+        true,
     ));
     out.push((
         "controller.T (as the growth e^(dt/T_c) - 1)".into(),
         (e.dt / e.t_c).exp_m1(),
+        true,
     ));
     out
 }
@@ -227,8 +230,9 @@ fn check_float(lit: &syn::LitStr, e: &Embedded, float: FloatTy) -> syn::Result<(
         FloatTy::F32 => "use float = f64 or change the spec",
         FloatTy::F64 => "change the spec",
     };
-    for (field, v) in converted(e) {
-        if !fits(v, float) {
+    let values = converted(e);
+    for (field, v, _) in &values {
+        if !fits(*v, float) {
             return Err(err(
                 lit,
                 format!(
@@ -237,20 +241,8 @@ fn check_float(lit: &syn::LitStr, e: &Embedded, float: FloatTy) -> syn::Result<(
             ));
         }
     }
-    let positive = [
-        ("dt", e.dt),
-        ("controller.T (as 1/T_c)", 1.0 / e.t_c),
-        (
-            "observer.T (as the growth e^(dt/T_o) - 1)",
-            (e.dt / e.t_o).exp_m1(),
-        ),
-        (
-            "controller.T (as the growth e^(dt/T_c) - 1)",
-            (e.dt / e.t_c).exp_m1(),
-        ),
-    ];
-    for (field, v) in positive {
-        if underflows(v, float) {
+    for (field, v, _) in values.iter().filter(|(_, _, positive)| *positive) {
+        if underflows(*v, float) {
             return Err(err(
                 lit,
                 format!(
