@@ -27,7 +27,7 @@
 
 use super::balance;
 use super::dyadic::{ceil_bits, truncate_bits, DyadicMat};
-use super::exact::{ratio_to_f64, rational, rational_upper};
+use super::exact::{int, ratio_to_f64, rational, rational_upper};
 use super::lyap::{
     companion_observer, decay_upper, round_grid, CertOptions, CertSearch, SolverOutcome,
 };
@@ -106,15 +106,10 @@ where
 /// arithmetic from the given `f64` values, so the re-check certifies the bound for the true
 /// `c` at these `rho`, not for its floating-point rounding.
 fn exact_balanced_cs(a: &[f64], k2: f64, rhos: &[f64], k: &[i32]) -> Option<ExactCs> {
-    let q = |x: f64| rational(x);
-    let aq = a.iter().map(|&x| q(x)).collect::<Option<Vec<_>>>()?;
-    let (zero, one) = (
-        BigRational::from_integer(0.into()),
-        BigRational::from_integer(1.into()),
-    );
+    let aq = a.iter().map(|&x| rational(x)).collect::<Option<Vec<_>>>()?;
     rhos.iter()
         .map(|&rho| {
-            let c = error_functional_in(&aq, q(k2)?, q(rho)?, zero.clone(), one.clone());
+            let c = error_functional_in(&aq, rational(k2)?, rational(rho)?, int(0), int(1));
             c.iter()
                 .zip(k)
                 .map(|(ci, &ki)| dyadic_parts(ci).map(|(m, e)| (m, e + i64::from(ki))))
@@ -438,13 +433,11 @@ pub fn theta_bound(
     let rho_up = rational_upper(rho_max)
         .map(|r| ratio_to_f64(&r))
         .unwrap_or(rho_max);
-    let cs = vec![
-        error_functional(a, k2, 0.0),
-        error_functional(a, k2, rho_up),
-    ];
+    let rhos = [0.0, rho_up];
+    let cs: Vec<Vec<f64>> = rhos.iter().map(|&r| error_functional(a, k2, r)).collect();
     let setup = Setup::new(&ao, &cs, n);
     // The same c(0), c(rho_up) exactly (a, k2 and rho_up are finite here).
-    let Some(exact_cs) = exact_balanced_cs(a, k2, &[0.0, rho_up], &setup.k) else {
+    let Some(exact_cs) = exact_balanced_cs(a, k2, &rhos, &setup.k) else {
         return fail("a, k2 and rho_max must be finite".into());
     };
     // Golden-section search on lambda in (0, 2 beta) with the minimal ellipsoid per lambda.
@@ -497,24 +490,22 @@ exact rational LDL^T",
         verified = lyapunov_ellipsoid(&setup, &exact_cs, lam);
     }
     if verified.is_none() {
-        // `exact`: the whitened answer mapped back exactly, for when the floating-point map
-        // back (ill-conditioned at large p) loses the margin.
-        let (ans, out, exact) = match setup.whitened(lam) {
+        // `back`: `(L^{-1}, P_w)`, to map the whitened answer back exactly when the
+        // floating-point map back (ill-conditioned at large p) loses the margin.
+        let (ans, out, back) = match setup.whitened(lam) {
             Some((w, l, g0)) => {
                 // P_b = L^{-T} P_w L^{-1}, gamma = g0 gamma_w
                 let (ans, out) = solve_fixed(&w, lam, opts.margin_min);
                 let li = lyapeq::lower_inverse(&l, n);
                 let lit = lyapeq::transpose(&li, n);
-                let exact = ans
-                    .as_ref()
-                    .and_then(|(pw, _)| exact_congruence(&li, pw, n));
+                let back = ans.as_ref().map(|(pw, _)| (li.clone(), pw.clone()));
                 let ans = ans.map(|(pw, g)| {
                     (
                         lyapeq::matmul(&lyapeq::matmul(&lit, &pw, n), &li, n),
                         g * g0,
                     )
                 });
-                (ans, out, exact)
+                (ans, out, back)
             }
             None => {
                 let (ans, out) = solve_fixed(&setup, lam, opts.margin_min);
@@ -535,8 +526,10 @@ exact rational LDL^T",
                 ..fail("no invariant ellipsoid found by the solver".into())
             };
         };
-        verified = verify_rounded(&setup, &exact_cs, lam, &pb, g)
-            .or_else(|| verify(&setup, &exact_cs, lam, exact.as_ref()?, g));
+        verified = verify_rounded(&setup, &exact_cs, lam, &pb, g).or_else(|| {
+            let (li, pw) = back.as_ref()?;
+            verify(&setup, &exact_cs, lam, &exact_congruence(li, pw, n)?, g)
+        });
         if verified.is_none() {
             return ThetaBound {
                 solver,
