@@ -151,9 +151,9 @@ macro_rules! generated {
             match (design.p(), plant) {
                 // The chain with its order as a constant: the loop keeps the plant state in
                 // registers (same equations, same bits).
-                $(($p, PlantModel::Chain(c)) if c.relative_degree() == $p => match c.fixed::<$p>() {
+                $(($p, PlantModel::Chain(c)) => match c.fixed::<$p>() {
                     Some(f) => go::<$name, _>(args.0, &f, args.1, args.2, args.3),
-                    None => go::<$name, _>(args.0, c, args.1, args.2, args.3),
+                    None => go::<Controller, _>(args.0, plant, args.1, args.2, args.3),
                 },)*
                 (2, PlantModel::Manipulator(m)) => go::<Ftofc2, _>(args.0, m, args.1, args.2, args.3),
                 (1, PlantModel::Example3(e)) => go::<Ftofc1, _>(args.0, e, args.1, args.2, args.3),
