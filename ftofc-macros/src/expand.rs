@@ -454,24 +454,23 @@ pub fn expand(model: &Model) -> TokenStream {
                     }
                 }
 
-                /// [`Self::__next`], stored (or the sample counted as skipped), then time
-                /// advances. Returns the new [`Self::last_u`] (as a value, so `step` does not
-                /// reload it from memory).
+                /// [`Self::__next`] stored, or the sample skipped ([`Self::__skip`]); time
+                /// advances either way. Returns the new [`Self::last_u`] (as a value, so
+                /// `step` does not reload it from memory).
                 #[inline(always)]
                 fn __update(&mut self, y: #f, u: #f) -> #f {
-                    let last = match self.__next(y, u) {
+                    match self.__next(y, u) {
                         ::core::option::Option::Some(xh) => {
                             self.__xh = xh;
                             self.__u_last = u;
+                            self.__advance();
                             u
                         }
                         ::core::option::Option::None => {
-                            self.__nonfinite = self.__nonfinite.saturating_add(1);
+                            self.__skip();
                             self.__u_last
                         }
-                    };
-                    self.__advance();
-                    last
+                    }
                 }
 
                 /// Advances time by one sample; `mu - 1/2` grows by `e^{dt/T}` (compensated

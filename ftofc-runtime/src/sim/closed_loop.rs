@@ -129,9 +129,14 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
+    /// Values per row for plant dimension `state_dim` and observer order `order`.
+    fn width(state_dim: usize, order: usize) -> usize {
+        3 + state_dim + 2 * order
+    }
+
     fn new(state_dim: usize, order: usize, rows: usize) -> Self {
         let mut data = Vec::new();
-        data.reserve_exact(rows * (3 + state_dim + 2 * order));
+        data.reserve_exact(rows * Self::width(state_dim, order));
         Self {
             state_dim,
             order,
@@ -149,7 +154,7 @@ impl Trajectory {
     }
     /// Values per row: `3 + nx + 2 (p + 1)`.
     pub fn row_len(&self) -> usize {
-        3 + self.state_dim + 2 * self.order
+        Self::width(self.state_dim, self.order)
     }
     /// Number of rows.
     pub fn len(&self) -> usize {
@@ -351,7 +356,7 @@ where
     let mut noise = config.noise.map(NoiseSampler::new);
     let mut dist = DisturbanceSampler::new(disturbance, dt);
     let rows = steps.div_ceil(every);
-    let row_len = 3 + nx + 2 * n;
+    let row_len = Trajectory::width(nx, n);
     if rows.saturating_mul(row_len) > MAX_RECORDED_VALUES {
         return Err(SimError::TooManyRows { rows, row_len });
     }
