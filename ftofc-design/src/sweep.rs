@@ -219,21 +219,22 @@ pub fn to_csv(results: &[RunResult], nx: usize) -> String {
 pub fn varied(spec: &Spec) -> Option<String> {
     let noise = spec.plant.as_ref().is_some_and(|p| p.noise.is_some());
     let mut parts = Vec::new();
+    let mut varies = noise;
     if let Some(sw) = &spec.sweep {
         if sw.x0_spread.iter().any(|&s| s > 0.0) {
             parts.push(format!("x0 spread {:?}", sw.x0_spread));
+            varies = true;
         }
         match sw.gain_range {
-            Some((lo, hi)) if hi > lo => parts.push(format!("uncertainty range [{lo}, {hi}]")),
+            Some((lo, hi)) if hi > lo => {
+                parts.push(format!("uncertainty range [{lo}, {hi}]"));
+                varies = true;
+            }
             Some((lo, _)) => parts.push(format!("fixed uncertainty {lo}")),
             None => {}
         }
-        let varies =
-            sw.x0_spread.iter().any(|&s| s > 0.0) || sw.gain_range.is_some_and(|(lo, hi)| hi > lo);
-        if !varies && !noise {
-            return None;
-        }
-    } else if !noise {
+    }
+    if !varies {
         return None;
     }
     if noise {
