@@ -1,0 +1,139 @@
+//! The constructors: `new` (from a design, or from the embedded `DESIGN`), `from_design` and
+//! the private all-zero `__inert` fallback.
+
+use super::Ctx;
+use proc_macro2::TokenStream;
+use quote::quote;
+
+/// `new`: from a runtime design, or (`embedded`) from [`Self::DESIGN`] without an argument.
+pub(super) fn new_fn(cx: &Ctx, embedded: bool) -> TokenStream {
+    let private = &cx.private;
+    if embedded {
+        quote! {
+            /// Builds the controller with the gains designed and verified at compile
+            /// time (see [`Self::DESIGN`]), state at zero, `t = 0`.
+            pub fn new() -> Self {
+                match Self::from_design(&Self::DESIGN) {
+                    ::core::result::Result::Ok(s) => s,
+                    // Unreachable: the macro checked p and the float range at compile time.
+                    ::core::result::Result::Err(_) => Self::__inert(),
+                }
+            }
+        }
+    } else {
+        quote! {
+            /// Builds the controller from a validated design, state at zero, `t = 0`.
+            ///
+            /// # Errors
+            /// [`DesignError::WrongP`](::ftofc_runtime::DesignError::WrongP) if the design
+            /// has another `p`; `NonFinite` if a value overflows the float type.
+            pub fn new(
+                design: &#private::Design,
+            ) -> ::core::result::Result<Self, #private::Error> {
+                Self::from_design(design)
+            }
+        }
+    }
+}
+
+/// `from_design`: converts every design value to the float type, naming the field on failure.
+pub(super) fn from_design(cx: &Ctx) -> TokenStream {
+    let Ctx {
+        p,
+        n,
+        f,
+        pv,
+        private,
+        poly_fields,
+        poly_lens,
+        poly_idx,
+        ..
+    } = cx;
+    quote! {
+        /// Builds the controller from any validated design with the same `p`.
+        ///
+        /// # Errors
+        /// `WrongP` if `design.p() != P`; `NonFinite` naming the field if a value
+        /// does not fit the generated float type.
+        pub fn from_design(
+            design: &#private::Design,
+        ) -> ::core::result::Result<Self, #private::Error> {
+            use #private::Float as _;
+            if design.p() != #p {
+                return ::core::result::Result::Err(#private::Error::WrongP {
+                    expected: #p,
+                    found: design.p(),
+                });
+            }
+            let cvt = |v: f64, field: &'static str| <#f as #private::Float>::from_design(v, field);
+            let inv_phi = if design.phi() > 0.0 {
+                cvt(1.0 / design.phi(), "controller.phi")?
+            } else {
+                0.0
+            };
+            ::core::result::Result::Ok(Self {
+                __xh: [0.0; #n],
+                __l: #private::convert::<#f, #n>(design.l(), "observer.L", ::core::option::Option::None)?,
+                #(#poly_fields: #private::convert::<#f, #poly_lens>(
+                    design.gain_polynomial(#poly_idx),
+                    "observer.gain_polynomials",
+                    ::core::option::Option::Some(#poly_idx),
+                )?,)*
+                __a: #private::convert::<#f, { #pv - 1 }>(design.a(), "controller.a", ::core::option::Option::None)?,
+                __dt: cvt(design.dt(), "dt")?,
+                __k2: cvt(design.k2(), "controller.k2")?,
+                __theta: cvt(design.theta(), "controller.theta")?,
+                __inv_phi: inv_phi,
+                __b0: cvt(design.b0(), "controller.b0")?,
+                __inv_b0: cvt(1.0 / design.b0(), "controller.b0")?,
+                __u_min: <#f as #private::Float>::lossy(design.u_min().unwrap_or(f64::NEG_INFINITY)),
+                __u_max: <#f as #private::Float>::lossy(design.u_max().unwrap_or(f64::INFINITY)),
+                __inv_tc: cvt(1.0 / design.t_c(), "controller.T")?,
+                __em1_o: cvt(design.growth_o(), "observer.T")?,
+                __em1_c: cvt(design.growth_c(), "controller.T")?,
+                __q_o: 0.5,
+                __comp_o: 0.0,
+                __q_c: 0.5,
+                __comp_c: 0.0,
+                __k: 0,
+                __n_o: design.observer_steps(),
+                __n_c: design.controller_steps(),
+                __u_last: 0.0,
+                __nonfinite: 0,
+                __unit_b0: design.b0() == 1.0,
+                __limited: design.u_min().is_some() || design.u_max().is_some(),
+            })
+        }
+    }
+}
+
+/// `__inert`: an all-zero controller, the unreachable fallback of the embedded `new`.
+pub(super) fn inert(cx: &Ctx) -> TokenStream {
+    let Ctx {
+        n,
+        pv,
+        poly_fields,
+        poly_lens,
+        ..
+    } = cx;
+    let zero_polys = poly_fields
+        .iter()
+        .zip(poly_lens)
+        .map(|(fld, len)| quote!(#fld: [0.0; #len]));
+    quote! {
+        #[allow(dead_code)]
+        fn __inert() -> Self {
+            Self {
+                __xh: [0.0; #n],
+                __l: [0.0; #n],
+                #(#zero_polys,)*
+                __a: [0.0; #pv - 1],
+                __dt: 0.0, __k2: 0.0, __theta: 0.0, __inv_phi: 0.0, __b0: 1.0,
+                __inv_b0: 1.0, __u_min: 0.0, __u_max: 0.0, __inv_tc: 0.0,
+                __em1_o: 0.0, __em1_c: 0.0, __q_o: 0.5, __comp_o: 0.0, __q_c: 0.5,
+                __comp_c: 0.0, __k: 0, __n_o: 0, __n_c: 0, __u_last: 0.0,
+                __nonfinite: 0, __unit_b0: true, __limited: false,
+            }
+        }
+    }
+}
