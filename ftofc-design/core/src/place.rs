@@ -8,7 +8,7 @@
 use crate::error::{Error, Result};
 use crate::poly::Poly;
 use crate::rational::{q_int, to_f64, Q};
-use crate::spec::{GainSource, Pole, Spec, MAX_GAIN};
+use crate::spec::types::{GainSource, Pole, Spec, MAX_GAIN};
 use num_traits::One;
 
 /// A placed gain vector with its characteristic polynomial.

@@ -1,0 +1,200 @@
+//! `[plant]`: the model and its state, the run length, the disturbance, the measurement noise,
+//! the integrator, the true input gain and the uncertainty seed.
+
+use super::Ctx;
+use crate::error::Result;
+use crate::spec::raw::RawPlant;
+use crate::spec::types::{
+    DisturbanceSpec, Integrator, NoiseSpec, PlantModel, PlantSpec, MAX_GAIN, MAX_POLE, MAX_STEPS,
+    MAX_TIME,
+};
+
+/// Validates `[plant]` for relative degree `p` and sample step `dt`.
+pub(super) fn validate(cx: &Ctx, pl: RawPlant, p: usize, dt: f64) -> Result<PlantSpec> {
+    let model = model(cx, &pl.model, p)?;
+    let dim = model.state_dim(p);
+    if pl.x0.len() != dim {
+        return cx.err(
+            "plant.x0",
+            format!(
+                "`{}` with p = {p} has {dim} states, got {} values",
+                model.name(),
+                pl.x0.len()
+            ),
+        );
+    }
+    for (i, &v) in pl.x0.iter().enumerate() {
+        cx.bounded(&format!("plant.x0[{i}]"), v, MAX_GAIN)?;
+    }
+    cx.positive("plant.t_final", pl.t_final, MAX_TIME)?;
+    let steps = (pl.t_final / dt).round();
+    if !(1.0..=MAX_STEPS).contains(&steps) {
+        return cx.err(
+            "plant.t_final",
+            format!(
+                "t_final / dt must round to a step count in 1..=2^32 (t_final >= dt/2), got t_final = {:e} with dt = {dt:e} ({:e} steps)",
+                pl.t_final,
+                pl.t_final / dt
+            ),
+        );
+    }
+    let disturbance = disturbance(cx, &pl.disturbance)?;
+    let noise = noise(cx, &pl.noise, dt)?;
+    let integrator = match pl.integrator.as_deref() {
+        None | Some("euler") => Integrator::Euler,
+        Some("rk4") => Integrator::Rk4,
+        Some(other) => {
+            return cx.err(
+                "plant.integrator",
+                format!("unknown integrator `{other}`; known: euler, rk4"),
+            )
+        }
+    };
+    let b0 = match pl.b0 {
+        None => None,
+        Some(v) => {
+            let b = cx.bounded("plant.b0", v, MAX_GAIN)?.value;
+            if b == 0.0 {
+                return cx.err(
+                    "plant.b0",
+                    "the true input gain must be non-zero (finite, |b0| <= 1e12), got 0",
+                );
+            }
+            Some(b)
+        }
+    };
+    let seed = match pl.seed {
+        None => 0,
+        Some(s) if s >= 0 => s as u64,
+        Some(s) => {
+            return cx.err(
+                "plant.seed",
+                format!("must be a non-negative integer, got {s}"),
+            )
+        }
+    };
+    Ok(PlantSpec {
+        model,
+        x0: pl.x0,
+        t_final: pl.t_final,
+        disturbance,
+        noise,
+        integrator,
+        b0,
+        seed,
+    })
+}
+
+/// `plant.model`: a known model whose relative degree (if fixed) is `p`.
+fn model(cx: &Ctx, name: &str, p: usize) -> Result<PlantModel> {
+    let model = match name {
+        "chain" => PlantModel::Chain,
+        "manipulator" => PlantModel::Manipulator,
+        "example3" => PlantModel::Example3,
+        other => {
+            return cx.err(
+                "plant.model",
+                format!("unknown model `{other}`; known: chain, manipulator, example3"),
+            )
+        }
+    };
+    let needs_p = match model {
+        PlantModel::Chain => None,
+        PlantModel::Manipulator => Some(2),
+        PlantModel::Example3 => Some(1),
+    };
+    if let Some(np) = needs_p {
+        if np != p {
+            return cx.err(
+                "plant.model",
+                format!("`{}` has relative degree {np}, but p = {p}", model.name()),
+            );
+        }
+    }
+    Ok(model)
+}
+
+/// `plant.disturbance`: a name, or a `{ kind = "sine", .. }` table.
+fn disturbance(cx: &Ctx, d: &Option<toml::Value>) -> Result<DisturbanceSpec> {
+    Ok(match d {
+        None => DisturbanceSpec::None,
+        Some(toml::Value::String(s)) => match s.as_str() {
+            "none" => DisturbanceSpec::None,
+            "example1" => DisturbanceSpec::Example1,
+            "example3" => DisturbanceSpec::Example3,
+            other => {
+                return cx.err("plant.disturbance", format!(
+                    "unknown disturbance `{other}`; known: none, example1, example3, or {{ kind = \"sine\", amplitude, frequency, phase }}"
+                ))
+            }
+        },
+        Some(toml::Value::Table(t)) => {
+            let kind = match t.get("kind") {
+                None => return cx.err("plant.disturbance.kind", "is required in a table disturbance; known kinds: sine ({ kind = \"sine\", amplitude, frequency, phase })"),
+                Some(toml::Value::String(k)) => k.as_str(),
+                Some(other) => return cx.err("plant.disturbance.kind", format!("must be a string, got {}; known kinds: sine", other.type_str())),
+            };
+            if kind != "sine" {
+                return cx.err("plant.disturbance.kind", format!("unknown kind `{kind}`; a table disturbance is {{ kind = \"sine\", amplitude, frequency, phase }}"));
+            }
+            for key in t.keys() {
+                if !["kind", "amplitude", "frequency", "phase"].contains(&key.as_str()) {
+                    return cx.err("plant.disturbance", format!("unknown key `{key}` for kind = \"sine\""));
+                }
+            }
+            let get = |k: &str, default: Option<f64>| -> Result<f64> {
+                match (t.get(k), default) {
+                    (Some(v), _) => cx.number(&format!("plant.disturbance.{k}"), v),
+                    (None, Some(d)) => Ok(d),
+                    (None, None) => cx.err(format!("plant.disturbance.{k}"), "is required for kind = \"sine\""),
+                }
+            };
+            let amplitude = cx.bounded("plant.disturbance.amplitude", get("amplitude", None)?, MAX_GAIN)?.value;
+            let frequency = cx.non_negative("plant.disturbance.frequency", get("frequency", None)?, MAX_POLE)?.value;
+            let phase = cx.bounded("plant.disturbance.phase", get("phase", Some(0.0))?, 1e6)?.value;
+            DisturbanceSpec::Sine { amplitude, frequency, phase }
+        }
+        Some(other) => return cx.err("plant.disturbance", format!("must be a name or a table, got {}", other.type_str())),
+    })
+}
+
+/// `plant.noise`: absent, or a `{ kind = "band_limited_white", .. }` table held for at least
+/// one step `dt`.
+fn noise(cx: &Ctx, n: &Option<toml::Value>, dt: f64) -> Result<Option<NoiseSpec>> {
+    Ok(match n {
+        None => None,
+        Some(toml::Value::Table(t)) => {
+            let kind = match t.get("kind") {
+                None => return cx.err("plant.noise.kind", "is required in a noise table; known kinds: band_limited_white"),
+                Some(toml::Value::String(k)) => k.as_str(),
+                Some(other) => return cx.err("plant.noise.kind", format!("must be a string, got {}; known kinds: band_limited_white", other.type_str())),
+            };
+            if kind != "band_limited_white" {
+                return cx.err("plant.noise.kind", format!("unknown kind `{kind}`; known: band_limited_white"));
+            }
+            for key in t.keys() {
+                if !["kind", "power", "sample_time", "seed"].contains(&key.as_str()) {
+                    return cx.err("plant.noise", format!("unknown key `{key}` for kind = \"band_limited_white\""));
+                }
+            }
+            let num = |k: &str| -> Result<f64> {
+                match t.get(k) {
+                    Some(v) => cx.number(&format!("plant.noise.{k}"), v),
+                    None => cx.err(format!("plant.noise.{k}"), "is required for kind = \"band_limited_white\""),
+                }
+            };
+            let power = cx.non_negative("plant.noise.power", num("power")?, MAX_GAIN)?.value;
+            let sample_time = cx.positive("plant.noise.sample_time", num("sample_time")?, MAX_TIME)?.value;
+            if sample_time < dt {
+                return cx.err("plant.noise.sample_time", format!("must be >= dt = {dt} (each noise sample is held for at least one simulation step), got {sample_time:e}"));
+            }
+            let seed = match t.get("seed") {
+                None => 0,
+                Some(toml::Value::Integer(s)) if *s >= 0 => *s as u64,
+                Some(_) => return cx.err("plant.noise.seed", "must be a non-negative integer"),
+            };
+            Some(NoiseSpec { power, sample_time, seed })
+        }
+        Some(other) => return cx.err("plant.noise", format!("must be a table {{ kind = \"band_limited_white\", power, sample_time, seed }}, got {}", other.type_str())),
+    })
+}
