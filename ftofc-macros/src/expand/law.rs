@@ -26,7 +26,13 @@ fn sigma(cx: &Ctx) -> TokenStream {
 /// `__law`: `clamp(v / b0, u_min, u_max)` for a finite `y`.
 pub(super) fn law(cx: &Ctx) -> TokenStream {
     let Ctx {
-        p, n, f, xs, as_, ..
+        p,
+        n,
+        f,
+        xs,
+        as_,
+        strict,
+        ..
     } = cx;
     let (p, n) = (*p, *n);
     // The law never reads xih_1 (it uses y instead).
@@ -48,7 +54,7 @@ pub(super) fn law(cx: &Ctx) -> TokenStream {
         /// The output-feedback law (SPEC section 5) at sample `k` for a finite `y`:
         /// `clamp(v / b0, u_min, u_max)`.
         #[inline(always)]
-        #[deny(clippy::indexing_slicing, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+        #strict
         fn __law(&self, y: #f) -> #f {
             let [_, #(#law_xs),*] = self.__xh;
             let rho = if self.__k < self.__n_c {

@@ -35,6 +35,9 @@ struct Ctx {
     pv: syn::Index,
     /// `::ftofc_runtime::__private`.
     private: TokenStream,
+    /// The lints the hot-path methods are compiled under: no indexing, `unwrap`, `expect` or
+    /// `panic`.
+    strict: TokenStream,
     /// `x1..x_n`: the destructured estimates.
     xs: Vec<Ident>,
     /// `g1..g_n`: the observer gains at this sample.
@@ -66,6 +69,12 @@ impl Ctx {
             },
             pv: ::syn::Index::from(p),
             private: quote!(::ftofc_runtime::__private),
+            strict: quote!(#[deny(
+                clippy::indexing_slicing,
+                clippy::unwrap_used,
+                clippy::expect_used,
+                clippy::panic
+            )]),
             xs: idents("x", n),
             gs: idents("g", n),
             ls: idents("l", n),

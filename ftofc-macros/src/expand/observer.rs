@@ -78,6 +78,7 @@ pub(super) fn next(cx: &Ctx) -> TokenStream {
         xs,
         gs,
         ls,
+        strict,
         ns,
         ..
     } = cx;
@@ -88,7 +89,7 @@ pub(super) fn next(cx: &Ctx) -> TokenStream {
         /// applied input `u`: the new estimates, or `None` if one of them or `u` is not
         /// finite (then the sample is skipped). Changes nothing.
         #[inline(always)]
-        #[deny(clippy::indexing_slicing, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+        #strict
         fn __next(&self, y: #f, u: #f) -> ::core::option::Option<[#f; #n]> {
             let [#(#xs),*] = self.__xh;
             let e = y - x1;

@@ -8,7 +8,7 @@ use quote::quote;
 
 /// `step`: the law, then the observer update with that control.
 pub(super) fn step(cx: &Ctx) -> TokenStream {
-    let f = &cx.f;
+    let Ctx { f, strict, .. } = cx;
     quote! {
         /// Processes one sample `y_k` (the measured output) and returns the control
         /// `u_k` to apply to the plant now.
@@ -23,7 +23,7 @@ pub(super) fn step(cx: &Ctx) -> TokenStream {
         /// returned, [`Self::nonfinite_count`] incremented; time advances either way.
         /// Never allocates, never panics.
         #[inline(always)]
-        #[deny(clippy::indexing_slicing, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+        #strict
         pub fn step(&mut self, y: #f) -> #f {
             if !y.is_finite() {
                 self.__skip();
@@ -37,7 +37,7 @@ pub(super) fn step(cx: &Ctx) -> TokenStream {
 
 /// `control`: what `step` would return, bit for bit, without changing any state.
 pub(super) fn control(cx: &Ctx) -> TokenStream {
-    let f = &cx.f;
+    let Ctx { f, strict, .. } = cx;
     quote! {
         /// The control `u_k` that [`Self::step`]`(y)` would return now, bit for bit,
         /// without changing any state: the law's output, or the last finite control
@@ -48,7 +48,7 @@ pub(super) fn control(cx: &Ctx) -> TokenStream {
         /// `u_k` exactly (saturation, rate limits, a manual override): compute
         /// `control(y)`, apply what the actuator can, then `observe(y, applied)`.
         #[inline]
-        #[deny(clippy::indexing_slicing, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+        #strict
         pub fn control(&self, y: #f) -> #f {
             if !y.is_finite() {
                 return self.__u_last;
@@ -64,7 +64,7 @@ pub(super) fn control(cx: &Ctx) -> TokenStream {
 
 /// `observe`: the observer update with the input actually applied.
 pub(super) fn observe(cx: &Ctx) -> TokenStream {
-    let f = &cx.f;
+    let Ctx { f, strict, .. } = cx;
     quote! {
         /// Runs the observer on sample `y_k` with the physical input `u_k` that was
         /// actually applied to the plant (open-loop observation, a saturated or
@@ -79,7 +79,7 @@ pub(super) fn observe(cx: &Ctx) -> TokenStream {
         /// state afterwards is bit-for-bit the state after `step(y)`. Never allocates,
         /// never panics.
         #[inline]
-        #[deny(clippy::indexing_slicing, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+        #strict
         pub fn observe(&mut self, y: #f, u: #f) {
             if !y.is_finite() {
                 self.__skip();
