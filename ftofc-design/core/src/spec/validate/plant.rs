@@ -129,26 +129,13 @@ fn disturbance(cx: &Ctx, d: &Option<toml::Value>) -> Result<DisturbanceSpec> {
             }
         },
         Some(toml::Value::Table(t)) => {
-            let kind = match t.get("kind") {
-                None => return cx.err("plant.disturbance.kind", "is required in a table disturbance; known kinds: sine ({ kind = \"sine\", amplitude, frequency, phase })"),
-                Some(toml::Value::String(k)) => k.as_str(),
-                Some(other) => return cx.err("plant.disturbance.kind", format!("must be a string, got {}; known kinds: sine", other.type_str())),
-            };
+            const DIST: &str = "plant.disturbance";
+            let kind = table_kind(cx, t, DIST, "is required in a table disturbance; known kinds: sine ({ kind = \"sine\", amplitude, frequency, phase })", "sine")?;
             if kind != "sine" {
                 return cx.err("plant.disturbance.kind", format!("unknown kind `{kind}`; a table disturbance is {{ kind = \"sine\", amplitude, frequency, phase }}"));
             }
-            for key in t.keys() {
-                if !["kind", "amplitude", "frequency", "phase"].contains(&key.as_str()) {
-                    return cx.err("plant.disturbance", format!("unknown key `{key}` for kind = \"sine\""));
-                }
-            }
-            let get = |k: &str, default: Option<f64>| -> Result<f64> {
-                match (t.get(k), default) {
-                    (Some(v), _) => cx.number(&format!("plant.disturbance.{k}"), v),
-                    (None, Some(d)) => Ok(d),
-                    (None, None) => cx.err(format!("plant.disturbance.{k}"), "is required for kind = \"sine\""),
-                }
-            };
+            only_keys(cx, t, DIST, kind, &["kind", "amplitude", "frequency", "phase"])?;
+            let get = |k: &str, default: Option<f64>| table_number(cx, t, DIST, kind, k, default);
             let amplitude = cx.bounded("plant.disturbance.amplitude", get("amplitude", None)?, MAX_GAIN)?.value;
             let frequency = cx.non_negative("plant.disturbance.frequency", get("frequency", None)?, MAX_POLE)?.value;
             let phase = cx.bounded("plant.disturbance.phase", get("phase", Some(0.0))?, 1e6)?.value;
@@ -164,25 +151,13 @@ fn noise(cx: &Ctx, n: &Option<toml::Value>, dt: f64) -> Result<Option<NoiseSpec>
     Ok(match n {
         None => None,
         Some(toml::Value::Table(t)) => {
-            let kind = match t.get("kind") {
-                None => return cx.err("plant.noise.kind", "is required in a noise table; known kinds: band_limited_white"),
-                Some(toml::Value::String(k)) => k.as_str(),
-                Some(other) => return cx.err("plant.noise.kind", format!("must be a string, got {}; known kinds: band_limited_white", other.type_str())),
-            };
+            const NOISE: &str = "plant.noise";
+            let kind = table_kind(cx, t, NOISE, "is required in a noise table; known kinds: band_limited_white", "band_limited_white")?;
             if kind != "band_limited_white" {
                 return cx.err("plant.noise.kind", format!("unknown kind `{kind}`; known: band_limited_white"));
             }
-            for key in t.keys() {
-                if !["kind", "power", "sample_time", "seed"].contains(&key.as_str()) {
-                    return cx.err("plant.noise", format!("unknown key `{key}` for kind = \"band_limited_white\""));
-                }
-            }
-            let num = |k: &str| -> Result<f64> {
-                match t.get(k) {
-                    Some(v) => cx.number(&format!("plant.noise.{k}"), v),
-                    None => cx.err(format!("plant.noise.{k}"), "is required for kind = \"band_limited_white\""),
-                }
-            };
+            only_keys(cx, t, NOISE, kind, &["kind", "power", "sample_time", "seed"])?;
+            let num = |k: &str| table_number(cx, t, NOISE, kind, k, None);
             let power = cx.non_negative("plant.noise.power", num("power")?, MAX_GAIN)?.value;
             let sample_time = cx.positive("plant.noise.sample_time", num("sample_time")?, MAX_TIME)?.value;
             if sample_time < dt {
@@ -197,4 +172,56 @@ fn noise(cx: &Ctx, n: &Option<toml::Value>, dt: f64) -> Result<Option<NoiseSpec>
         }
         Some(other) => return cx.err("plant.noise", format!("must be a table {{ kind = \"band_limited_white\", power, sample_time, seed }}, got {}", other.type_str())),
     })
+}
+
+/// The `kind` entry of the table `t` at `field`: `missing` is the rule when it is absent,
+/// `known` lists the kinds when it is not a string.
+fn table_kind<'t>(
+    cx: &Ctx,
+    t: &'t toml::Table,
+    field: &str,
+    missing: &str,
+    known: &str,
+) -> Result<&'t str> {
+    match t.get("kind") {
+        None => cx.err(format!("{field}.kind"), missing),
+        Some(toml::Value::String(k)) => Ok(k.as_str()),
+        Some(other) => cx.err(
+            format!("{field}.kind"),
+            format!(
+                "must be a string, got {}; known kinds: {known}",
+                other.type_str()
+            ),
+        ),
+    }
+}
+
+/// Refuses a key of the `kind` table `t` at `field` that is not one of `keys`.
+fn only_keys(cx: &Ctx, t: &toml::Table, field: &str, kind: &str, keys: &[&str]) -> Result<()> {
+    for key in t.keys() {
+        if !keys.contains(&key.as_str()) {
+            return cx.err(field, format!("unknown key `{key}` for kind = \"{kind}\""));
+        }
+    }
+    Ok(())
+}
+
+/// Entry `k` of the `kind` table `t` at `field` as a number; `default` when it is absent
+/// (`None`: the entry is required).
+fn table_number(
+    cx: &Ctx,
+    t: &toml::Table,
+    field: &str,
+    kind: &str,
+    k: &str,
+    default: Option<f64>,
+) -> Result<f64> {
+    match (t.get(k), default) {
+        (Some(v), _) => cx.number(&format!("{field}.{k}"), v),
+        (None, Some(d)) => Ok(d),
+        (None, None) => cx.err(
+            format!("{field}.{k}"),
+            format!("is required for kind = \"{kind}\""),
+        ),
+    }
 }
