@@ -13,16 +13,21 @@
 use ftofc_faer_blas as _;
 
 pub mod balance;
+mod controller;
+mod dense;
 pub mod dyadic;
 pub mod exact;
-mod lyap;
 mod lyapeq;
+mod observer;
 pub(crate) mod sdp;
+mod search;
 pub mod theta;
+mod types;
+mod verify;
 
-pub use lyap::{
-    companion_controller, companion_observer, controller_certificate, observer_certificate,
-    verify_controller, verify_observer, CertOptions, CertSearch, ControllerCertificate,
-    ObserverCertificate, SolverOutcome,
-};
+pub use controller::{controller_certificate, verify_controller};
+pub use observer::{observer_certificate, verify_observer};
 pub use theta::{error_functional, theta_bound, ThetaBound};
+pub use types::{
+    CertOptions, CertSearch, ControllerCertificate, ObserverCertificate, SolverOutcome,
+};

@@ -5,7 +5,7 @@
 //! saturation (`g = L`). Its eigenvalues are `1 + dt lambda` for the eigenvalues `lambda` of
 //! `A - g c^T`, which is how they are computed (more accurate than forming `I + dt F`).
 
-use crate::eig::EigError;
+use crate::eig::{companion_matrix, to_rows, CompanionForm, EigError};
 use crate::gains::gains_from_polynomials;
 
 /// Number of uniformly spaced times in `[0, T_o]` at which the frozen matrix is checked.
@@ -31,37 +31,26 @@ impl Discretization {
     }
 }
 
-/// `A - g c^T`: first column `-g`, ones on the super-diagonal.
+/// `A - g c^T` row by row: [`companion_matrix`] of `g` in [`CompanionForm::FirstColumn`] (first
+/// column `-g`, ones on the super-diagonal).
 pub fn observer_matrix(g: &[f64]) -> Vec<Vec<f64>> {
-    let n = g.len();
-    (0..n)
-        .map(|i| {
-            (0..n)
-                .map(|j| {
-                    if j == 0 {
-                        -g[i]
-                    } else if j == i + 1 {
-                        1.0
-                    } else {
-                        0.0
-                    }
-                })
-                .collect()
-        })
-        .collect()
+    to_rows(companion_matrix(g, CompanionForm::FirstColumn).as_ref())
 }
 
 /// Spectral radius of `I + dt (A - g c^T)`. nalgebra's Schur (`complex_eigenvalues`) is used here
 /// because it is about 10x faster than faer's general eigen-solver at these sizes (9x9: 13 us vs
 /// 120 us, measured with `cargo run --release -p ftofc-design-core --example prof`), and this runs
-/// for every frozen matrix; the reported eigenvalues of `A_o` and `C_a` come from faer.
+/// for every frozen matrix; the reported eigenvalues of `A_o` and `C_a` come from faer. nalgebra
+/// is an implementation detail of this one function (the matrix is built as faer's, like every
+/// other dense matrix in core, and copied in): its Schur iteration fixes the bits of the
+/// reported `max_spectral_radius`.
 fn euler_radius(g: &[f64], dt: f64) -> Result<f64, EigError> {
     let n = g.len();
     if g.iter().any(|v| !v.is_finite()) {
         return Err(EigError::NoConvergence(n));
     }
-    let rows = observer_matrix(g);
-    let m = nalgebra::DMatrix::from_fn(n, n, |i, j| rows[i][j]);
+    let a = companion_matrix(g, CompanionForm::FirstColumn);
+    let m = nalgebra::DMatrix::from_fn(n, n, |i, j| a[(i, j)]);
     let ev = m.complex_eigenvalues();
     let r = ev
         .iter()

@@ -5,7 +5,7 @@
 //! `eps^(1/k)` relative to its size, so the agreement tolerance follows from the exact
 //! multiplicity (see [`agreement_tolerance`]).
 
-use faer::Mat;
+use faer::{Mat, MatRef};
 
 /// An eigenvalue `(re, im)`.
 pub type Eigenvalue = [f64; 2];
@@ -21,16 +21,28 @@ pub enum EigError {
 }
 
 /// Eigenvalues of a dense real matrix given row by row, sorted by decreasing real part then
-/// decreasing imaginary part.
+/// decreasing imaginary part (the row-by-row form of [`eigenvalues_of`]).
 pub fn eigenvalues(rows: &[Vec<f64>]) -> Result<Vec<Eigenvalue>, EigError> {
     let n = rows.len();
+    eigenvalues_of(Mat::<f64>::from_fn(n, n, |i, j| rows[i][j]).as_ref())
+}
+
+/// Eigenvalues of a square matrix, sorted by decreasing real part then decreasing imaginary
+/// part.
+///
+/// ```
+/// use ftofc_design_core::eig::{companion_matrix, eigenvalues_of, CompanionForm};
+/// let ev = eigenvalues_of(companion_matrix(&[2.0, 3.0], CompanionForm::LastRow).as_ref()).unwrap();
+/// assert!((ev[0][0] + 1.0).abs() < 1e-12 && (ev[1][0] + 2.0).abs() < 1e-12);
+/// ```
+pub fn eigenvalues_of(m: MatRef<'_, f64>) -> Result<Vec<Eigenvalue>, EigError> {
+    let n = m.nrows();
     if n == 0 {
         return Ok(Vec::new());
     }
-    if rows.iter().flatten().any(|v| !v.is_finite()) {
+    if (0..n).any(|j| m.col(j).iter().any(|v| !v.is_finite())) {
         return Err(EigError::NoConvergence(n));
     }
-    let m = Mat::<f64>::from_fn(n, n, |i, j| rows[i][j]);
     let ev = m.eigenvalues().map_err(|_| EigError::NoConvergence(n))?;
     let mut out: Vec<Eigenvalue> = ev.iter().map(|z| [z.re, z.im]).collect();
     if out.iter().flatten().any(|v| !v.is_finite()) {
@@ -40,26 +52,48 @@ pub fn eigenvalues(rows: &[Vec<f64>]) -> Result<Vec<Eigenvalue>, EigError> {
     Ok(out)
 }
 
-/// Companion matrix whose characteristic polynomial is the monic
-/// `s^n + c[n-1] s^{n-1} + ... + c[0]` (`c` ascending, without the leading 1): ones on the
-/// super-diagonal, last row `-c`.
-pub fn companion(c: &[f64]) -> Vec<Vec<f64>> {
+/// Where a companion matrix holds its coefficients; both forms have ones on the
+/// super-diagonal and the characteristic polynomial `s^n + c[n-1] s^{n-1} + ... + c[0]` (for
+/// [`CompanionForm::FirstColumn`] with `c` read from the top: `c[0]` is the `s^{n-1}`
+/// coefficient).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CompanionForm {
+    /// Last row `-c` (`c` ascending, without the leading 1): the sliding surface's `C_a`.
+    LastRow,
+    /// First column `-c`: the observer's error matrix `A_o = A - L c^T` (`A` the shift matrix,
+    /// `c = e_1`).
+    FirstColumn,
+}
+
+/// The companion matrix of `c` in the given form (the one builder in core).
+///
+/// ```
+/// use ftofc_design_core::eig::{companion_matrix, CompanionForm};
+/// let c = companion_matrix(&[6.0, 11.0, 6.0], CompanionForm::LastRow);
+/// assert_eq!((c[(0, 1)], c[(2, 0)], c[(2, 2)]), (1.0, -6.0, -6.0));
+/// let o = companion_matrix(&[6.0, 11.0, 6.0], CompanionForm::FirstColumn);
+/// assert_eq!((o[(0, 1)], o[(1, 0)], o[(2, 0)]), (1.0, -11.0, -6.0));
+/// ```
+pub fn companion_matrix(c: &[f64], form: CompanionForm) -> Mat<f64> {
     let n = c.len();
-    (0..n)
-        .map(|i| {
-            (0..n)
-                .map(|j| {
-                    if i + 1 == n {
-                        -c[j]
-                    } else if j == i + 1 {
-                        1.0
-                    } else {
-                        0.0
-                    }
-                })
-                .collect()
-        })
+    Mat::from_fn(n, n, |i, j| match form {
+        CompanionForm::LastRow if i + 1 == n => -c[j],
+        CompanionForm::FirstColumn if j == 0 => -c[i],
+        _ if j == i + 1 => 1.0,
+        _ => 0.0,
+    })
+}
+
+/// The rows of a matrix (the report's row-by-row form).
+pub fn to_rows(m: MatRef<'_, f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
         .collect()
+}
+
+/// [`companion_matrix`] in [`CompanionForm::LastRow`], row by row (for [`eigenvalues`]).
+pub fn companion(c: &[f64]) -> Vec<Vec<f64>> {
+    to_rows(companion_matrix(c, CompanionForm::LastRow).as_ref())
 }
 
 /// Formats eigenvalues as `re`, or `re +imi` for complex ones, with `digits` decimals, joined by

@@ -26,13 +26,14 @@
 //! (always asymptotically, `limsup |E| <= bound`); `theta` passes when `theta > bound`.
 
 use super::balance;
+use super::dense::{cholesky, lower_inverse, matmul, matvec, spd_inverse, transpose};
 use super::dyadic::{ceil_bits, truncate_bits, DyadicMat};
 use super::exact::{int, ratio_to_f64, rational, rational_upper};
-use super::lyap::{
-    companion_observer, decay_upper, round_grid, CertOptions, CertSearch, SolverOutcome,
-};
 use super::lyapeq;
+use super::observer::{decay_upper, observer_companion};
 use super::sdp::{self, Block, LmiProblem};
+use super::types::{CertOptions, CertSearch, SolverOutcome};
+use super::verify::round_grid;
 use clarabel::solver::SolverStatus;
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -179,24 +180,24 @@ impl Setup {
     fn whitened(&self, lambda: f64) -> Option<(Setup, Vec<f64>, f64)> {
         let n = self.n;
         let x = self.ellipsoid(lambda, 1e-6)?;
-        let l = lyapeq::cholesky(&x, n)?;
+        let l = cholesky(&x, n)?;
         // c scaled by 1 / sqrt(gamma_0) so that the SDP's gamma is about 1
         let g0 = self.gamma(&x);
         if !(g0.is_finite() && g0 > 0.0) {
             return None;
         }
         let cs = 1.0 / g0.sqrt();
-        let li = lyapeq::lower_inverse(&l, n);
-        let lt = lyapeq::transpose(&l, n);
+        let li = lower_inverse(&l, n);
+        let lt = transpose(&l, n);
         let w = Setup {
             n,
             k: self.k.clone(),
-            ab: lyapeq::matmul(&lyapeq::matmul(&li, &self.ab, n), &l, n),
-            bb: lyapeq::matvec(&li, &self.bb, n),
+            ab: matmul(&matmul(&li, &self.ab, n), &l, n),
+            bb: matvec(&li, &self.bb, n),
             cbs: self
                 .cbs
                 .iter()
-                .map(|c| lyapeq::matvec(&lt, c, n).iter().map(|v| v * cs).collect())
+                .map(|c| matvec(&lt, c, n).iter().map(|v| v * cs).collect())
                 .collect(),
         };
         Some((w, l, g0))
@@ -368,8 +369,8 @@ fn lyapunov_ellipsoid(s: &Setup, cs: &ExactCs, lambda: f64) -> Option<f64> {
     let n = s.n;
     [1e-6, 1e-3].iter().find_map(|&eps| {
         let x = s.ellipsoid(lambda, eps)?;
-        let l = lyapeq::cholesky(&x, n)?;
-        let pb = lyapeq::spd_inverse(&l, n);
+        let l = cholesky(&x, n)?;
+        let pb = spd_inverse(&l, n);
         verify_rounded(s, cs, lambda, &pb, s.gamma(&x))
     })
 }
@@ -425,7 +426,7 @@ pub fn theta_bound(
             return fail(format!("observer.sigma_S must be finite and > 0, got {s}"));
         }
     }
-    let ao = companion_observer(l);
+    let ao = observer_companion(l);
     let beta = decay_upper(&ao, n);
     if !(beta.is_finite() && beta > 0.0) {
         return fail("A_o is not Hurwitz: no invariant ellipsoid".into());
@@ -444,7 +445,7 @@ pub fn theta_bound(
     let eval = |lam: f64| {
         setup
             .ellipsoid(lam, 0.0)
-            .filter(|x| lyapeq::cholesky(x, n).is_some())
+            .filter(|x| cholesky(x, n).is_some())
             .map(|x| setup.gamma(&x))
             .filter(|g| g.is_finite())
             .unwrap_or(f64::INFINITY)
@@ -496,15 +497,10 @@ exact rational LDL^T",
             Some((w, l, g0)) => {
                 // P_b = L^{-T} P_w L^{-1}, gamma = g0 gamma_w
                 let (ans, out) = solve_fixed(&w, lam, opts.margin_min);
-                let li = lyapeq::lower_inverse(&l, n);
-                let lit = lyapeq::transpose(&li, n);
+                let li = lower_inverse(&l, n);
+                let lit = transpose(&li, n);
                 let back = ans.as_ref().map(|(pw, _)| (li.clone(), pw.clone()));
-                let ans = ans.map(|(pw, g)| {
-                    (
-                        lyapeq::matmul(&lyapeq::matmul(&lit, &pw, n), &li, n),
-                        g * g0,
-                    )
-                });
+                let ans = ans.map(|(pw, g)| (matmul(&matmul(&lit, &pw, n), &li, n), g * g0));
                 (ans, out, back)
             }
             None => {
