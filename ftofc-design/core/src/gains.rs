@@ -227,42 +227,31 @@ impl<I: Int> Scaled<I> {
             .collect()
     }
 
-    fn ratio_polys(&self) -> Vec<Poly> {
-        self.ratios
-            .iter()
+    /// Each `q_i` of `qs` as `T_o^{-e(i)} q_i(x/2)`, a rational polynomial in `x`.
+    fn t_polys(&self, qs: &[Vec<I>], e: impl Fn(usize) -> usize) -> Vec<Poly> {
+        qs.iter()
             .enumerate()
-            .map(|(r, q)| {
-                let (num, den) = self.t_power(r);
+            .map(|(i, q)| {
+                let (num, den) = self.t_power(e(i));
                 x_poly(q, &num, &den)
             })
             .collect()
+    }
+
+    fn ratio_polys(&self) -> Vec<Poly> {
+        self.t_polys(&self.ratios, |r| r)
     }
 
     fn n_polys(&self) -> Vec<Vec<Poly>> {
         self.n_matrix
             .iter()
             .enumerate()
-            .map(|(i, row)| {
-                row.iter()
-                    .enumerate()
-                    .map(|(j, q)| {
-                        let (num, den) = self.t_power(i.saturating_sub(j));
-                        x_poly(q, &num, &den)
-                    })
-                    .collect()
-            })
+            .map(|(i, row)| self.t_polys(row, |j| i.saturating_sub(j)))
             .collect()
     }
 
     fn w_polys(&self) -> Vec<Poly> {
-        self.w_vector
-            .iter()
-            .enumerate()
-            .map(|(i, q)| {
-                let (num, den) = self.t_power(i + 1);
-                x_poly(q, &num, &den)
-            })
-            .collect()
+        self.t_polys(&self.w_vector, |i| i + 1)
     }
 
     /// The integer identities (see [`GainDerivation::verify`]); `None` on `i128` overflow.

@@ -5,7 +5,7 @@
 //! the test is an `L D L^T` elimination in rationals (equivalently Sylvester's criterion: all
 //! pivots are ratios of consecutive leading minors), positive definite iff every pivot is > 0.
 
-use num_bigint::BigInt;
+use crate::rational::to_f64;
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 
@@ -150,38 +150,19 @@ impl RatMat {
 
     /// Entries as `f64` (nearest), row-major.
     pub fn to_f64(&self) -> Vec<f64> {
-        self.a.iter().map(ratio_to_f64).collect()
+        self.a.iter().map(to_f64).collect()
     }
 }
 
-/// The nearest-ish `f64` of a rational (via numerator and denominator; enough for reporting).
-pub fn ratio_to_f64(x: &BigRational) -> f64 {
-    use num_traits::ToPrimitive;
-    let (n, d) = (x.numer(), x.denom());
-    match (n.to_f64(), d.to_f64()) {
-        (Some(a), Some(b)) if a.is_finite() && b.is_finite() && b != 0.0 => a / b,
-        _ => {
-            // scale both down by a common power of two to stay in range
-            let shift = n.bits().max(d.bits()).saturating_sub(1000);
-            let a = (n >> shift).to_f64().unwrap_or(0.0);
-            let b = (d >> shift).to_f64().unwrap_or(1.0);
-            if b == 0.0 {
-                0.0
-            } else {
-                a / b
-            }
-        }
-    }
-}
-
-/// An integer as a rational.
-pub fn int(x: i64) -> BigRational {
-    BigRational::from_integer(BigInt::from(x))
+/// [`rational_upper`] as an `f64` (exact: the bound is itself an `f64`).
+pub fn upper_f64(x: f64) -> Option<f64> {
+    rational_upper(x).map(|r| to_f64(&r))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rational::{q_frac, q_int};
 
     #[test]
     fn known_definite_and_indefinite_matrices() {
@@ -205,11 +186,11 @@ mod tests {
     #[test]
     fn pivots_are_ratios_of_leading_minors() {
         // Hilbert 3x3: leading minors 1, 1/12, 1/2160; pivots 1, 1/12, 1/180.
-        let h = |i: usize, j: usize| BigRational::new(BigInt::from(1), BigInt::from(i + j + 1));
+        let h = |i: usize, j: usize| q_frac(1, (i + j + 1) as i64);
         let a = (0..9).map(|k| h(k / 3, k % 3)).collect();
         let m = RatMat { n: 3, a };
         let p = m.ldlt_pivots();
-        assert_eq!(p[0], int(1));
+        assert_eq!(p[0], q_int(1));
         assert_eq!(p[1], BigRational::new(1.into(), 12.into()));
         assert_eq!(p[2], BigRational::new(1.into(), 180.into()));
         // a tiny exact perturbation that makes it indefinite is caught
@@ -224,6 +205,6 @@ mod tests {
         let x = e / (1.0 + e);
         let r = rational_upper(x).unwrap();
         assert!(r > rational(x).unwrap());
-        assert!((ratio_to_f64(&r) - x).abs() < 1e-11);
+        assert!((to_f64(&r) - x).abs() < 1e-11);
     }
 }

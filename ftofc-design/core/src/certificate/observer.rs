@@ -3,7 +3,7 @@
 
 use super::balance;
 use super::dense::{row_major, rows};
-use super::exact::{ratio_to_f64, rational_upper};
+use super::exact::upper_f64;
 use super::search::{decay_feasible, method_name, search, Goal, METHOD_SDP};
 use super::types::{CertOptions, ObserverCertificate, SolverOutcome};
 use super::verify::{verify_reported, Ineq};
@@ -60,9 +60,7 @@ pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> Obser
         };
     }
     let a = observer_companion(l);
-    let beta_up = rational_upper(beta_o)
-        .map(|r| ratio_to_f64(&r))
-        .unwrap_or(beta_o);
+    let beta_up = upper_f64(beta_o).unwrap_or(beta_o);
     let at = |beta: f64| {
         search(
             &[Ineq {

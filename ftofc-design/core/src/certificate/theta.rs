@@ -28,12 +28,13 @@
 use super::balance;
 use super::dense::{cholesky, lower_inverse, matmul, matvec, spd_inverse, transpose};
 use super::dyadic::{ceil_bits, truncate_bits, DyadicMat};
-use super::exact::{int, ratio_to_f64, rational, rational_upper};
+use super::exact::{rational, upper_f64};
 use super::lyapeq;
 use super::observer::{decay_upper, observer_companion};
 use super::sdp::{self, Block, LmiProblem};
 use super::types::{CertOptions, CertSearch, SolverOutcome};
 use super::verify::round_grid;
+use crate::rational::q_int;
 use clarabel::solver::SolverStatus;
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -110,7 +111,7 @@ fn exact_balanced_cs(a: &[f64], k2: f64, rhos: &[f64], k: &[i32]) -> Option<Exac
     let aq = a.iter().map(|&x| rational(x)).collect::<Option<Vec<_>>>()?;
     rhos.iter()
         .map(|&rho| {
-            let c = error_functional_in(&aq, rational(k2)?, rational(rho)?, int(0), int(1));
+            let c = error_functional_in(&aq, rational(k2)?, rational(rho)?, q_int(0), q_int(1));
             c.iter()
                 .zip(k)
                 .map(|(ci, &ki)| dyadic_parts(ci).map(|(m, e)| (m, e + i64::from(ki))))
@@ -431,9 +432,7 @@ pub fn theta_bound(
     if !(beta.is_finite() && beta > 0.0) {
         return fail("A_o is not Hurwitz: no invariant ellipsoid".into());
     }
-    let rho_up = rational_upper(rho_max)
-        .map(|r| ratio_to_f64(&r))
-        .unwrap_or(rho_max);
+    let rho_up = upper_f64(rho_max).unwrap_or(rho_max);
     let rhos = [0.0, rho_up];
     let cs: Vec<Vec<f64>> = rhos.iter().map(|&r| error_functional(a, k2, r)).collect();
     let setup = Setup::new(&ao, &cs, n);
@@ -575,6 +574,7 @@ const GOLDEN_STEPS: usize = 16;
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rational::to_f64;
 
     fn q(x: f64) -> BigRational {
         rational(x).unwrap()
@@ -605,7 +605,7 @@ mod tests {
         let cf = error_functional(&a, k2, rho);
         let exact_c1 = q(a[0]) + (q(rho) + q(k2)) * q(a[1]);
         assert_ne!(q(cf[1]), exact_c1);
-        assert!((ratio_to_f64(&exact_c1) - cf[1]).abs() < 1e-15);
+        assert!((to_f64(&exact_c1) - cf[1]).abs() < 1e-15);
     }
 
     #[test]

@@ -10,7 +10,7 @@
 use super::balance;
 use super::dense::{cholesky, flat, max_eig, min_eig, spd_inverse};
 use super::dyadic::{ceil_bits, truncate_bits, DyadicMat};
-use super::exact::{ratio_to_f64, rational_upper};
+use super::exact::upper_f64;
 
 /// One LMI `-(A^T P + P A + s P) - t I >= 0`, with `A` exact and `s` a rational upper bound
 /// (applied to `P >= I`, a larger `s` only makes the inequality stronger).
@@ -20,15 +20,13 @@ pub(crate) struct Ineq {
 }
 
 /// A rational (dyadic) upper bound of a shift `s`: `s` itself when it is exactly 0, else
-/// [`rational_upper`] rounded up to 24 significant bits (small integers for the exact check).
+/// [`super::exact::rational_upper`] rounded up to 24 significant bits (small integers for the exact check).
 pub(crate) fn shift_upper(s: f64) -> f64 {
     if s == 0.0 {
         return 0.0;
     }
-    let u = rational_upper(s)
-        .map(|r| ratio_to_f64(&r))
-        .unwrap_or(f64::NAN);
-    // ratio_to_f64 of a dyadic f64 is exact; ceil keeps it >= s
+    let u = upper_f64(s).unwrap_or(f64::NAN);
+    // to_f64 of a dyadic f64 is exact; ceil keeps it >= s
     ceil_bits(u, 24)
 }
 
