@@ -440,37 +440,7 @@ pub fn theta_bound(
     let Some(exact_cs) = exact_balanced_cs(a, k2, &rhos, &setup.k) else {
         return fail("a, k2 and rho_max must be finite".into());
     };
-    // Golden-section search on lambda in (0, 2 beta) with the minimal ellipsoid per lambda.
-    let eval = |lam: f64| {
-        setup
-            .ellipsoid(lam, 0.0)
-            .filter(|x| cholesky(x, n).is_some())
-            .map(|x| setup.gamma(&x))
-            .filter(|g| g.is_finite())
-            .unwrap_or(f64::INFINITY)
-    };
-    let (mut lo, mut hi) = (0.02 * beta, 1.98 * beta);
-    let phi = 0.5 * (5f64.sqrt() - 1.0);
-    let mut x1 = hi - phi * (hi - lo);
-    let mut x2 = lo + phi * (hi - lo);
-    let (mut f1, mut f2) = (eval(x1), eval(x2));
-    for _ in 0..GOLDEN_STEPS {
-        if f1 <= f2 {
-            hi = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = hi - phi * (hi - lo);
-            f1 = eval(x1);
-        } else {
-            lo = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = lo + phi * (hi - lo);
-            f2 = eval(x2);
-        }
-    }
-    // a short dyadic lambda keeps the exact check small (any lambda in (0, 2 beta) is valid)
-    let lam = truncate_bits(if f1 <= f2 { x1 } else { x2 }, 20);
+    let lam = golden_lambda(&setup, beta);
     let lyap_method = format!(
         "invariant ellipsoid P = X^-1, (A_o + lambda/2 I) X + X (A_o + lambda/2 I)^T = -(b b^T / lambda + w I) \
 (Lyapunov equation in balanced coordinates, the minimal ellipsoid for this lambda), lambda by \
@@ -490,48 +460,23 @@ exact rational LDL^T",
         verified = lyapunov_ellipsoid(&setup, &exact_cs, lam);
     }
     if verified.is_none() {
-        // `back`: `(L^{-1}, P_w)`, to map the whitened answer back exactly when the
-        // floating-point map back (ill-conditioned at large p) loses the margin.
-        let (ans, out, back) = match setup.whitened(lam) {
-            Some((w, l, g0)) => {
-                // P_b = L^{-T} P_w L^{-1}, gamma = g0 gamma_w
-                let (ans, out) = solve_fixed(&w, lam, opts.margin_min);
-                let li = lower_inverse(&l, n);
-                let lit = transpose(&li, n);
-                let back = ans.as_ref().map(|(pw, _)| (li.clone(), pw.clone()));
-                let ans = ans.map(|(pw, g)| (matmul(&matmul(&lit, &pw, n), &li, n), g * g0));
-                (ans, out, back)
-            }
-            None => {
-                let (ans, out) = solve_fixed(&setup, lam, opts.margin_min);
-                (ans, out, None)
-            }
-        };
+        let (out, res) = sdp_ellipsoid(&setup, &exact_cs, lam, opts);
         solver = out;
         method = if opts.search == CertSearch::LyapunovFirst {
             format!("{sdp_method} (the Lyapunov-equation ellipsoid was not verified)")
         } else {
             sdp_method
         };
-        let Some((pb, g)) = ans else {
-            return ThetaBound {
-                solver,
-                method,
-                lambda: Some(lam),
-                ..fail("no invariant ellipsoid found by the solver".into())
-            };
-        };
-        verified = verify_rounded(&setup, &exact_cs, lam, &pb, g).or_else(|| {
-            let (li, pw) = back.as_ref()?;
-            verify(&setup, &exact_cs, lam, &exact_congruence(li, pw, n)?, g)
-        });
-        if verified.is_none() {
-            return ThetaBound {
-                solver,
-                method,
-                lambda: Some(lam),
-                ..fail("solver claimed, not verified: the exact re-check failed".into())
-            };
+        match res {
+            Ok(g) => verified = Some(g),
+            Err(why) => {
+                return ThetaBound {
+                    solver,
+                    method,
+                    lambda: Some(lam),
+                    ..fail(why.into())
+                }
+            }
         }
     }
     let Some(g) = verified else {
@@ -563,6 +508,80 @@ exact rational LDL^T",
         solver,
         detail,
     }
+}
+
+/// The `lambda` of the smallest Lyapunov-equation ellipsoid: golden-section search in
+/// `(0, 2 beta)`, truncated to a short dyadic (any `lambda` in the range is valid, a short one
+/// keeps the exact check small).
+fn golden_lambda(setup: &Setup, beta: f64) -> f64 {
+    let n = setup.n;
+    let eval = |lam: f64| {
+        setup
+            .ellipsoid(lam, 0.0)
+            .filter(|x| cholesky(x, n).is_some())
+            .map(|x| setup.gamma(&x))
+            .filter(|g| g.is_finite())
+            .unwrap_or(f64::INFINITY)
+    };
+    let (mut lo, mut hi) = (0.02 * beta, 1.98 * beta);
+    let phi = 0.5 * (5f64.sqrt() - 1.0);
+    let mut x1 = hi - phi * (hi - lo);
+    let mut x2 = lo + phi * (hi - lo);
+    let (mut f1, mut f2) = (eval(x1), eval(x2));
+    for _ in 0..GOLDEN_STEPS {
+        if f1 <= f2 {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = hi - phi * (hi - lo);
+            f1 = eval(x1);
+        } else {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = lo + phi * (hi - lo);
+            f2 = eval(x2);
+        }
+    }
+    truncate_bits(if f1 <= f2 { x1 } else { x2 }, 20)
+}
+
+/// Clarabel's ellipsoid at `lambda` (preconditioned by the Lyapunov-equation ellipsoid when
+/// there is one), exactly verified: the solver's answer and the verified `gamma`, or why there
+/// is none (the solver found none, or its answer failed the exact re-check).
+fn sdp_ellipsoid(
+    setup: &Setup,
+    exact_cs: &ExactCs,
+    lam: f64,
+    opts: &CertOptions,
+) -> (SolverOutcome, Result<f64, &'static str>) {
+    let n = setup.n;
+    // `back`: `(L^{-1}, P_w)`, to map the whitened answer back exactly when the
+    // floating-point map back (ill-conditioned at large p) loses the margin.
+    let (ans, out, back) = match setup.whitened(lam) {
+        Some((w, l, g0)) => {
+            // P_b = L^{-T} P_w L^{-1}, gamma = g0 gamma_w
+            let (ans, out) = solve_fixed(&w, lam, opts.margin_min);
+            let li = lower_inverse(&l, n);
+            let lit = transpose(&li, n);
+            let back = ans.as_ref().map(|(pw, _)| (li.clone(), pw.clone()));
+            let ans = ans.map(|(pw, g)| (matmul(&matmul(&lit, &pw, n), &li, n), g * g0));
+            (ans, out, back)
+        }
+        None => {
+            let (ans, out) = solve_fixed(setup, lam, opts.margin_min);
+            (ans, out, None)
+        }
+    };
+    let Some((pb, g)) = ans else {
+        return (out, Err("no invariant ellipsoid found by the solver"));
+    };
+    let verified = verify_rounded(setup, exact_cs, lam, &pb, g).or_else(|| {
+        let (li, pw) = back.as_ref()?;
+        verify(setup, exact_cs, lam, &exact_congruence(li, pw, n)?, g)
+    });
+    let res = verified.ok_or("solver claimed, not verified: the exact re-check failed");
+    (out, res)
 }
 
 /// Relative strictness margin of the ellipsoid LMI in the SDP (times `lambda`).
