@@ -6,25 +6,28 @@
 //! powers of two both maps are exact in floating point, so the exact re-check sees precisely
 //! the transformed solver output.
 
-/// Balances a row-major `n x n` matrix (Parlett-Reinsch iteration, 1-norms, radix 2).
+use faer::Mat;
+
+/// Balances a square matrix (Parlett-Reinsch iteration, 1-norms, radix 2).
 /// Returns the exponents `k_i` of `D = diag(2^k_i)`.
 ///
 /// ```
 /// use ftofc_design_core::certificate::balance::{balance, apply};
 /// // companion of (s + 100)^2: [[0, 1], [-10000, -200]]
-/// let a = [0.0, 1.0, -1.0e4, -200.0];
-/// let k = balance(&a, 2);
-/// let b = apply(&a, 2, &k);
-/// assert!(b.iter().all(|x| x.abs() <= 256.0));
+/// let a = faer::mat![[0.0, 1.0], [-1.0e4, -200.0]];
+/// let k = balance(&a);
+/// let b = apply(&a, &k);
+/// assert!((0..2).all(|i| (0..2).all(|j| b[(i, j)].abs() <= 256.0)));
 /// ```
-pub fn balance(a: &[f64], n: usize) -> Vec<i32> {
+pub fn balance(a: &Mat<f64>) -> Vec<i32> {
+    let n = a.nrows();
     let mut k = vec![0i32; n];
-    let mut m = a.to_vec();
+    let mut m = a.clone();
     for _sweep in 0..200 {
         let mut changed = false;
         for i in 0..n {
-            let c: f64 = (0..n).filter(|&j| j != i).map(|j| m[j * n + i].abs()).sum();
-            let r: f64 = (0..n).filter(|&j| j != i).map(|j| m[i * n + j].abs()).sum();
+            let c: f64 = (0..n).filter(|&j| j != i).map(|j| m[(j, i)].abs()).sum();
+            let r: f64 = (0..n).filter(|&j| j != i).map(|j| m[(i, j)].abs()).sum();
             if c == 0.0 || r == 0.0 || !c.is_finite() || !r.is_finite() {
                 continue;
             }
@@ -44,8 +47,8 @@ pub fn balance(a: &[f64], n: usize) -> Vec<i32> {
             if e != 0 && (cc + rr) < 0.95 * (c + r) {
                 let f = 2f64.powi(e);
                 for j in 0..n {
-                    m[j * n + i] *= f;
-                    m[i * n + j] /= f;
+                    m[(j, i)] *= f;
+                    m[(i, j)] /= f;
                 }
                 k[i] += e;
                 changed = true;
@@ -59,22 +62,24 @@ pub fn balance(a: &[f64], n: usize) -> Vec<i32> {
 }
 
 /// `D^{-1} A D` for `D = diag(2^k_i)` (exact).
-pub fn apply(a: &[f64], n: usize, k: &[i32]) -> Vec<f64> {
-    let mut m = a.to_vec();
+pub fn apply(a: &Mat<f64>, k: &[i32]) -> Mat<f64> {
+    let n = a.nrows();
+    let mut m = a.clone();
     for i in 0..n {
         for j in 0..n {
-            m[i * n + j] *= 2f64.powi(k[j] - k[i]);
+            m[(i, j)] *= 2f64.powi(k[j] - k[i]);
         }
     }
     m
 }
 
 /// Maps a certificate for `D^{-1} A D` back: `D^{-1} P_b D^{-1}` (exact).
-pub fn unmap(pb: &[f64], n: usize, k: &[i32]) -> Vec<f64> {
-    let mut m = pb.to_vec();
+pub fn unmap(pb: &Mat<f64>, k: &[i32]) -> Mat<f64> {
+    let n = pb.nrows();
+    let mut m = pb.clone();
     for i in 0..n {
         for j in 0..n {
-            m[i * n + j] *= 2f64.powi(-k[i] - k[j]);
+            m[(i, j)] *= 2f64.powi(-k[i] - k[j]);
         }
     }
     m

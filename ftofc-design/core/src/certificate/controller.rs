@@ -1,11 +1,10 @@
 //! The controller certificate (Theorem 1 / Corollary 1): `P >= I` with
 //! `A_t(rho)^T P + P A_t(rho) <= -alpha I` at `rho = 0` and `rho = rho_max`.
 
-use super::dense::{row_major, rows};
 use super::search::{method_name, search_for, Goal, METHOD_SDP};
 use super::types::{CertOptions, ControllerCertificate, SolverOutcome};
 use super::verify::{verify_reported, Ineq};
-use crate::eig::{companion_matrix, CompanionForm};
+use crate::eig::{companion_matrix, to_rows, CompanionForm};
 
 /// Searches a controller certificate for the sliding surface `a` (`p - 1` coefficients,
 /// `a_1..a_{p-1}`) and the exact `rho_max = e / ((1 + e) T_c)` (1/s). The check is done at
@@ -72,7 +71,7 @@ pub fn controller_certificate(
             .p
             .as_ref()
             .filter(|_| found.claimed)
-            .map(|p| rows(p, d)),
+            .map(|p| to_rows(p.as_ref())),
         alpha: found.margin,
         verified: found.margin.is_some(),
         vacuous: false,
@@ -92,7 +91,7 @@ pub fn controller_certificate(
 /// which the re-check rounds up to a rational (affine in `rho`, so the two ends cover the
 /// range).
 fn controller_ineqs(a: &[f64], rho_max: f64) -> [Ineq; 2] {
-    let c = row_major(&companion_matrix(a, CompanionForm::LastRow));
+    let c = companion_matrix(a, CompanionForm::LastRow);
     [
         Ineq {
             a: c.clone(),

@@ -8,6 +8,7 @@
 //! exponent is a positive factor) is decided by fraction-free `L D L^T` elimination (Bareiss):
 //! its pivots are the leading principal minors, so this is Sylvester's criterion, exactly.
 
+use faer::Mat;
 use num_bigint::BigInt;
 use num_traits::{One, Signed, Zero};
 
@@ -120,15 +121,15 @@ impl DyadicMat {
         Self { n, m, e }
     }
 
-    /// The exact image of a row-major `f64` matrix; `None` when an entry is not finite or the
-    /// length is not `n * n`.
-    pub fn from_f64(a: &[f64], n: usize) -> Option<Self> {
-        if a.len() != n * n {
+    /// The exact image of a square `f64` matrix; `None` when an entry is not finite or the
+    /// matrix is not square.
+    pub fn from_f64(a: &Mat<f64>) -> Option<Self> {
+        let n = a.nrows();
+        if a.ncols() != n {
             return None;
         }
-        let parts = a
-            .iter()
-            .map(|&x| decode(x).map(|(m, e)| (BigInt::from(m), e)))
+        let parts = (0..n * n)
+            .map(|k| decode(a[(k / n, k % n)]).map(|(m, e)| (BigInt::from(m), e)))
             .collect::<Option<Vec<_>>>()?;
         Some(Self::from_parts(n, parts))
     }
@@ -136,11 +137,11 @@ impl DyadicMat {
     /// `diag(d)` exactly.
     pub fn diag(d: &[f64]) -> Option<Self> {
         let n = d.len();
-        let mut a = vec![0.0; n * n];
+        let mut a = Mat::zeros(n, n);
         for (i, x) in d.iter().enumerate() {
-            a[i * n + i] = *x;
+            a[(i, i)] = *x;
         }
-        Self::from_f64(&a, n)
+        Self::from_f64(&a)
     }
 
     /// Entry `(i, j)` as `(mantissa, exponent)`.
@@ -215,20 +216,18 @@ impl DyadicMat {
         (0..n).all(|i| (0..i).all(|j| self.m[i * n + j] == self.m[j * n + i]))
     }
 
-    /// Entries as `f64` (nearest-ish), row-major; for choosing what to verify, never a
-    /// decision.
-    pub fn to_f64(&self) -> Vec<f64> {
+    /// Entries as `f64` (nearest-ish); for choosing what to verify, never a decision.
+    pub fn to_f64(&self) -> Mat<f64> {
         use num_traits::ToPrimitive;
-        self.m
-            .iter()
-            .map(|x| {
-                let bits = x.bits() as i64;
-                let shift = (bits - 60).max(0);
-                let top = (x >> (shift as usize)).to_f64().unwrap_or(0.0);
-                let e = self.e + shift;
-                top * 2f64.powi(e.clamp(-1100, 1100) as i32)
-            })
-            .collect()
+        let n = self.n;
+        Mat::from_fn(n, n, |i, j| {
+            let x = &self.m[i * n + j];
+            let bits = x.bits() as i64;
+            let shift = (bits - 60).max(0);
+            let top = (x >> (shift as usize)).to_f64().unwrap_or(0.0);
+            let e = self.e + shift;
+            top * 2f64.powi(e.clamp(-1100, 1100) as i32)
+        })
     }
 
     /// Exact decision: symmetric and positive definite (Sylvester's criterion by Bareiss
@@ -236,9 +235,9 @@ impl DyadicMat {
     ///
     /// ```
     /// use ftofc_design_core::certificate::dyadic::DyadicMat;
-    /// let a = DyadicMat::from_f64(&[2.0, -1.0, -1.0, 2.0], 2).unwrap();
+    /// let a = DyadicMat::from_f64(&faer::mat![[2.0, -1.0], [-1.0, 2.0]]).unwrap();
     /// assert!(a.is_positive_definite());
-    /// let b = DyadicMat::from_f64(&[1.0, 2.0, 2.0, 1.0], 2).unwrap();
+    /// let b = DyadicMat::from_f64(&faer::mat![[1.0, 2.0], [2.0, 1.0]]).unwrap();
     /// assert!(!b.is_positive_definite());
     /// ```
     pub fn is_positive_definite(&self) -> bool {
@@ -277,6 +276,7 @@ impl DyadicMat {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::certificate::dense::from_row_major;
     use crate::certificate::exact::RatMat;
 
     #[test]
@@ -322,27 +322,28 @@ mod tests {
                     }
                     a[i * n + i] += 0.6 * next().abs() * n as f64;
                 }
-                let d = DyadicMat::from_f64(&a, n).unwrap();
-                let r = RatMat::from_f64(&a, n).unwrap();
+                let d = DyadicMat::from_f64(&from_row_major(&a, n)).unwrap();
+                let r = RatMat::from_f64(&from_row_major(&a, n)).unwrap();
                 assert_eq!(d.is_positive_definite(), r.is_positive_definite(), "{a:?}");
                 agree += 1;
             }
         }
         assert_eq!(agree, 120);
         // Hilbert-like exact edge: [[1, 1/2], [1/2, 1/4]] is singular, not PD.
-        let s = DyadicMat::from_f64(&[1.0, 0.5, 0.5, 0.25], 2).unwrap();
+        let s = DyadicMat::from_f64(&from_row_major(&[1.0, 0.5, 0.5, 0.25], 2)).unwrap();
         assert!(!s.is_positive_definite());
         // a perturbation by one ulp makes it PD
-        let s = DyadicMat::from_f64(&[1.0, 0.5, 0.5, 0.25 + 2f64.powi(-54)], 2).unwrap();
+        let s = DyadicMat::from_f64(&from_row_major(&[1.0, 0.5, 0.5, 0.25 + 2f64.powi(-54)], 2))
+            .unwrap();
         assert!(s.is_positive_definite());
     }
 
     #[test]
     fn products_and_sums_are_exact() {
-        let a = DyadicMat::from_f64(&[0.1, 3.0, -2.5, 1e-20], 2).unwrap();
-        let b = DyadicMat::from_f64(&[7.0, 0.3, 1e10, -1.0], 2).unwrap();
-        let ra = RatMat::from_f64(&[0.1, 3.0, -2.5, 1e-20], 2).unwrap();
-        let rb = RatMat::from_f64(&[7.0, 0.3, 1e10, -1.0], 2).unwrap();
+        let a = DyadicMat::from_f64(&from_row_major(&[0.1, 3.0, -2.5, 1e-20], 2)).unwrap();
+        let b = DyadicMat::from_f64(&from_row_major(&[7.0, 0.3, 1e10, -1.0], 2)).unwrap();
+        let ra = RatMat::from_f64(&from_row_major(&[0.1, 3.0, -2.5, 1e-20], 2)).unwrap();
+        let rb = RatMat::from_f64(&from_row_major(&[7.0, 0.3, 1e10, -1.0], 2)).unwrap();
         let to_rat = |d: &DyadicMat| {
             let a =
                 d.m.iter()

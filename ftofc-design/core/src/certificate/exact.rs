@@ -6,6 +6,7 @@
 //! pivots are ratios of consecutive leading minors), positive definite iff every pivot is > 0.
 
 use crate::rational::to_f64;
+use faer::Mat;
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 
@@ -37,10 +38,17 @@ pub fn rational_upper(x: f64) -> Option<BigRational> {
 }
 
 impl RatMat {
-    /// The exact image of a row-major `f64` matrix; `None` when an entry is not finite.
-    pub fn from_f64(m: &[f64], n: usize) -> Option<Self> {
-        let a = m.iter().map(|&x| rational(x)).collect::<Option<Vec<_>>>()?;
-        (a.len() == n * n).then_some(Self { n, a })
+    /// The exact image of a square `f64` matrix; `None` when an entry is not finite or the
+    /// matrix is not square.
+    pub fn from_f64(m: &Mat<f64>) -> Option<Self> {
+        let n = m.nrows();
+        if m.ncols() != n {
+            return None;
+        }
+        let a = (0..n * n)
+            .map(|k| rational(m[(k / n, k % n)]))
+            .collect::<Option<Vec<_>>>()?;
+        Some(Self { n, a })
     }
 
     /// The identity of order `n`.
@@ -148,9 +156,9 @@ impl RatMat {
         }
     }
 
-    /// Entries as `f64` (nearest), row-major.
-    pub fn to_f64(&self) -> Vec<f64> {
-        self.a.iter().map(to_f64).collect()
+    /// Entries as `f64` (nearest).
+    pub fn to_f64(&self) -> Mat<f64> {
+        Mat::from_fn(self.n, self.n, |i, j| to_f64(&self.a[i * self.n + j]))
     }
 }
 
@@ -162,23 +170,26 @@ pub fn upper_f64(x: f64) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::certificate::dense::from_row_major;
     use crate::rational::{q_frac, q_int};
 
     #[test]
     fn known_definite_and_indefinite_matrices() {
         // [[2, -1], [-1, 2]] is PD (minors 2, 3); [[1, 2], [2, 1]] is not (det -3).
-        assert!(RatMat::from_f64(&[2.0, -1.0, -1.0, 2.0], 2)
-            .unwrap()
-            .is_positive_definite());
-        assert!(!RatMat::from_f64(&[1.0, 2.0, 2.0, 1.0], 2)
+        assert!(
+            RatMat::from_f64(&from_row_major(&[2.0, -1.0, -1.0, 2.0], 2))
+                .unwrap()
+                .is_positive_definite()
+        );
+        assert!(!RatMat::from_f64(&from_row_major(&[1.0, 2.0, 2.0, 1.0], 2))
             .unwrap()
             .is_positive_definite());
         // PSD but singular is not PD.
-        assert!(!RatMat::from_f64(&[1.0, 1.0, 1.0, 1.0], 2)
+        assert!(!RatMat::from_f64(&from_row_major(&[1.0, 1.0, 1.0, 1.0], 2))
             .unwrap()
             .is_positive_definite());
         // Not symmetric.
-        assert!(!RatMat::from_f64(&[2.0, 0.5, 0.0, 2.0], 2)
+        assert!(!RatMat::from_f64(&from_row_major(&[2.0, 0.5, 0.0, 2.0], 2))
             .unwrap()
             .is_positive_definite());
     }

@@ -6,45 +6,49 @@
 //! pivoting; the orders here are small enough that this beats a Schur-based Bartels-Stewart
 //! solve and needs no eigen-decomposition.
 
-use super::dense::solve_dense;
+use super::dense::{solve_dense, Mat};
 use super::sdp::{sym_count, sym_index, sym_value};
 
-/// Solves `F X + X F^T = R` for symmetric `X` (row-major `n x n`; `R` is symmetrized). `None`
-/// when the operator is (numerically) singular, i.e. `F` has eigenvalues `l_i + l_j = 0`.
-pub(crate) fn lyap(f: &[f64], r: &[f64], n: usize) -> Option<Vec<f64>> {
+/// Solves `F X + X F^T = R` for symmetric `X` (`n x n`; `R` is symmetrized). `None` when the
+/// operator is (numerically) singular, i.e. `F` has eigenvalues `l_i + l_j = 0`.
+pub(crate) fn lyap(f: &Mat<f64>, r: &Mat<f64>) -> Option<Mat<f64>> {
+    let n = f.nrows();
     let nu = sym_count(n);
-    let mut k = vec![0.0; nu * nu];
+    let mut k = Mat::zeros(nu, nu);
     let mut rhs = vec![0.0; nu];
     for j in 0..n {
         for i in 0..=j {
             let row = sym_index(i, j);
-            rhs[row] = 0.5 * (r[i * n + j] + r[j * n + i]);
-            let kr = &mut k[row * nu..(row + 1) * nu];
+            rhs[row] = 0.5 * (r[(i, j)] + r[(j, i)]);
             for t in 0..n {
                 // (F X)_ij = sum_t F_it X_tj ; (X F^T)_ij = sum_t X_it F_jt
-                kr[sym_index(t, j)] += f[i * n + t];
-                kr[sym_index(i, t)] += f[j * n + t];
+                k[(row, sym_index(t, j))] += f[(i, t)];
+                k[(row, sym_index(i, t))] += f[(j, t)];
             }
         }
     }
-    let x = solve_dense(&mut k, &mut rhs, nu)?;
+    let x = solve_dense(&mut k, &mut rhs)?;
     Some(sym_value(&x, n))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::certificate::dense::{cholesky, cond_bound, spd_inverse};
+    use crate::certificate::dense::{
+        cholesky, cond_bound, from_row_major, identity, max_abs, spd_inverse, transpose,
+    };
+    use crate::eig::{companion_matrix, CompanionForm};
 
-    fn residual(f: &[f64], x: &[f64], r: &[f64], n: usize) -> f64 {
+    fn residual(f: &Mat<f64>, x: &Mat<f64>, r: &Mat<f64>) -> f64 {
+        let n = f.nrows();
         let mut worst = 0.0f64;
         for i in 0..n {
             for j in 0..n {
                 let mut s = 0.0;
                 for t in 0..n {
-                    s += f[i * n + t] * x[t * n + j] + x[i * n + t] * f[j * n + t];
+                    s += f[(i, t)] * x[(t, j)] + x[(i, t)] * f[(j, t)];
                 }
-                worst = worst.max((s - r[i * n + j]).abs());
+                worst = worst.max((s - r[(i, j)]).abs());
             }
         }
         worst
@@ -53,15 +57,19 @@ mod tests {
     #[test]
     fn analytic_two_by_two() {
         // A = [[0, 1], [-2, -3]]: A^T P + P A = -I has P = [[5/4, 1/4], [1/4, 1/4]] (by hand).
-        let at = [0.0, -2.0, 1.0, -3.0];
-        let p = lyap(&at, &[-1.0, 0.0, 0.0, -1.0], 2).unwrap();
-        let want = [1.25, 0.25, 0.25, 0.25];
-        for (a, b) in p.iter().zip(want) {
-            assert!((a - b).abs() < 1e-14, "{p:?}");
+        let at = from_row_major(&[0.0, -2.0, 1.0, -3.0], 2);
+        let p = lyap(&at, &identity(2, -1.0)).unwrap();
+        let want = from_row_major(&[1.25, 0.25, 0.25, 0.25], 2);
+        for (i, j) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+            assert!((p[(i, j)] - want[(i, j)]).abs() < 1e-14, "{p:?}");
         }
-        assert_eq!(lyap(&[-1.0], &[-2.0], 1).unwrap(), vec![1.0]);
+        assert_eq!(
+            lyap(&identity(1, -1.0), &identity(1, -2.0)).unwrap(),
+            identity(1, 1.0)
+        );
         // singular operator: F = diag(1, -1) has l_1 + l_2 = 0
-        assert!(lyap(&[1.0, 0.0, 0.0, -1.0], &[1.0, 0.0, 0.0, 1.0], 2).is_none());
+        let f = from_row_major(&[1.0, 0.0, 0.0, -1.0], 2);
+        assert!(lyap(&f, &identity(2, 1.0)).is_none());
     }
 
     #[test]
@@ -69,31 +77,21 @@ mod tests {
         // observer companion of (s + 1)...(s + 6), transposed as in A^T P + P A
         let l = [21.0, 175.0, 735.0, 1624.0, 1764.0, 720.0];
         let n = 6;
-        let mut a = vec![0.0; n * n];
-        for i in 0..n {
-            a[i * n] = -l[i];
-            if i + 1 < n {
-                a[i * n + i + 1] = 1.0;
-            }
-        }
-        let at: Vec<f64> = (0..n * n).map(|k| a[(k % n) * n + k / n]).collect();
-        let mut r = vec![0.0; n * n];
-        for i in 0..n {
-            r[i * n + i] = -1.0;
-        }
-        let p = lyap(&at, &r, n).unwrap();
-        let scale = p.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        assert!(residual(&at, &p, &r, n) < 1e-9 * scale.max(1.0));
-        let ch = cholesky(&p, n).expect("P > 0 for a Hurwitz A");
-        let inv = spd_inverse(&ch, n);
+        let at = transpose(&companion_matrix(&l, CompanionForm::FirstColumn));
+        let r = identity(n, -1.0);
+        let p = lyap(&at, &r).unwrap();
+        let scale = max_abs(&p);
+        assert!(residual(&at, &p, &r) < 1e-9 * scale.max(1.0));
+        let ch = cholesky(&p).expect("P > 0 for a Hurwitz A");
+        let inv = spd_inverse(&ch);
         for i in 0..n {
             for j in 0..n {
-                let s: f64 = (0..n).map(|t| p[i * n + t] * inv[t * n + j]).sum();
+                let s: f64 = (0..n).map(|t| p[(i, t)] * inv[(t, j)]).sum();
                 let want = if i == j { 1.0 } else { 0.0 };
                 assert!((s - want).abs() < 1e-6, "{i} {j} {s}");
             }
         }
-        assert!(cond_bound(&p, &ch, n) >= 1.0);
-        assert!(cholesky(&[1.0, 2.0, 2.0, 1.0], 2).is_none());
+        assert!(cond_bound(&p, &ch) >= 1.0);
+        assert!(cholesky(&from_row_major(&[1.0, 2.0, 2.0, 1.0], 2)).is_none());
     }
 }

@@ -2,22 +2,21 @@
 //! `beta = beta_o`, and the largest `beta*` for which such a certificate is found.
 
 use super::balance;
-use super::dense::{row_major, rows};
 use super::exact::upper_f64;
 use super::search::{decay_feasible, method_name, search, Goal, METHOD_SDP};
 use super::types::{CertOptions, ObserverCertificate, SolverOutcome};
 use super::verify::{verify_reported, Ineq};
-use crate::eig::{companion_matrix, CompanionForm};
+use crate::eig::{companion_matrix, to_rows, CompanionForm};
+use faer::Mat;
 
-/// `A_o = [-L | I_p ; 0]` (first column `-L`, ones on the super-diagonal), row-major.
-pub(crate) fn observer_companion(l: &[f64]) -> Vec<f64> {
-    row_major(&companion_matrix(l, CompanionForm::FirstColumn))
+/// `A_o = [-L | I_p ; 0]` (first column `-L`, ones on the super-diagonal).
+pub(crate) fn observer_companion(l: &[f64]) -> Mat<f64> {
+    companion_matrix(l, CompanionForm::FirstColumn)
 }
 
 /// Upper end for the observer's decay-rate bisection: `-max Re eig(A_o)` (floating point).
-pub(crate) fn decay_upper(a: &[f64], n: usize) -> f64 {
-    let m = faer::Mat::<f64>::from_fn(n, n, |i, j| a[i * n + j]);
-    match m.eigenvalues() {
+pub(crate) fn decay_upper(a: &Mat<f64>) -> f64 {
+    match a.eigenvalues() {
         Ok(ev) => -ev.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max),
         Err(_) => f64::NAN,
     }
@@ -72,14 +71,14 @@ pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> Obser
         )
     };
     let found = at(beta_up);
-    let k = balance::balance(&a, n);
-    let ab = balance::apply(&a, n, &k);
+    let k = balance::balance(&a);
+    let ab = balance::apply(&a, &k);
     // The SDP (preconditioned by the Lyapunov solution) bounds the whitened P by kappa; the
     // Lyapunov candidate itself only needs to be accurate enough in floating point for the
     // exact re-check: kappa^2 bounds its condition.
     let cond_max = opts.p_bound * opts.p_bound;
-    let feasible = |beta: f64| decay_feasible(&ab, n, beta, cond_max);
-    let hi0 = decay_upper(&a, n);
+    let feasible = |beta: f64| decay_feasible(&ab, beta, cond_max);
+    let hi0 = decay_upper(&a);
     let lo0 = if found.margin.is_some() {
         Some(beta_up)
     } else if feasible(0.0) {
@@ -131,7 +130,7 @@ pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> Obser
             .p
             .as_ref()
             .filter(|_| found.claimed)
-            .map(|p| rows(p, n)),
+            .map(|p| to_rows(p.as_ref())),
         beta: beta_up,
         beta_max,
         eps: found.margin,

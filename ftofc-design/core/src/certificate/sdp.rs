@@ -7,14 +7,15 @@
 //! `svec` the upper triangle column by column and off-diagonals scaled by `sqrt(2)`
 //! (`PSDTriangleConeT`); the scaling keeps `<svec(X), svec(Y)> = trace(XY)`.
 
+use super::dense::Mat;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, PSDTriangleConeT, SolverStatus,
     SupportedConeT,
 };
 
-/// Dense symmetric matrix, row-major `n x n`.
-pub(crate) type Dense = Vec<f64>;
+/// Dense symmetric matrix.
+pub(crate) type Dense = Mat<f64>;
 
 /// One LMI block `F0 + sum_k x_k F_k >= 0` of order `dim`.
 pub(crate) struct Block {
@@ -40,31 +41,32 @@ pub(crate) struct SdpResult {
     pub iterations: u32,
 }
 
-/// Packs the upper triangle of a row-major symmetric `n x n` matrix, column by column,
-/// off-diagonals times `sqrt(2)` (Clarabel's `PSDTriangleConeT` order).
-pub(crate) fn svec(m: &[f64], n: usize) -> Vec<f64> {
+/// Packs the upper triangle of a symmetric `n x n` matrix, column by column, off-diagonals
+/// times `sqrt(2)` (Clarabel's `PSDTriangleConeT` order).
+pub(crate) fn svec(m: &Dense) -> Vec<f64> {
+    let n = m.nrows();
     let s2 = std::f64::consts::SQRT_2;
     let mut v = Vec::with_capacity(n * (n + 1) / 2);
     for j in 0..n {
         for i in 0..=j {
-            let x = 0.5 * (m[i * n + j] + m[j * n + i]);
+            let x = 0.5 * (m[(i, j)] + m[(j, i)]);
             v.push(if i == j { x } else { s2 * x });
         }
     }
     v
 }
 
-/// Inverse of [`svec`]: a full row-major symmetric matrix.
+/// Inverse of [`svec`]: a full symmetric matrix.
 #[cfg(test)]
 pub(crate) fn smat(v: &[f64], n: usize) -> Dense {
     let s2 = std::f64::consts::SQRT_2;
-    let mut m = vec![0.0; n * n];
+    let mut m = Mat::zeros(n, n);
     let mut k = 0;
     for j in 0..n {
         for i in 0..=j {
             let x = if i == j { v[k] } else { v[k] / s2 };
-            m[i * n + j] = x;
-            m[j * n + i] = x;
+            m[(i, j)] = x;
+            m[(j, i)] = x;
             k += 1;
         }
     }
@@ -90,11 +92,11 @@ pub(crate) fn solve(prob: &LmiProblem) -> SdpResult {
         cones.push(NonnegativeConeT(prob.scalars.len()));
     }
     for blk in &prob.blocks {
-        let b0 = svec(&blk.f0, blk.dim);
+        let b0 = svec(&blk.f0);
         let len = b0.len();
         b.extend_from_slice(&b0);
         for (k, fk) in &blk.terms {
-            for (r, v) in svec(fk, blk.dim).into_iter().enumerate() {
+            for (r, v) in svec(fk).into_iter().enumerate() {
                 if v != 0.0 {
                     cols[*k].push((row + r, -v));
                 }
@@ -160,20 +162,20 @@ pub(crate) fn sym_count(n: usize) -> usize {
 
 /// The basis matrix of variable `(i, j)`: `e_i e_j^T + e_j e_i^T` (`e_i e_i^T` on the diagonal).
 pub(crate) fn sym_basis(i: usize, j: usize, n: usize) -> Dense {
-    let mut m = vec![0.0; n * n];
-    m[i * n + j] = 1.0;
-    m[j * n + i] = 1.0;
+    let mut m = Mat::zeros(n, n);
+    m[(i, j)] = 1.0;
+    m[(j, i)] = 1.0;
     m
 }
 
 /// Reads the symmetric matrix variable back from `x`.
 pub(crate) fn sym_value(x: &[f64], n: usize) -> Dense {
-    let mut m = vec![0.0; n * n];
+    let mut m = Mat::zeros(n, n);
     for j in 0..n {
         for i in 0..=j {
             let v = x[sym_index(i, j)];
-            m[i * n + j] = v;
-            m[j * n + i] = v;
+            m[(i, j)] = v;
+            m[(j, i)] = v;
         }
     }
     m
@@ -185,12 +187,12 @@ mod tests {
 
     #[test]
     fn svec_round_trip_and_inner_product() {
-        let x = vec![2.0, -1.0, 0.5, -1.0, 3.0, 0.25, 0.5, 0.25, 1.0];
-        let y = vec![1.0, 0.3, -2.0, 0.3, 0.7, 1.5, -2.0, 1.5, -0.4];
-        let (sx, sy) = (svec(&x, 3), svec(&y, 3));
+        let x = faer::mat![[2.0, -1.0, 0.5], [-1.0, 3.0, 0.25], [0.5, 0.25, 1.0]];
+        let y = faer::mat![[1.0, 0.3, -2.0], [0.3, 0.7, 1.5], [-2.0, 1.5, -0.4]];
+        let (sx, sy) = (svec(&x), svec(&y));
         let tr: f64 = (0..3)
             .flat_map(|i| (0..3).map(move |j| (i, j)))
-            .map(|(i, j)| x[i * 3 + j] * y[j * 3 + i])
+            .map(|(i, j)| x[(i, j)] * y[(j, i)])
             .sum();
         let ip: f64 = sx.iter().zip(&sy).map(|(a, b)| a * b).sum();
         assert!((tr - ip).abs() < 1e-12);
@@ -221,7 +223,7 @@ mod tests {
             c,
             blocks: vec![Block {
                 dim: n,
-                f0: vec![0.0; 4],
+                f0: Mat::zeros(2, 2),
                 terms,
             }],
             scalars: vec![
@@ -232,8 +234,8 @@ mod tests {
         let r = solve(&prob);
         assert_eq!(r.status, SolverStatus::Solved);
         let x = sym_value(&r.x, n);
-        assert!((x[0] - 0.5).abs() < 1e-6, "{x:?}");
-        assert!((x[1] + 0.5).abs() < 1e-6, "{x:?}");
-        assert!((x[3] - 0.5).abs() < 1e-6, "{x:?}");
+        assert!((x[(0, 0)] - 0.5).abs() < 1e-6, "{x:?}");
+        assert!((x[(0, 1)] + 0.5).abs() < 1e-6, "{x:?}");
+        assert!((x[(1, 1)] - 0.5).abs() < 1e-6, "{x:?}");
     }
 }

@@ -22,7 +22,7 @@
 //! ([`super::dyadic`]); the reported margin (`alpha`, `eps`) is the one the exact check proved,
 //! and the reported `P` is exactly the matrix that was checked.
 
-use super::dense::{cholesky, identity, lower_inverse, matmul, transpose};
+use super::dense::{cholesky, cond_bound, identity, lower_inverse, matmul, transpose, Mat};
 use super::lyapeq;
 use super::sdp::{self, Block, LmiProblem};
 use super::types::{CertOptions, CertSearch, SolverOutcome};
@@ -39,7 +39,7 @@ pub(crate) enum Method {
 /// The outcome of one search.
 pub(crate) struct Found {
     /// `P` in original coordinates: exactly the verified matrix when `margin` is `Some`.
-    pub p: Option<Vec<f64>>,
+    pub p: Option<Mat<f64>>,
     pub margin: Option<f64>,
     pub claimed: bool,
     pub solver: SolverOutcome,
@@ -51,20 +51,21 @@ fn status_name(s: SolverStatus) -> String {
 }
 
 /// `-(A^T E + E A + s E)` for a basis matrix `E` (`E = e_i e_j^T + e_j e_i^T`), sparse form.
-fn lyap_term(a: &[f64], at: &[f64], e: &[f64], s: f64, n: usize) -> Vec<f64> {
-    let mut out = vec![0.0; n * n];
+fn lyap_term(a: &Mat<f64>, at: &Mat<f64>, e: &Mat<f64>, s: f64) -> Mat<f64> {
+    let n = a.nrows();
+    let mut out = Mat::zeros(n, n);
     for r in 0..n {
         for c in 0..n {
-            let ev = e[r * n + c];
+            let ev = e[(r, c)];
             if ev == 0.0 {
                 continue;
             }
             // (A^T E)_{r', c} += at[r', r] E_{r c}; (E A)_{r, c'} += E_{r c} a[c, c']
             for t in 0..n {
-                out[t * n + c] -= at[t * n + r] * ev;
-                out[r * n + t] -= ev * a[c * n + t];
+                out[(t, c)] -= at[(t, r)] * ev;
+                out[(r, t)] -= ev * a[(c, t)];
             }
-            out[r * n + c] -= s * ev;
+            out[(r, c)] -= s * ev;
         }
     }
     out
@@ -72,34 +73,34 @@ fn lyap_term(a: &[f64], at: &[f64], e: &[f64], s: f64, n: usize) -> Vec<f64> {
 
 /// The Lyapunov-equation candidate `P_b` (module doc), `None` when the inequalities do not
 /// share one matrix or the floating-point solution is not positive definite.
-fn lyapunov_candidate(bal: &Balanced) -> Option<Vec<f64>> {
-    let n = bal.n;
+fn lyapunov_candidate(bal: &Balanced) -> Option<Mat<f64>> {
     let first = &bal.ab.first()?.0;
     if bal.ab.iter().any(|(b, _, _)| b != first) {
         return None;
     }
     let smax = bal.ab.iter().map(|x| x.2).fold(f64::NEG_INFINITY, f64::max);
-    lyap_shifted(first, n, 0.5 * smax).map(|(p, _)| p)
+    lyap_shifted(first, 0.5 * smax).map(|(p, _)| p)
 }
 
 /// `P_b` with `(A_b + h I)^T P_b + P_b (A_b + h I) = -I`, and its Cholesky factor, when it is
 /// numerically positive definite.
-pub(crate) fn lyap_shifted(ab: &[f64], n: usize, h: f64) -> Option<(Vec<f64>, Vec<f64>)> {
-    let mut f = transpose(ab, n);
+pub(crate) fn lyap_shifted(ab: &Mat<f64>, h: f64) -> Option<(Mat<f64>, Mat<f64>)> {
+    let n = ab.nrows();
+    let mut f = transpose(ab);
     for i in 0..n {
-        f[i * n + i] += h;
+        f[(i, i)] += h;
     }
-    let p = lyapeq::lyap(&f, &identity(n, -1.0), n)?;
-    let l = cholesky(&p, n)?;
+    let p = lyapeq::lyap(&f, &identity(n, -1.0))?;
+    let l = cholesky(&p)?;
     Some((p, l))
 }
 
 /// Floating-point feasibility test of decay rate `beta` for balanced `A_b` (used only to
 /// steer the `beta*` bisection): the Lyapunov solution for `A_b + beta I` is positive
 /// definite with `trace(P_b) trace(P_b^{-1}) <= kappa`.
-pub(crate) fn decay_feasible(ab: &[f64], n: usize, beta: f64, kappa: f64) -> bool {
-    match lyap_shifted(ab, n, beta) {
-        Some((p, l)) => super::dense::cond_bound(&p, &l, n) <= kappa,
+pub(crate) fn decay_feasible(ab: &Mat<f64>, beta: f64, kappa: f64) -> bool {
+    match lyap_shifted(ab, beta) {
+        Some((p, l)) => cond_bound(&p, &l) <= kappa,
         None => false,
     }
 }
@@ -112,26 +113,26 @@ pub(crate) fn decay_feasible(ab: &[f64], n: usize, beta: f64, kappa: f64) -> boo
 /// `lyap` is [`lyapunov_candidate`]`(bal)`, computed once by the caller.
 fn sdp_candidate(
     bal: &Balanced,
-    lyap: Option<&[f64]>,
+    lyap: Option<&Mat<f64>>,
     opts: &CertOptions,
-) -> (Option<Vec<f64>>, SolverOutcome) {
+) -> (Option<Mat<f64>>, SolverOutcome) {
     let n = bal.n;
-    let pre = lyap.and_then(|p| cholesky(p, n));
-    let mats: Vec<(Vec<f64>, f64)> = bal
+    let pre = lyap.and_then(cholesky);
+    let mats: Vec<(Mat<f64>, f64)> = bal
         .ab
         .iter()
         .map(|(ab, _, s)| match &pre {
             Some(l) => {
-                let lt = transpose(l, n);
-                let lit = transpose(&lower_inverse(l, n), n);
-                (matmul(&matmul(&lt, ab, n), &lit, n), *s)
+                let lt = transpose(l);
+                let lit = transpose(&lower_inverse(l));
+                (matmul(&matmul(&lt, ab), &lit), *s)
             }
             None => (ab.clone(), *s),
         })
         .collect();
     let ns = sdp::sym_count(n);
     let tvar = ns;
-    let basis: Vec<(usize, Vec<f64>)> = (0..n)
+    let basis: Vec<(usize, Mat<f64>)> = (0..n)
         .flat_map(|j| (0..=j).map(move |i| (i, j)))
         .map(|(i, j)| (sdp::sym_index(i, j), sdp::sym_basis(i, j, n)))
         .collect();
@@ -146,20 +147,20 @@ fn sdp_candidate(
             f0: identity(n, opts.p_bound),
             terms: basis
                 .iter()
-                .map(|(v, e)| (*v, e.iter().map(|x| -x).collect()))
+                .map(|(v, e)| (*v, Mat::from_fn(n, n, |i, j| -e[(i, j)])))
                 .collect(),
         },
     ];
     for (ab, s) in &mats {
-        let abt = transpose(ab, n);
-        let mut terms: Vec<(usize, Vec<f64>)> = basis
+        let abt = transpose(ab);
+        let mut terms: Vec<(usize, Mat<f64>)> = basis
             .iter()
-            .map(|(v, e)| (*v, lyap_term(ab, &abt, e, *s, n)))
+            .map(|(v, e)| (*v, lyap_term(ab, &abt, e, *s)))
             .collect();
         terms.push((tvar, identity(n, -1.0)));
         blocks.push(Block {
             dim: n,
-            f0: vec![0.0; n * n],
+            f0: Mat::zeros(n, n),
             terms,
         });
     }
@@ -182,7 +183,7 @@ fn sdp_candidate(
     }
     let pw = sdp::sym_value(&r.x, n);
     let pb = match &pre {
-        Some(l) => matmul(&matmul(l, &pw, n), &transpose(l, n), n),
+        Some(l) => matmul(&matmul(l, &pw), &transpose(l)),
         None => pw,
     };
     (Some(pb), solver)
@@ -220,13 +221,13 @@ pub(crate) fn search_for(ineqs: &[Ineq], n: usize, opts: &CertOptions, goal: Goa
     };
     // The reported P must be exactly the verified one: the power-of-two map back is exact
     // unless it under- or overflows, which this rejects.
-    let exact_back = |q: &[f64]| {
+    let exact_back = |q: &Mat<f64>| {
         let p = bal.unmap(q);
-        (bal.map(&p) == q).then_some(p)
+        (bal.map(&p) == *q).then_some(p)
     };
     let candidate = lyapunov_candidate(&bal);
     let lyapunov = || -> Option<Found> {
-        let pb = candidate.as_deref()?;
+        let pb = candidate.as_ref()?;
         let (q, m) = finish(pb, &bal);
         let m = m.ok()?;
         Some(Found {
@@ -243,7 +244,7 @@ pub(crate) fn search_for(ineqs: &[Ineq], n: usize, opts: &CertOptions, goal: Goa
             return f;
         }
     }
-    let (pb, solver) = sdp_candidate(&bal, candidate.as_deref(), opts);
+    let (pb, solver) = sdp_candidate(&bal, candidate.as_ref(), opts);
     let sdp = pb.map(|pb| {
         let (q, r) = finish(&pb, &bal);
         let p = exact_back(&q);
@@ -306,7 +307,7 @@ rational LDL^T{fallback}"
 
 #[cfg(test)]
 mod tests {
-    use super::super::dense::min_eig;
+    use super::super::dense::{from_row_major, min_eig};
     use super::super::verify::{verify_balanced, Reject};
     use super::*;
 
@@ -316,11 +317,11 @@ mod tests {
         // eigenvalues -1, -3), but no single Lyapunov equation covers both: the SDP is used.
         let ineqs = [
             Ineq {
-                a: vec![-1.0, 1.0, 0.0, -1.0],
+                a: from_row_major(&[-1.0, 1.0, 0.0, -1.0], 2),
                 s: 0.0,
             },
             Ineq {
-                a: vec![-1.0, 0.0, 1.0, -1.0],
+                a: from_row_major(&[-1.0, 0.0, 1.0, -1.0], 2),
                 s: 0.0,
             },
         ];
@@ -331,14 +332,14 @@ mod tests {
         assert!(f.margin.unwrap() > 0.0, "{:?}", f.solver);
         // P = I scaled: margin / lambda_min(P) close to the best possible 1
         let p = f.p.unwrap();
-        let lam = min_eig(&p, 2);
+        let lam = min_eig(&p);
         assert!(f.margin.unwrap() / lam > 0.5);
     }
 
     #[test]
     fn finish_rejects_a_corrupted_candidate() {
         let ineqs = [Ineq {
-            a: vec![0.0, 1.0, -2.0, -3.0],
+            a: from_row_major(&[0.0, 1.0, -2.0, -3.0], 2),
             s: 0.0,
         }];
         let bal = Balanced::new(&ineqs, 2).unwrap();
@@ -346,7 +347,10 @@ mod tests {
         assert!(finish(&good, &bal).1.is_ok());
         // flip the coupling: [[5/4, -1/4], [-1/4, 1/4]] is positive definite but no certificate
         // (its Lyapunov derivative has a positive eigenvalue)
-        let bad = vec![good[0], -good[1], -good[2], good[3]];
+        let bad = from_row_major(
+            &[good[(0, 0)], -good[(0, 1)], -good[(1, 0)], good[(1, 1)]],
+            2,
+        );
         assert_eq!(finish(&bad, &bal).1, Err(Reject::Inequality));
         // and a rounded candidate that is accepted is exactly what verify_balanced accepts
         let (q, m) = finish(&good, &bal);

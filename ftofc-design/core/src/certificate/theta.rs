@@ -26,7 +26,7 @@
 //! (always asymptotically, `limsup |E| <= bound`); `theta` passes when `theta > bound`.
 
 use super::balance;
-use super::dense::{cholesky, lower_inverse, matmul, matvec, spd_inverse, transpose};
+use super::dense::{cholesky, lower_inverse, matmul, matvec, spd_inverse, transpose, Mat};
 use super::dyadic::{ceil_bits, truncate_bits, DyadicMat};
 use super::exact::{rational, upper_f64};
 use super::lyapeq;
@@ -137,15 +137,15 @@ fn dyadic_parts(x: &BigRational) -> Option<(BigInt, i64)> {
 struct Setup {
     n: usize,
     k: Vec<i32>,
-    ab: Vec<f64>,
+    ab: Mat<f64>,
     bb: Vec<f64>,
     cbs: Vec<Vec<f64>>,
 }
 
 impl Setup {
-    fn new(ao: &[f64], cs: &[Vec<f64>], n: usize) -> Self {
-        let k = balance::balance(ao, n);
-        let ab = balance::apply(ao, n, &k);
+    fn new(ao: &Mat<f64>, cs: &[Vec<f64>], n: usize) -> Self {
+        let k = balance::balance(ao);
+        let ab = balance::apply(ao, &k);
         let bb = (0..n)
             .map(|i| if i + 1 == n { 2f64.powi(-k[i]) } else { 0.0 })
             .collect();
@@ -158,60 +158,60 @@ impl Setup {
 
     /// `X` with `(A_b + lambda/2 I) X + X (A_b + lambda/2 I)^T = -(b b^T / lambda + w I)`,
     /// `w = eps |b|^2 / lambda`.
-    fn ellipsoid(&self, lambda: f64, eps: f64) -> Option<Vec<f64>> {
+    fn ellipsoid(&self, lambda: f64, eps: f64) -> Option<Mat<f64>> {
         let n = self.n;
         let mut f = self.ab.clone();
         for i in 0..n {
-            f[i * n + i] += 0.5 * lambda;
+            f[(i, i)] += 0.5 * lambda;
         }
         let b2: f64 = self.bb.iter().map(|x| x * x).sum();
-        let mut r = vec![0.0; n * n];
+        let mut r = Mat::zeros(n, n);
         for i in 0..n {
             for j in 0..n {
-                r[i * n + j] = -self.bb[i] * self.bb[j] / lambda;
+                r[(i, j)] = -self.bb[i] * self.bb[j] / lambda;
             }
-            r[i * n + i] -= eps * b2 / lambda;
+            r[(i, i)] -= eps * b2 / lambda;
         }
-        lyapeq::lyap(&f, &r, n)
+        lyapeq::lyap(&f, &r)
     }
 
     /// The problem in the coordinates where the Lyapunov-equation ellipsoid `X = L L^T` is
     /// the unit ball (`A_w = L^{-1} A_b L`, `b_w = L^{-1} b_b`, `c_w = L^T c_b`), and `L`: the
     /// same SDP by congruence, well scaled for the interior-point method.
-    fn whitened(&self, lambda: f64) -> Option<(Setup, Vec<f64>, f64)> {
+    fn whitened(&self, lambda: f64) -> Option<(Setup, Mat<f64>, f64)> {
         let n = self.n;
         let x = self.ellipsoid(lambda, 1e-6)?;
-        let l = cholesky(&x, n)?;
+        let l = cholesky(&x)?;
         // c scaled by 1 / sqrt(gamma_0) so that the SDP's gamma is about 1
         let g0 = self.gamma(&x);
         if !(g0.is_finite() && g0 > 0.0) {
             return None;
         }
         let cs = 1.0 / g0.sqrt();
-        let li = lower_inverse(&l, n);
-        let lt = transpose(&l, n);
+        let li = lower_inverse(&l);
+        let lt = transpose(&l);
         let w = Setup {
             n,
             k: self.k.clone(),
-            ab: matmul(&matmul(&li, &self.ab, n), &l, n),
-            bb: matvec(&li, &self.bb, n),
+            ab: matmul(&matmul(&li, &self.ab), &l),
+            bb: matvec(&li, &self.bb),
             cbs: self
                 .cbs
                 .iter()
-                .map(|c| matvec(&lt, c, n).iter().map(|v| v * cs).collect())
+                .map(|c| matvec(&lt, c).iter().map(|v| v * cs).collect())
                 .collect(),
         };
         Some((w, l, g0))
     }
 
     /// `max_c c^T X c`.
-    fn gamma(&self, x: &[f64]) -> f64 {
+    fn gamma(&self, x: &Mat<f64>) -> f64 {
         let n = self.n;
         self.cbs
             .iter()
             .map(|c| {
                 (0..n)
-                    .map(|i| c[i] * (0..n).map(|j| x[i * n + j] * c[j]).sum::<f64>())
+                    .map(|i| c[i] * (0..n).map(|j| x[(i, j)] * c[j]).sum::<f64>())
                     .sum::<f64>()
             })
             .fold(f64::NEG_INFINITY, f64::max)
@@ -220,7 +220,7 @@ impl Setup {
 
 /// Minimizes `gamma` for fixed `lambda` with Clarabel, in balanced coordinates; returns
 /// `(P_b, gamma)` when the solver claims an answer.
-fn solve_fixed(s: &Setup, lambda: f64, margin: f64) -> (Option<(Vec<f64>, f64)>, SolverOutcome) {
+fn solve_fixed(s: &Setup, lambda: f64, margin: f64) -> (Option<(Mat<f64>, f64)>, SolverOutcome) {
     let n = s.n;
     let m = n + 1;
     let (ab, bb) = (&s.ab, &s.bb);
@@ -234,47 +234,47 @@ fn solve_fixed(s: &Setup, lambda: f64, margin: f64) -> (Option<(Vec<f64>, f64)>,
     // The ellipsoid block's margin is relative to its `lambda` corner: an absolute 1e-6 is
     // below the solver's residuals, and the exact re-check then fails.
     let emargin = margin.max(ELLIPSOID_MARGIN * lambda);
-    let mut f0 = vec![0.0; m * m];
-    f0[m * m - 1] = lambda;
+    let mut f0 = Mat::zeros(m, m);
+    f0[(m - 1, m - 1)] = lambda;
     for i in 0..m {
-        f0[i * m + i] -= emargin;
+        f0[(i, i)] -= emargin;
     }
     let mut terms = Vec::new();
     for &(v, i, j) in &basis {
         let e = sdp::sym_basis(i, j, n);
-        let mut f = vec![0.0; m * m];
+        let mut f = Mat::zeros(m, m);
         for r in 0..n {
             for c in 0..n {
-                let mut acc = lambda * e[r * n + c];
+                let mut acc = lambda * e[(r, c)];
                 for t in 0..n {
-                    acc += ab[t * n + r] * e[t * n + c] + e[r * n + t] * ab[t * n + c];
+                    acc += ab[(t, r)] * e[(t, c)] + e[(r, t)] * ab[(t, c)];
                 }
-                f[r * m + c] = -acc;
+                f[(r, c)] = -acc;
             }
-            let eb: f64 = (0..n).map(|t| e[r * n + t] * bb[t]).sum();
-            f[r * m + n] = -eb;
-            f[n * m + r] = -eb;
+            let eb: f64 = (0..n).map(|t| e[(r, t)] * bb[t]).sum();
+            f[(r, n)] = -eb;
+            f[(n, r)] = -eb;
         }
         terms.push((v, f));
     }
     let mut blocks = vec![Block { dim: m, f0, terms }];
     // Schur blocks [[gamma, c_b^T], [c_b, P_b]] - margin I >= 0.
     for cb in &s.cbs {
-        let mut f0 = vec![0.0; m * m];
+        let mut f0 = Mat::zeros(m, m);
         for i in 0..n {
-            f0[i + 1] = cb[i];
-            f0[(i + 1) * m] = cb[i];
+            f0[(0, i + 1)] = cb[i];
+            f0[(i + 1, 0)] = cb[i];
         }
         for i in 0..m {
-            f0[i * m + i] -= margin;
+            f0[(i, i)] -= margin;
         }
-        let mut g = vec![0.0; m * m];
-        g[0] = 1.0;
+        let mut g = Mat::zeros(m, m);
+        g[(0, 0)] = 1.0;
         let mut terms = vec![(gvar, g)];
         for &(v, i, j) in &basis {
-            let mut f = vec![0.0; m * m];
-            f[(i + 1) * m + j + 1] = 1.0;
-            f[(j + 1) * m + i + 1] = 1.0;
+            let mut f = Mat::zeros(m, m);
+            f[(i + 1, j + 1)] = 1.0;
+            f[(j + 1, i + 1)] = 1.0;
             terms.push((v, f));
         }
         blocks.push(Block { dim: m, f0, terms });
@@ -302,7 +302,7 @@ fn solve_fixed(s: &Setup, lambda: f64, margin: f64) -> (Option<(Vec<f64>, f64)>,
 fn verify(s: &Setup, cs: &ExactCs, lambda: f64, pr: &DyadicMat, gamma: f64) -> Option<f64> {
     let n = s.n;
     let m = n + 1;
-    let ar = DyadicMat::from_f64(&s.ab, n)?;
+    let ar = DyadicMat::from_f64(&s.ab)?;
     let y = pr.mul(&ar);
     let lyap = y.transpose().add_scaled(1.0, &y)?.add_scaled(lambda, pr)?;
     let kb = -(s.k[n - 1] as i64); // b_b = 2^{-k_n} e_n
@@ -350,16 +350,16 @@ fn verify(s: &Setup, cs: &ExactCs, lambda: f64, pr: &DyadicMat, gamma: f64) -> O
 /// `S = L^{-1}` (as computed) and `P = P_w` it is the whitened certificate in balanced
 /// coordinates, without the rounding of a floating-point map back. Any invertible `S` gives a
 /// congruent `P_b`, so only the exact re-check decides whether it is a certificate.
-fn exact_congruence(s: &[f64], p: &[f64], n: usize) -> Option<DyadicMat> {
-    let s = DyadicMat::from_f64(s, n)?;
-    let p = DyadicMat::from_f64(p, n)?;
+fn exact_congruence(s: &Mat<f64>, p: &Mat<f64>) -> Option<DyadicMat> {
+    let s = DyadicMat::from_f64(s)?;
+    let p = DyadicMat::from_f64(p)?;
     Some(s.transpose().mul(&p).mul(&s))
 }
 
 /// Rounds a candidate `P_b` (coarse grid first) and verifies it exactly.
-fn verify_rounded(s: &Setup, cs: &ExactCs, lambda: f64, pb: &[f64], gamma: f64) -> Option<f64> {
+fn verify_rounded(s: &Setup, cs: &ExactCs, lambda: f64, pb: &Mat<f64>, gamma: f64) -> Option<f64> {
     [40, 53].iter().find_map(|&bits| {
-        let pr = DyadicMat::from_f64(&round_grid(pb, s.n, bits), s.n)?;
+        let pr = DyadicMat::from_f64(&round_grid(pb, bits))?;
         verify(s, cs, lambda, &pr, gamma)
     })
 }
@@ -367,11 +367,10 @@ fn verify_rounded(s: &Setup, cs: &ExactCs, lambda: f64, pb: &[f64], gamma: f64) 
 /// The Lyapunov-equation ellipsoid at `lambda`, exactly verified: `P_b = X^{-1}` for a few
 /// strictness margins `eps`.
 fn lyapunov_ellipsoid(s: &Setup, cs: &ExactCs, lambda: f64) -> Option<f64> {
-    let n = s.n;
     [1e-6, 1e-3].iter().find_map(|&eps| {
         let x = s.ellipsoid(lambda, eps)?;
-        let l = cholesky(&x, n)?;
-        let pb = spd_inverse(&l, n);
+        let l = cholesky(&x)?;
+        let pb = spd_inverse(&l);
         verify_rounded(s, cs, lambda, &pb, s.gamma(&x))
     })
 }
@@ -428,7 +427,7 @@ pub fn theta_bound(
         }
     }
     let ao = observer_companion(l);
-    let beta = decay_upper(&ao, n);
+    let beta = decay_upper(&ao);
     if !(beta.is_finite() && beta > 0.0) {
         return fail("A_o is not Hurwitz: no invariant ellipsoid".into());
     }
@@ -514,11 +513,10 @@ exact rational LDL^T",
 /// `(0, 2 beta)`, truncated to a short dyadic (any `lambda` in the range is valid, a short one
 /// keeps the exact check small).
 fn golden_lambda(setup: &Setup, beta: f64) -> f64 {
-    let n = setup.n;
     let eval = |lam: f64| {
         setup
             .ellipsoid(lam, 0.0)
-            .filter(|x| cholesky(x, n).is_some())
+            .filter(|x| cholesky(x).is_some())
             .map(|x| setup.gamma(&x))
             .filter(|g| g.is_finite())
             .unwrap_or(f64::INFINITY)
@@ -555,17 +553,16 @@ fn sdp_ellipsoid(
     lam: f64,
     opts: &CertOptions,
 ) -> (SolverOutcome, Result<f64, &'static str>) {
-    let n = setup.n;
     // `back`: `(L^{-1}, P_w)`, to map the whitened answer back exactly when the
     // floating-point map back (ill-conditioned at large p) loses the margin.
     let (ans, out, back) = match setup.whitened(lam) {
         Some((w, l, g0)) => {
             // P_b = L^{-T} P_w L^{-1}, gamma = g0 gamma_w
             let (ans, out) = solve_fixed(&w, lam, opts.margin_min);
-            let li = lower_inverse(&l, n);
-            let lit = transpose(&li, n);
+            let li = lower_inverse(&l);
+            let lit = transpose(&li);
             let back = ans.as_ref().map(|(pw, _)| (li.clone(), pw.clone()));
-            let ans = ans.map(|(pw, g)| (matmul(&matmul(&lit, &pw, n), &li, n), g * g0));
+            let ans = ans.map(|(pw, g)| (matmul(&matmul(&lit, &pw), &li), g * g0));
             (ans, out, back)
         }
         None => {
@@ -578,7 +575,7 @@ fn sdp_ellipsoid(
     };
     let verified = verify_rounded(setup, exact_cs, lam, &pb, g).or_else(|| {
         let (li, pw) = back.as_ref()?;
-        verify(setup, exact_cs, lam, &exact_congruence(li, pw, n)?, g)
+        verify(setup, exact_cs, lam, &exact_congruence(li, pw)?, g)
     });
     let res = verified.ok_or("solver claimed, not verified: the exact re-check failed");
     (out, res)

@@ -8,14 +8,16 @@
 //! `P` is exactly the matrix that was checked.
 
 use super::balance;
-use super::dense::{cholesky, flat, max_eig, min_eig, spd_inverse};
+use super::dense::{
+    all_finite, cholesky, from_rows, max_abs, max_eig, min_eig, scale_in_place, spd_inverse, Mat,
+};
 use super::dyadic::{ceil_bits, truncate_bits, DyadicMat};
 use super::exact::upper_f64;
 
 /// One LMI `-(A^T P + P A + s P) - t I >= 0`, with `A` exact and `s` a rational upper bound
 /// (applied to `P >= I`, a larger `s` only makes the inequality stronger).
 pub(crate) struct Ineq {
-    pub a: Vec<f64>,
+    pub a: Mat<f64>,
     pub s: f64,
 }
 
@@ -32,19 +34,20 @@ pub(crate) fn shift_upper(s: f64) -> f64 {
 
 /// Rounds a symmetric matrix to the grid `2^(E - bits)`, `2^E` about its largest entry
 /// (`bits >= 53`: unchanged). Exact operations only (power-of-two scaling and `round`).
-pub(crate) fn round_grid(m: &[f64], n: usize, bits: i32) -> Vec<f64> {
-    let big = m.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+pub(crate) fn round_grid(m: &Mat<f64>, bits: i32) -> Mat<f64> {
+    let n = m.nrows();
+    let big = max_abs(m);
     if bits >= 53 || !(big.is_finite() && big > 0.0) {
-        return m.to_vec();
+        return m.clone();
     }
     let e = big.log2().ceil() as i32 - bits;
     let unit = 2f64.powi(e);
-    let mut out = vec![0.0; n * n];
+    let mut out = Mat::zeros(n, n);
     for i in 0..n {
         for j in i..n {
-            let v = (0.5 * (m[i * n + j] + m[j * n + i]) / unit).round() * unit;
-            out[i * n + j] = v;
-            out[j * n + i] = v;
+            let v = (0.5 * (m[(i, j)] + m[(j, i)]) / unit).round() * unit;
+            out[(i, j)] = v;
+            out[(j, i)] = v;
         }
     }
     out
@@ -58,14 +61,14 @@ pub(crate) struct Balanced {
     /// `D^2`, exact.
     pub d2: DyadicMat,
     /// `(A_b, A_b exact, s rounded up)` per inequality.
-    pub ab: Vec<(Vec<f64>, DyadicMat, f64)>,
+    pub ab: Vec<(Mat<f64>, DyadicMat, f64)>,
 }
 
 impl Balanced {
     /// Balances on the first matrix (the others are the same matrix or differ by multiples of
     /// `I`, which commute with `D`). `None` for non-finite data.
     pub(crate) fn new(ineqs: &[Ineq], n: usize) -> Option<Self> {
-        let k = balance::balance(&ineqs[0].a, n);
+        let k = balance::balance(&ineqs[0].a);
         Self::with_scaling(ineqs, n, k)
     }
 
@@ -74,8 +77,8 @@ impl Balanced {
         let d2 = DyadicMat::diag(&d2)?;
         let mut ab = Vec::with_capacity(ineqs.len());
         for q in ineqs {
-            let b = balance::apply(&q.a, n, &k);
-            let bx = DyadicMat::from_f64(&b, n)?;
+            let b = balance::apply(&q.a, &k);
+            let bx = DyadicMat::from_f64(&b)?;
             let s = shift_upper(q.s);
             if !s.is_finite() {
                 return None;
@@ -86,14 +89,14 @@ impl Balanced {
     }
 
     /// `P = D^{-1} P_b D^{-1}` (exact).
-    pub(crate) fn unmap(&self, pb: &[f64]) -> Vec<f64> {
-        balance::unmap(pb, self.n, &self.k)
+    pub(crate) fn unmap(&self, pb: &Mat<f64>) -> Mat<f64> {
+        balance::unmap(pb, &self.k)
     }
 
     /// `P_b = D P D` (exact).
-    pub(crate) fn map(&self, p: &[f64]) -> Vec<f64> {
+    pub(crate) fn map(&self, p: &Mat<f64>) -> Mat<f64> {
         let neg: Vec<i32> = self.k.iter().map(|x| -x).collect();
-        balance::unmap(p, self.n, &neg)
+        balance::unmap(p, &neg)
     }
 }
 
@@ -110,9 +113,8 @@ pub(crate) enum Reject {
 /// `-(A_i^T P + P A_i + s_i P) - t I > 0` (`M_b - t D^2 > 0`, `M_b` the balanced left-hand
 /// side) for each inequality, returning the largest `t >= 0` among a few candidates that passes
 /// for all.
-pub(crate) fn verify_balanced(pb: &[f64], bal: &Balanced) -> Result<f64, Reject> {
-    let n = bal.n;
-    let pd = DyadicMat::from_f64(pb, n).ok_or(Reject::Inequality)?;
+pub(crate) fn verify_balanced(pb: &Mat<f64>, bal: &Balanced) -> Result<f64, Reject> {
+    let pd = DyadicMat::from_f64(pb).ok_or(Reject::Inequality)?;
     let above = pd.add_scaled(-1.0, &bal.d2).ok_or(Reject::Inequality)?;
     if !above.is_positive_definite() {
         return Err(Reject::BelowIdentity);
@@ -128,7 +130,7 @@ pub(crate) fn verify_balanced(pb: &[f64], bal: &Balanced) -> Result<f64, Reject>
             .ok_or(Reject::Inequality)?;
         // float margin in original coordinates: D^{-1} M_b D^{-1}
         let mo = bal.unmap(&m.to_f64());
-        let lam = min_eig(&mo, n);
+        let lam = min_eig(&mo);
         let mut cands: Vec<f64> = if lam.is_finite() && lam > 0.0 {
             [1.0 - 1e-9, 1.0 - 1e-6, 1.0 - 1e-3, 0.5, 0.1, 1e-3]
                 .iter()
@@ -154,30 +156,26 @@ pub(crate) fn verify_balanced(pb: &[f64], bal: &Balanced) -> Result<f64, Reject>
 
 /// `lambda_min(P)` for `P = D^{-1} P_b D^{-1}`, as `1 / lambda_max(D P_b^{-1} D)` (accurate
 /// even when `P` is badly scaled).
-fn min_eig_original(pb: &[f64], bal: &Balanced) -> f64 {
-    let n = bal.n;
-    let Some(l) = cholesky(pb, n) else {
+fn min_eig_original(pb: &Mat<f64>, bal: &Balanced) -> f64 {
+    let Some(l) = cholesky(pb) else {
         return f64::NAN;
     };
-    let inv = spd_inverse(&l, n);
-    let neg: Vec<i32> = bal.k.iter().map(|x| -x).collect();
-    let pinv = balance::unmap(&inv, n, &neg);
-    1.0 / max_eig(&pinv, n)
+    let inv = spd_inverse(&l);
+    1.0 / max_eig(&bal.map(&inv))
 }
 
 /// Rounds a floating-point `P_b` (coarse grid first, finer when the exact check fails),
 /// scales it by a power of two so that `P >= I` with room, and verifies it exactly. Returns
 /// `(P_b, margin)` of the first that passes, or the last tried `P_b` and the failure.
-pub(crate) fn finish(pb: &[f64], bal: &Balanced) -> (Vec<f64>, Result<f64, Reject>) {
-    let n = bal.n;
-    let mut last = (pb.to_vec(), Err(Reject::Inequality));
+pub(crate) fn finish(pb: &Mat<f64>, bal: &Balanced) -> (Mat<f64>, Result<f64, Reject>) {
+    let mut last = (pb.clone(), Err(Reject::Inequality));
     for bits in [26, 40, 53] {
-        let mut q = round_grid(pb, n, bits);
+        let mut q = round_grid(pb, bits);
         let lam = min_eig_original(&q, bal);
         if lam.is_finite() && lam > 0.0 {
             let e = (2.0 / lam).log2().ceil() as i32;
             let f = 2f64.powi(e.clamp(-1000, 1000));
-            q.iter_mut().for_each(|x| *x *= f);
+            scale_in_place(&mut q, f);
         }
         let mut res = Err(Reject::Inequality);
         for _ in 0..3 {
@@ -185,7 +183,7 @@ pub(crate) fn finish(pb: &[f64], bal: &Balanced) -> (Vec<f64>, Result<f64, Rejec
             match res {
                 Ok(_) => return (q, res),
                 // P - I failed only because the float eigenvalue was off: double and retry
-                Err(Reject::BelowIdentity) => q.iter_mut().for_each(|x| *x *= 2.0),
+                Err(Reject::BelowIdentity) => scale_in_place(&mut q, 2.0),
                 Err(Reject::Inequality) => break,
             }
         }
@@ -196,8 +194,9 @@ pub(crate) fn finish(pb: &[f64], bal: &Balanced) -> (Vec<f64>, Result<f64, Rejec
 
 /// Re-checks a reported `P` (original coordinates) exactly against the inequalities.
 pub(crate) fn verify_reported(p: &[Vec<f64>], ineqs: &[Ineq]) -> Option<f64> {
-    let (pf, n) = flat(p)?;
-    if pf.iter().any(|x| !x.is_finite()) {
+    let pf = from_rows(p)?;
+    let n = pf.nrows();
+    if !all_finite(&pf) {
         return None;
     }
     let bal = Balanced::new(ineqs, n)?;
