@@ -1,8 +1,9 @@
 //! The controller certificate (Theorem 1 / Corollary 1): `P >= I` with
 //! `A_t(rho)^T P + P A_t(rho) <= -alpha I` at `rho = 0` and `rho = rho_max`.
 
+use super::sdp;
 use super::search::{method_name, search_for, Goal, METHOD_SDP};
-use super::types::{CertOptions, ControllerCertificate, SolverOutcome};
+use super::types::{CertOptions, ControllerCertificate};
 use super::verify::{verify_reported, Ineq};
 use crate::eig::{companion_matrix, to_rows, CompanionForm};
 
@@ -34,10 +35,7 @@ pub fn controller_certificate(
             verified: true,
             vacuous: true,
             method: "none needed".into(),
-            solver: SolverOutcome {
-                status: "not run".into(),
-                iterations: 0,
-            },
+            solver: sdp::not_run(None),
             detail: "p = 1: no reduced sliding motion, Theorem 1's inequality is vacuous".into(),
         };
     }
@@ -48,10 +46,7 @@ pub fn controller_certificate(
             verified: false,
             vacuous: false,
             method: METHOD_SDP.into(),
-            solver: SolverOutcome {
-                status: "not run".into(),
-                iterations: 0,
-            },
+            solver: sdp::not_run(None),
             detail: "controller.a and rho_max must be finite, rho_max >= 0".into(),
         };
     }

@@ -3,8 +3,9 @@
 
 use super::balance;
 use super::exact::upper_f64;
+use super::sdp;
 use super::search::{decay_feasible, method_name, search, Goal, METHOD_SDP};
-use super::types::{CertOptions, ObserverCertificate, SolverOutcome};
+use super::types::{CertOptions, ObserverCertificate};
 use super::verify::{verify_reported, Ineq};
 use crate::eig::{companion_matrix, to_rows, CompanionForm};
 use faer::Mat;
@@ -51,10 +52,7 @@ pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> Obser
             eps: None,
             verified: false,
             method: format!("{METHOD_SDP}; {bisect}"),
-            solver: SolverOutcome {
-                status: "not run".into(),
-                iterations: 0,
-            },
+            solver: sdp::not_run(None),
             detail: "observer.L must be non-empty and finite, beta_o finite and >= 0".into(),
         };
     }

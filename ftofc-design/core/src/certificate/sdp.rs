@@ -8,6 +8,7 @@
 //! (`PSDTriangleConeT`); the scaling keeps `<svec(X), svec(Y)> = trace(XY)`.
 
 use super::dense::Mat;
+use super::types::SolverOutcome;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, PSDTriangleConeT, SolverStatus,
@@ -39,6 +40,36 @@ pub(crate) struct SdpResult {
     pub status: SolverStatus,
     pub x: Vec<f64>,
     pub iterations: u32,
+}
+
+impl SdpResult {
+    /// The report's account of this run.
+    pub(crate) fn outcome(&self) -> SolverOutcome {
+        SolverOutcome {
+            status: format!("{:?}", self.status),
+            iterations: self.iterations,
+        }
+    }
+
+    /// `x` when Clarabel claims a solution (`Solved` or `AlmostSolved`) with finite entries.
+    pub(crate) fn answer(&self) -> Option<&[f64]> {
+        let claimed = matches!(
+            self.status,
+            SolverStatus::Solved | SolverStatus::AlmostSolved
+        );
+        (claimed && self.x.iter().all(|x| x.is_finite())).then_some(&self.x[..])
+    }
+}
+
+/// The report's solver entry when Clarabel was not run: `not run`, or `not run (why)`.
+pub(crate) fn not_run(why: Option<&str>) -> SolverOutcome {
+    SolverOutcome {
+        status: match why {
+            Some(why) => format!("not run ({why})"),
+            None => "not run".into(),
+        },
+        iterations: 0,
+    }
 }
 
 /// Packs the upper triangle of a symmetric `n x n` matrix, column by column, off-diagonals

@@ -27,7 +27,6 @@ use super::lyapeq;
 use super::sdp::{self, Block, LmiProblem};
 use super::types::{CertOptions, CertSearch, SolverOutcome};
 use super::verify::{finish, Balanced, Ineq};
-use clarabel::solver::SolverStatus;
 
 /// Which search produced a certificate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -44,10 +43,6 @@ pub(crate) struct Found {
     pub claimed: bool,
     pub solver: SolverOutcome,
     pub method: Method,
-}
-
-fn status_name(s: SolverStatus) -> String {
-    format!("{s:?}")
 }
 
 /// `-(A^T E + E A + s E)` for a basis matrix `E` (`E = e_i e_j^T + e_j e_i^T`), sparse form.
@@ -173,15 +168,11 @@ fn sdp_candidate(
         scalars: vec![(-opts.margin_min, vec![(tvar, 1.0)])],
     };
     let r = sdp::solve(&prob);
-    let solver = SolverOutcome {
-        status: status_name(r.status),
-        iterations: r.iterations,
-    };
-    let claimed = matches!(r.status, SolverStatus::Solved | SolverStatus::AlmostSolved);
-    if !claimed || r.x.iter().any(|x| !x.is_finite()) {
+    let solver = r.outcome();
+    let Some(x) = r.answer() else {
         return (None, solver);
-    }
-    let pw = sdp::sym_value(&r.x, n);
+    };
+    let pw = sdp::sym_value(x, n);
     let pb = match &pre {
         Some(l) => matmul(&matmul(l, &pw), &transpose(l)),
         None => pw,
@@ -217,7 +208,7 @@ pub(crate) fn search_for(ineqs: &[Ineq], n: usize, opts: &CertOptions, goal: Goa
         method,
     };
     let Some(bal) = Balanced::new(ineqs, n) else {
-        return none(SolverOutcome::not_run("data not finite"), Method::Sdp);
+        return none(sdp::not_run(Some("data not finite")), Method::Sdp);
     };
     // The reported P must be exactly the verified one: the power-of-two map back is exact
     // unless it under- or overflows, which this rejects.
@@ -234,7 +225,7 @@ pub(crate) fn search_for(ineqs: &[Ineq], n: usize, opts: &CertOptions, goal: Goa
             p: Some(exact_back(&q)?),
             margin: Some(m),
             claimed: true,
-            solver: SolverOutcome::not_run("Lyapunov-equation certificate verified"),
+            solver: sdp::not_run(Some("Lyapunov-equation certificate verified")),
             method: Method::Lyapunov,
         })
     };

@@ -35,7 +35,6 @@ use super::sdp::{self, Block, LmiProblem};
 use super::types::{CertOptions, CertSearch, SolverOutcome};
 use super::verify::round_grid;
 use crate::rational::q_int;
-use clarabel::solver::SolverStatus;
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use serde::Serialize;
@@ -287,13 +286,8 @@ fn solve_fixed(s: &Setup, lambda: f64, margin: f64) -> (Option<(Mat<f64>, f64)>,
         blocks,
         scalars: Vec::new(),
     });
-    let ok = matches!(r.status, SolverStatus::Solved | SolverStatus::AlmostSolved)
-        && r.x.iter().all(|x| x.is_finite());
-    let out = SolverOutcome {
-        status: format!("{:?}", r.status),
-        iterations: r.iterations,
-    };
-    (ok.then(|| (sdp::sym_value(&r.x, n), r.x[gvar])), out)
+    let ans = r.answer().map(|x| (sdp::sym_value(x, n), x[gvar]));
+    (ans, r.outcome())
 }
 
 /// Exact check, in balanced coordinates, of the ellipsoid LMI (strict) and of
@@ -404,10 +398,7 @@ pub fn theta_bound(
         verified: false,
         passes: None,
         method: "invariant ellipsoid (not searched)".into(),
-        solver: SolverOutcome {
-            status: "not run".into(),
-            iterations: 0,
-        },
+        solver: sdp::not_run(None),
         detail,
     };
     if n != a.len() + 2 {
@@ -454,7 +445,7 @@ exact rational LDL^T",
     );
     let mut verified = None;
     let mut method = lyap_method;
-    let mut solver = SolverOutcome::not_run("Lyapunov-equation ellipsoid verified");
+    let mut solver = sdp::not_run(Some("Lyapunov-equation ellipsoid verified"));
     if opts.search == CertSearch::LyapunovFirst {
         verified = lyapunov_ellipsoid(&setup, &exact_cs, lam);
     }

@@ -56,15 +56,6 @@ pub struct SolverOutcome {
     pub iterations: u32,
 }
 
-impl SolverOutcome {
-    pub(crate) fn not_run(why: &str) -> Self {
-        Self {
-            status: format!("not run ({why})"),
-            iterations: 0,
-        }
-    }
-}
-
 /// Result of the controller certificate search (Theorem 1's Lyapunov inequality).
 #[derive(Clone, Debug, Serialize)]
 pub struct ControllerCertificate {
