@@ -7,9 +7,9 @@
 #![allow(missing_docs)]
 
 use criterion::{black_box, criterion_group, Criterion};
-use ftofc_design::simulate::{Overrides, Scenario};
-use ftofc_design::sweep::{run_sweep, SweepOptions};
 use ftofc_design_core::parse_spec;
+use ftofc_sim::scenario::{Overrides, Scenario};
+use ftofc_sim::sweep::{run_sweep, SweepOptions};
 
 const EX1: &str = include_str!("../../specs/example1.toml");
 const EX1_SWEEP: &str = include_str!("../../specs/example1-sweep.toml");
@@ -111,13 +111,7 @@ fn sweep(c: &mut Criterion) {
             allow_invalid: false,
         };
         g.bench_function(format!("threads_{threads}"), |b| {
-            b.iter(|| {
-                black_box(
-                    run_sweep(&spec, &opts, &indicatif::ProgressBar::hidden())
-                        .unwrap()
-                        .len(),
-                )
-            })
+            b.iter(|| black_box(run_sweep(&spec, &opts, &|| {}).unwrap().len()))
         });
     }
     g.finish();

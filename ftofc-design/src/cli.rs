@@ -1,6 +1,9 @@
-//! Argument parsing (clap) and dispatch of the subcommands.
+//! Argument parsing (clap), dispatch of the subcommands, and the design commands (`design`,
+//! `check`); the simulation commands are in [`crate::simulation`].
 
+use crate::exit::{exit_for, fail, failed_names};
 use crate::output::{check_destination, errln, stdout_failure, write_atomic};
+use crate::simulation::{cmd_reproduce, cmd_simulate, cmd_sweep};
 use clap::{Parser, Subcommand, ValueEnum};
 use ftofc_design_core::certificate::CertSearch;
 use ftofc_design_core::error::{EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
@@ -8,6 +11,7 @@ use ftofc_design_core::report::render_text;
 use ftofc_design_core::{
     design_str, design_with, load_spec, DesignOptions, DesignReport, Error, EXAMPLE1_SPEC,
 };
+use ftofc_sim::sweep::SweepOptions;
 use std::ffi::OsString;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -77,7 +81,7 @@ enum Command {
         #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
         every: u64,
         /// Tolerance of the observer convergence time (|e_i| <= X for all later samples).
-        #[arg(long, value_name = "X", default_value_t = ftofc_runtime::sim::DEFAULT_TOL)]
+        #[arg(long, value_name = "X", default_value_t = ftofc_sim::DEFAULT_TOL)]
         tol: f64,
         /// Run gains that fail a design check (they are reported, and the run goes ahead).
         #[arg(long)]
@@ -188,15 +192,7 @@ fn dispatch(command: Option<Command>, out: &mut dyn Write) -> io::Result<u8> {
             tol,
             allow_invalid,
         ),
-        Some(Command::Reproduce { out: dir }) => match crate::reproduce::reproduce(&dir) {
-            Ok(files) => {
-                for f in files {
-                    writeln!(out, "wrote {}", f.display())?;
-                }
-                Ok(0)
-            }
-            Err(e) => Ok(fail(&e)),
-        },
+        Some(Command::Reproduce { out: dir }) => cmd_reproduce(out, &dir),
         Some(Command::Sweep {
             spec,
             runs,
@@ -205,27 +201,14 @@ fn dispatch(command: Option<Command>, out: &mut dyn Write) -> io::Result<u8> {
             threads,
             allow_invalid,
         }) => {
-            let opts = crate::sweep::SweepOptions {
+            let opts = SweepOptions {
                 runs: usize::try_from(runs).unwrap_or(usize::MAX),
                 seed,
                 threads: threads.map(|t| usize::try_from(t).unwrap_or(usize::MAX)),
                 allow_invalid,
             };
-            crate::sweep::cmd_sweep(out, &spec, &opts, csv.as_deref())
+            cmd_sweep(out, &spec, &opts, csv.as_deref())
         }
-    }
-}
-
-fn fail(e: &Error) -> u8 {
-    errln!("error: {e}");
-    e.exit_code()
-}
-
-fn exit_for(r: &DesignReport) -> u8 {
-    if r.valid {
-        0
-    } else {
-        EXIT_CHECK_FAILED
     }
 }
 
@@ -296,11 +279,6 @@ fn cmd_design(
     Ok(exit_for(&report))
 }
 
-fn failed_names(r: &DesignReport) -> String {
-    let names: Vec<&str> = r.failed().iter().map(|c| c.name.as_str()).collect();
-    names.join(", ")
-}
-
 /// Expands folders into their `*.toml` files (sorted, not recursive).
 fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
     let mut files = Vec::new();
@@ -362,89 +340,4 @@ fn cmd_check(w: &mut dyn Write, paths: &[PathBuf], search: Search) -> io::Result
         }
     }
     Ok(code)
-}
-
-/// Refuses (exit 1) a design that failed a check unless `allow_invalid`; prints a note otherwise.
-pub(crate) fn gate_invalid(r: &DesignReport, origin: &str, allow_invalid: bool) -> Result<(), u8> {
-    if r.valid {
-        return Ok(());
-    }
-    if allow_invalid {
-        errln!(
-            "warning: {origin}: running gains that fail {} (--allow-invalid)",
-            failed_names(r)
-        );
-        Ok(())
-    } else {
-        crate::output::eprint(format_args!("{}", render_text(r, origin)));
-        errln!("error: {origin}: not simulated: the gain set fails {} (use --allow-invalid to run it anyway)", failed_names(r));
-        Err(EXIT_CHECK_FAILED)
-    }
-}
-
-fn cmd_simulate(
-    w: &mut dyn Write,
-    spec_path: &Path,
-    csv: Option<&Path>,
-    every: usize,
-    tol: f64,
-    allow_invalid: bool,
-) -> io::Result<u8> {
-    use crate::simulate::{render_metrics, Overrides, Scenario};
-    if !(tol.is_finite() && tol > 0.0) {
-        errln!("error: --tol: must be a finite number > 0, got {tol}");
-        return Ok(EXIT_BAD_INPUT);
-    }
-    // A bad destination is refused before the simulation.
-    if let Some(path) = csv {
-        if let Err(e) = check_destination(path, None) {
-            return Ok(fail(&e));
-        }
-    }
-    let spec = match ftofc_design_core::load_spec(spec_path) {
-        Ok(s) => s,
-        Err(e) => return Ok(fail(&e)),
-    };
-    let origin = spec.origin.clone();
-    if let Err(e) = crate::simulate::plant_table(&spec) {
-        return Ok(fail(&e));
-    }
-    let mut sc = match Scenario::new(&spec, &Overrides::default()) {
-        Ok(s) => s,
-        Err(e) => return Ok(fail(&e)),
-    };
-    if let Err(code) = gate_invalid(&sc.report, &origin, allow_invalid) {
-        return Ok(code);
-    }
-    sc.config.tol = tol;
-    sc.config.record_every = if csv.is_some() { every } else { usize::MAX };
-    let r = match sc.run(&origin) {
-        Ok(r) => r,
-        Err(e) => return Ok(fail(&e)),
-    };
-    // The CSV is the result: it is written before anything is printed, so a closed stdout
-    // cannot lose it.
-    if let Some(path) = csv {
-        let mut buf = Vec::new();
-        if let Err(source) = r.trajectory.write_csv(&mut buf) {
-            return Ok(fail(&Error::Write {
-                path: path.to_path_buf(),
-                source,
-            }));
-        }
-        if let Err(e) = write_atomic(path, &buf) {
-            return Ok(fail(&e));
-        }
-    }
-    let pl = spec.plant.as_ref().map(|p| p.model.name()).unwrap_or("");
-    writeln!(
-        w,
-        "simulated {} ({}): p = {}, plant {pl}, {:?} integration, dt = {}, t_final = {} s, {} samples",
-        spec.name, origin, spec.p, sc.config.integrator, sc.config.dt, sc.config.t_final, r.metrics.samples
-    )?;
-    write!(w, "{}", render_metrics(&r.metrics))?;
-    if let Some(path) = csv {
-        writeln!(w, "wrote {} ({} rows)", path.display(), r.trajectory.len())?;
-    }
-    Ok(0)
 }

@@ -1,13 +1,13 @@
-//! The `ftofc-design` command line: a thin layer over [`ftofc_design_core`].
+//! The `ftofc-design` command line: a thin layer over [`ftofc_design_core`] (design, checks) and
+//! [`ftofc_sim`] (simulation, sweeps, reproduction): argument parsing, output writing and exit
+//! codes.
 //!
 //! Exit codes are the same for every subcommand: 0 = every spec valid, 1 = a check failed,
 //! 2 = a spec (or an argument) could not be read, parsed or validated.
 
 pub mod cli;
-pub mod generated;
+mod exit;
 pub mod output;
-pub mod reproduce;
-pub mod simulate;
-pub mod sweep;
+mod simulation;
 
 pub use cli::run;

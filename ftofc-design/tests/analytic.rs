@@ -9,8 +9,8 @@
 //! therefore `(sqrt 2 / 2) |j (j + L_1)| / (|Delta(j)| |j + a_1|)`. This is why `x_1` does not
 //! settle to 0 in Example 1: the observer bandwidth is low next to the disturbance's 1 rad/s.
 
-use ftofc_design::simulate::{Overrides, Scenario};
 use ftofc_design_core::parse_spec;
+use ftofc_sim::scenario::{Overrides, Scenario};
 
 /// `|z|` of `z = re + j im`.
 fn abs(re: f64, im: f64) -> f64 {

@@ -357,8 +357,8 @@ fn gains_failing_a_check_need_allow_invalid() {
 /// `b = 3`.
 #[test]
 fn sweep_gain_factor_scales_the_plants_true_gain() {
-    use ftofc_design::simulate::{Overrides, Scenario};
-    use ftofc_runtime::sim::PlantModel;
+    use ftofc_sim::scenario::{Overrides, Scenario};
+    use ftofc_sim::PlantModel;
     let text = chain_spec(
         2,
         "model = \"chain\"\nx0 = [1.0, 0.0]\nt_final = 0.01\nb0 = 1.5",

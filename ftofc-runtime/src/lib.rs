@@ -55,6 +55,3 @@ pub use error::DesignError;
 /// # Ok::<(), ftofc_runtime::DesignError>(())
 /// ```
 pub use ftofc_macros::ftofc;
-
-#[cfg(feature = "std")]
-pub mod sim;

@@ -5,36 +5,32 @@
 //! with its built-in text metrics), so the committed `docs/reproduction/` can be regenerated
 //! byte for byte and a test checks that.
 
-use crate::output::{check_destination, check_output_dir, write_atomic};
-use crate::simulate::{fmt_time, Overrides, Scenario};
-use ftofc_design_core::spec::NoiseSpec;
-use ftofc_design_core::{parse_spec, Error, Spec};
-use ftofc_runtime::sim::baseline::{
+use crate::baseline::{
     adrc, fixed_time_eso_sliding, linear_eso_sliding, matched_bandwidth, ramped_eso_sliding,
     GainRamp, QuasiContinuous3Smc, SlidingLaw, SmcParams,
 };
-use ftofc_runtime::sim::{
-    simulate, Example3 as Ex3, Integrator, Metrics, OutputFeedback, SimResult,
-};
+use crate::scenario::{fmt_time, Overrides, Scenario};
+use crate::{simulate, Example3 as Ex3, Integrator, Metrics, OutputFeedback, SimResult};
+use ftofc_design_core::spec::NoiseSpec;
+use ftofc_design_core::{parse_spec, Error, Spec};
 use plotters::prelude::*;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
 
 const EX1: (&str, &str) = (
     "specs/example1.toml",
-    include_str!("../../specs/example1.toml"),
+    include_str!("../../../specs/example1.toml"),
 );
 const EX1_PRINTED: (&str, &str) = (
     "specs/paper/example1-printed.toml",
-    include_str!("../../specs/paper/example1-printed.toml"),
+    include_str!("../../../specs/paper/example1-printed.toml"),
 );
 const EX2: (&str, &str) = (
     "specs/example2.toml",
-    include_str!("../../specs/example2.toml"),
+    include_str!("../../../specs/example2.toml"),
 );
 const EX3: (&str, &str) = (
     "specs/example3.toml",
-    include_str!("../../specs/example3.toml"),
+    include_str!("../../../specs/example3.toml"),
 );
 
 /// Rows recorded per run (every `N / ROWS` steps) for the figures.
@@ -51,9 +47,9 @@ fn load(s: (&str, &str)) -> Result<Spec, Error> {
     parse_spec(s.1, s.0)
 }
 
-fn draw_err(path: &Path, e: impl std::fmt::Debug) -> Error {
+fn draw_err(name: &str, e: impl std::fmt::Debug) -> Error {
     Error::Numeric {
-        origin: path.display().to_string(),
+        origin: name.to_string(),
         what: format!("plotting failed: {e:?}"),
     }
 }
@@ -137,15 +133,16 @@ fn bounds(pts: impl Iterator<Item = (f64, f64)>) -> (f64, f64, f64, f64) {
     (x0, x1, y0 - pad, y1 + pad)
 }
 
-fn figure(path: &Path, title: &str, panels: &[Panel]) -> Result<(), Error> {
+/// The SVG of a figure of `panels` under `title`; `name` (its file name) labels errors.
+fn figure(name: &str, title: &str, panels: &[Panel]) -> Result<String, Error> {
     let mut svg = String::new();
     {
         let h = 280 * panels.len() as u32 + 40;
         let root = SVGBackend::with_string(&mut svg, (900, h)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| draw_err(path, e))?;
+        root.fill(&WHITE).map_err(|e| draw_err(name, e))?;
         let root = root
             .titled(title, ("sans-serif", 20))
-            .map_err(|e| draw_err(path, e))?;
+            .map_err(|e| draw_err(name, e))?;
         let areas = root.split_evenly((panels.len(), 1));
         for (area, panel) in areas.iter().zip(panels) {
             let (x0, x1, y0, y1) =
@@ -155,14 +152,14 @@ fn figure(path: &Path, title: &str, panels: &[Panel]) -> Result<(), Error> {
                 .x_label_area_size(32)
                 .y_label_area_size(64)
                 .build_cartesian_2d(x0..x1, y0..y1)
-                .map_err(|e| draw_err(path, e))?;
+                .map_err(|e| draw_err(name, e))?;
             chart
                 .configure_mesh()
                 .x_desc(panel.xlabel.as_str())
                 .y_desc(panel.ylabel.as_str())
                 .light_line_style(WHITE)
                 .draw()
-                .map_err(|e| draw_err(path, e))?;
+                .map_err(|e| draw_err(name, e))?;
             for c in &panel.curves {
                 let color = c.color;
                 chart
@@ -170,7 +167,7 @@ fn figure(path: &Path, title: &str, panels: &[Panel]) -> Result<(), Error> {
                         c.points.iter().copied(),
                         color.stroke_width(2),
                     ))
-                    .map_err(|e| draw_err(path, e))?
+                    .map_err(|e| draw_err(name, e))?
                     .label(c.label.as_str())
                     .legend(move |(x, y)| {
                         PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
@@ -182,12 +179,12 @@ fn figure(path: &Path, title: &str, panels: &[Panel]) -> Result<(), Error> {
                 .border_style(BLACK)
                 .position(SeriesLabelPosition::UpperRight)
                 .draw()
-                .map_err(|e| draw_err(path, e))?;
+                .map_err(|e| draw_err(name, e))?;
         }
-        root.present().map_err(|e| draw_err(path, e))?;
+        root.present().map_err(|e| draw_err(name, e))?;
     }
     svg.push('\n');
-    write_atomic(path, svg.as_bytes())
+    Ok(svg)
 }
 
 fn panel(ylabel: &str, curves: Vec<Curve>) -> Panel {
@@ -332,7 +329,7 @@ fn ex1_runs(
     let scp = scenario(printed, x0, noise)?;
     let scd = scenario(designed, x0, noise)?;
     let o = designed.origin.as_str();
-    let num = |e: ftofc_runtime::sim::SimError| Error::Numeric {
+    let num = |e: crate::SimError| Error::Numeric {
         origin: o.into(),
         what: e.to_string(),
     };
@@ -477,44 +474,27 @@ pub const OUTPUTS: [&str; 12] = [
     "report.md",
 ];
 
-/// Refuses, before anything is created or written, an output folder that is not a folder (and
-/// cannot be created) or that holds a destination of [`OUTPUTS`] that is not a regular file.
-pub fn check_outputs(out: &Path) -> Result<(), Error> {
-    check_output_dir(out)?;
-    if out.is_dir() {
-        for name in OUTPUTS {
-            check_destination(&out.join(name), None)?;
-        }
-    }
-    Ok(())
-}
+/// One output file of [`reproduce`]: its name (one of [`OUTPUTS`]) and its contents.
+pub type OutputFile = (&'static str, Vec<u8>);
 
-/// Writes `out/report.md` and the figures ([`OUTPUTS`]); returns the files written. Every
-/// destination is checked ([`check_outputs`]) before any work.
-pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
-    check_outputs(out)?;
-    std::fs::create_dir_all(out).map_err(|source| Error::Write {
-        path: out.to_path_buf(),
-        source,
-    })?;
-    let mut files = Vec::new();
+/// The figures and `report.md` ([`OUTPUTS`], in that order), in memory; the caller writes them.
+pub fn reproduce() -> Result<Vec<OutputFile>, Error> {
+    let mut files: Vec<OutputFile> = Vec::new();
     let mut fig = |name: &str, title: &str, panels: Vec<Panel>| -> Result<String, Error> {
-        let path = out.join(name);
-        if !OUTPUTS.contains(&name) {
-            return Err(Error::Write {
-                path,
-                source: std::io::Error::other("internal error: figure missing from OUTPUTS"),
+        let Some(&name) = OUTPUTS.iter().find(|&&o| o == name) else {
+            return Err(Error::Numeric {
+                origin: name.to_string(),
+                what: "internal error: figure missing from OUTPUTS".into(),
             });
-        }
-        figure(&path, title, &panels)?;
-        files.push(path);
+        };
+        files.push((name, figure(name, title, &panels)?.into_bytes()));
         Ok(name.to_string())
     };
     let designed = load(EX1)?;
     let printed = load(EX1_PRINTED)?;
     let rep_d = ftofc_design_core::design(&designed)?;
     let rep_p = ftofc_design_core::design(&printed)?;
-    let num = |e: ftofc_runtime::sim::SimError| Error::Numeric {
+    let num = |e: crate::SimError| Error::Numeric {
         origin: "reproduce".into(),
         what: e.to_string(),
     };
@@ -854,7 +834,7 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
             ],
         )],
     )?;
-    let unc = ftofc_runtime::sim::ManipulatorParams::default()
+    let unc = crate::ManipulatorParams::default()
         .with_seeded_uncertainty(ex2.plant.as_ref().map(|p| p.seed).unwrap_or(0))
         .uncertainty;
     let _ = writeln!(
@@ -991,8 +971,6 @@ pub fn reproduce(out: &Path) -> Result<Vec<PathBuf>, Error> {
          - Example 3's comparison controller is our reading of \"a time-varying exponential approach\" (above);\n\
            Example 2's gains and gravity term are our readings.\n"
     );
-    let path = out.join("report.md");
-    write_atomic(&path, md.as_bytes())?;
-    files.push(path);
+    files.push(("report.md", md.into_bytes()));
     Ok(files)
 }

@@ -42,7 +42,7 @@ pub const DEFAULT_TOL: f64 = 0.05;
 /// Accumulates [`Metrics`] one sample at a time, without allocating.
 ///
 /// ```
-/// use ftofc_runtime::sim::MetricsAccumulator;
+/// use ftofc_sim::MetricsAccumulator;
 /// let mut m = MetricsAccumulator::new(0.5, 0.05);
 /// m.push(0.0, &[1.0], 2.0, &[1.0]);
 /// m.push(0.5, &[1.0], -3.0, &[0.0]);

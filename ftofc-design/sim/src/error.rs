@@ -8,7 +8,7 @@ use core::fmt;
 /// the line to fix.
 ///
 /// ```
-/// use ftofc_runtime::sim::Chain;
+/// use ftofc_sim::Chain;
 /// let err = Chain::new(0, 1.0).unwrap_err();
 /// assert_eq!(err.to_string(), "invalid plant.p = 0: must be an integer in 1..=8");
 /// ```

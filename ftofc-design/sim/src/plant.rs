@@ -40,7 +40,7 @@ pub trait Plant {
 /// `Delta = (b - b0) u + d`.
 ///
 /// ```
-/// use ftofc_runtime::sim::{Chain, Plant};
+/// use ftofc_sim::{Chain, Plant};
 /// let c = Chain::new(2, 1.0).unwrap();
 /// let mut dx = [0.0; 2];
 /// c.derivative(0.0, &[1.0, -1.0], 3.0, 0.5, &mut dx);
@@ -85,7 +85,7 @@ impl Chain {
     /// dispatches to it once per run).
     ///
     /// ```
-    /// use ftofc_runtime::sim::{Chain, Plant};
+    /// use ftofc_sim::{Chain, Plant};
     /// let c = Chain::new(2, 1.0).unwrap();
     /// assert!(c.fixed::<3>().is_none());
     /// let f = c.fixed::<2>().unwrap();
@@ -235,7 +235,7 @@ impl ManipulatorParams {
     /// Sets `uncertainty` to a uniform draw in `[0, 1)` from `seed` (deterministic).
     ///
     /// ```
-    /// use ftofc_runtime::sim::ManipulatorParams;
+    /// use ftofc_sim::ManipulatorParams;
     /// let a = ManipulatorParams::default().with_seeded_uncertainty(5);
     /// let b = ManipulatorParams::default().with_seeded_uncertainty(5);
     /// assert_eq!(a, b);
@@ -250,7 +250,7 @@ impl ManipulatorParams {
 /// Example 2's one-link manipulator, state `x = (a, a')` (rad, rad/s); see [`ManipulatorParams`].
 ///
 /// ```
-/// use ftofc_runtime::sim::{Manipulator, ManipulatorParams, Plant};
+/// use ftofc_sim::{Manipulator, ManipulatorParams, Plant};
 /// let m = Manipulator::new(ManipulatorParams::default()).unwrap();
 /// assert_eq!(m.output(0.0, &[1.0, 0.0]), 0.0); // a = y_r(0) = cos 0
 /// ```
@@ -338,7 +338,7 @@ impl Plant for Manipulator {
 /// `eta' = [[-2, 1], [1, -2]] eta + (0, -x1 x3 - 2 x3 - d)` (zero dynamics for `xi = 0, d = 0`).
 ///
 /// ```
-/// use ftofc_runtime::sim::Example3;
+/// use ftofc_sim::Example3;
 /// assert_eq!(Example3::eta(&[1.0, 2.0, 0.5]), [1.0, 1.5]);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -396,7 +396,7 @@ impl FromStr for ModelKind {
     type Err = SimError;
 
     /// ```
-    /// use ftofc_runtime::sim::ModelKind;
+    /// use ftofc_sim::ModelKind;
     /// assert_eq!("chain".parse::<ModelKind>().unwrap(), ModelKind::Chain);
     /// let e = "pendulum".parse::<ModelKind>().unwrap_err().to_string();
     /// assert!(e.contains("plant.model") && e.contains("pendulum"));
@@ -418,7 +418,7 @@ impl FromStr for ModelKind {
 /// Any of the built-in plants, chosen at run time (e.g. from a spec file).
 ///
 /// ```
-/// use ftofc_runtime::sim::{Chain, Plant, PlantModel};
+/// use ftofc_sim::{Chain, Plant, PlantModel};
 /// let m = PlantModel::from(Chain::new(3, 1.0).unwrap());
 /// assert_eq!(m.state_dim(), 3);
 /// ```

@@ -1,13 +1,12 @@
 //! Baseline observers/controllers in the harness, against properties that hold independently
 //! of the implementation (linear error dynamics, exact steady states, limiting cases).
-#![cfg(feature = "std")]
 
-use ftofc_runtime::sim::baseline::{
+use ftofc_sim::baseline::{
     adrc, fixed_time_eso_sliding, linear_eso_sliding, matched_bandwidth, ramped_eso_sliding, Eso,
     EsoController, GainRamp, Injection, LevantDifferentiator, PdLaw, QuasiContinuous3Smc,
     SlidingLaw, SmcParams,
 };
-use ftofc_runtime::sim::{
+use ftofc_sim::{
     simulate, simulate_observer, Chain, Disturbance, Manipulator, ManipulatorParams, SimConfig,
     SimResult, Trajectory,
 };
@@ -266,7 +265,7 @@ fn bandwidth_helpers_match_hand_expansions() {
 
 #[test]
 fn bad_baseline_parameters_name_the_field() {
-    let msg = |e: ftofc_runtime::sim::SimError| e.to_string();
+    let msg = |e: ftofc_sim::SimError| e.to_string();
     assert!(
         msg(Eso::new(vec![1.0, -2.0], Injection::Linear, 1e-3).unwrap_err()).contains("observer.L")
     );
@@ -279,7 +278,7 @@ fn bad_baseline_parameters_name_the_field() {
     assert!(msg(SlidingLaw::new(vec![1.0], -2.0, 1.0, 0.0).unwrap_err()).contains("controller.k2"));
     assert!(msg(adrc(2, 10.0, f64::NAN, 1e-3).unwrap_err()).contains("controller.wc"));
     let eso = Eso::linear_bandwidth(3, 10.0, 1e-3).unwrap();
-    let law = ftofc_runtime::sim::baseline::ControlLaw::Sliding(example1_law());
+    let law = ftofc_sim::baseline::ControlLaw::Sliding(example1_law());
     assert!(EsoController::new(eso, law).is_err());
     assert!(matched_bandwidth(&[]).is_err());
     assert!(msg(GainRamp::new(0.0, 1.0).unwrap_err()).contains("observer.ramp_start"));

@@ -2,8 +2,8 @@
 //! an exponential time-varying gain ramp.
 
 use super::law::binomial;
-use crate::sim::error::{positive, SimError};
-use crate::sim::plant::MAX_STATES;
+use crate::error::{positive, SimError};
+use crate::plant::MAX_STATES;
 
 /// Output-error injection `phi_i(e)` of an [`Eso`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,7 +31,7 @@ pub enum Injection {
 /// exponential, not finite-time.
 ///
 /// ```
-/// use ftofc_runtime::sim::baseline::GainRamp;
+/// use ftofc_sim::baseline::GainRamp;
 /// let r = GainRamp::new(0.25, 2.0f64.ln()).unwrap(); // doubles every second
 /// assert_eq!(r.scale(0.0), 0.25);
 /// assert!((r.scale(1.0) - 0.5).abs() < 1e-15);
@@ -64,7 +64,7 @@ impl GainRamp {
     /// `r_0 = w_start / w0`, `a = ln(w0 / w_start) / t_end` (needs `0 < w_start < w0`).
     ///
     /// ```
-    /// use ftofc_runtime::sim::baseline::GainRamp;
+    /// use ftofc_sim::baseline::GainRamp;
     /// let r = GainRamp::between(1.0, 8.0, 3.0).unwrap();
     /// assert_eq!(r.start(), 0.125);
     /// assert!((r.rate() - 2.0f64.ln()).abs() < 1e-15);
@@ -111,7 +111,7 @@ impl GainRamp {
 /// Starts (and resets) at `xih = 0` and `t = 0`, like the paper's observers.
 ///
 /// ```
-/// use ftofc_runtime::sim::baseline::Eso;
+/// use ftofc_sim::baseline::Eso;
 /// let mut o = Eso::linear_bandwidth(1, 10.0, 1e-3).unwrap();
 /// assert_eq!(o.gains(), &[20.0, 100.0]);
 /// o.update(1.0, 0.0);
@@ -237,7 +237,7 @@ impl Eso {
     /// The same observer with the time-varying gains `r(t)^i l_i` of `ramp`.
     ///
     /// ```
-    /// use ftofc_runtime::sim::baseline::{Eso, GainRamp};
+    /// use ftofc_sim::baseline::{Eso, GainRamp};
     /// let ramp = GainRamp::new(0.5, 1.0).unwrap();
     /// let mut o = Eso::linear_bandwidth(1, 10.0, 1e-3).unwrap().with_gain_ramp(ramp);
     /// o.update(1.0, 0.0); // r = 0.5 at t = 0: gains (0.5 * 20, 0.25 * 100)

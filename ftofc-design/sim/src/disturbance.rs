@@ -12,7 +12,7 @@ use super::error::{finite, non_negative, SimError};
 /// `P` in rad). A bare name parses with [`FromStr`].
 ///
 /// ```
-/// use ftofc_runtime::sim::Disturbance;
+/// use ftofc_sim::Disturbance;
 /// let d: Disturbance = "example1".parse().unwrap();
 /// assert!((d.value(0.0) - 0.5).abs() < 1e-15);
 /// let s = Disturbance::Sine { amplitude: 2.0, frequency: 1.0, phase: 0.0 };
@@ -134,7 +134,7 @@ pub const RESYNC_STEPS: u32 = 64;
 /// few rounding errors of `|a_s| + |a_c|` (about 1e-14 for the built-in kinds; tested).
 ///
 /// ```
-/// use ftofc_runtime::sim::{Disturbance, DisturbanceSampler};
+/// use ftofc_sim::{Disturbance, DisturbanceSampler};
 /// let d = Disturbance::Example1;
 /// let mut s = DisturbanceSampler::new(&d, 1e-3);
 /// for k in 0..10_000 {

@@ -1,7 +1,6 @@
 //! Plants, noise, integrators, metrics and the harness against independently computed values.
-#![cfg(feature = "std")]
 
-use ftofc_runtime::sim::{
+use ftofc_sim::{
     simulate, BandLimitedWhite, Chain, Disturbance, Example3, FixedChain, Integrator, Manipulator,
     ManipulatorParams, MetricsAccumulator, ModelKind, OutputFeedback, Plant, PlantModel, SimConfig,
     SimError,
@@ -442,7 +441,7 @@ fn fixed_chain_is_bit_identical_to_chain() {
 /// on the allocation): 1e9 steps of a p = 1 chain, 8 values per row.
 #[test]
 fn oversized_recording_is_refused_up_front() {
-    use ftofc_runtime::sim::MAX_RECORDED_VALUES;
+    use ftofc_sim::MAX_RECORDED_VALUES;
     let plant = Chain::new(1, 1.0).unwrap();
     let cfg = SimConfig::new(1e-3, 1e6);
     let e = simulate(

@@ -1,12 +1,12 @@
 //! Control laws that act on ESO estimates; shared by every ESO baseline.
 
-use crate::sim::error::{non_negative, positive, SimError};
-use crate::sim::plant::MAX_STATES;
+use crate::error::{non_negative, positive, SimError};
+use crate::plant::MAX_STATES;
 
 /// Binomial coefficient `C(n, k)` as `f64` (exact for the small `n` used here).
 ///
 /// ```
-/// assert_eq!(ftofc_runtime::sim::baseline::binomial(4, 2), 6.0);
+/// assert_eq!(ftofc_sim::baseline::binomial(4, 2), 6.0);
 /// ```
 pub fn binomial(n: usize, k: usize) -> f64 {
     if k > n {
@@ -36,7 +36,7 @@ pub(crate) fn switch(v: f64, phi: f64) -> f64 {
 /// `sw = sgn`, or `sat(./phi)` for a boundary layer `phi > 0`.
 ///
 /// ```
-/// use ftofc_runtime::sim::baseline::SlidingLaw;
+/// use ftofc_sim::baseline::SlidingLaw;
 /// let law = SlidingLaw::new(vec![1.0], 2.0, 25.0, 0.0).unwrap();
 /// // p = 2, y = 1, xih = (0, 1, 0.5): sigmah = 1 + 1 = 2, u = -4 - 1 - 0.5 - 25
 /// assert_eq!(law.control(1.0, &[0.0, 1.0, 0.5]), -30.5);
@@ -63,7 +63,7 @@ impl SlidingLaw {
             });
         }
         for &ai in &a {
-            crate::sim::error::finite("controller.a", ai)?;
+            crate::error::finite("controller.a", ai)?;
         }
         Ok(Self {
             a,
@@ -114,7 +114,7 @@ impl SlidingLaw {
 /// (reference 0 in error coordinates; `p = 2`: `u = -kp xih_1 - kd xih_2 - xih_3`).
 ///
 /// ```
-/// use ftofc_runtime::sim::baseline::PdLaw;
+/// use ftofc_sim::baseline::PdLaw;
 /// let pd = PdLaw::bandwidth(2, 3.0).unwrap();
 /// assert_eq!(pd.gains(), &[9.0, 6.0]); // kp = wc^2, kd = 2 wc
 /// ```
@@ -134,7 +134,7 @@ impl PdLaw {
             });
         }
         for &v in &k {
-            crate::sim::error::finite("controller.k", v)?;
+            crate::error::finite("controller.k", v)?;
         }
         Ok(Self { k })
     }

@@ -1,20 +1,16 @@
-//! `ftofc-design sweep`: Monte Carlo runs of the generated closed loop around a spec's `[plant]`,
+//! The sweep engine (`ftofc-design sweep`): Monte Carlo runs of the generated closed loop around a spec's `[plant]`,
 //! drawing initial states, model uncertainty and noise seeds from the `[sweep]` ranges, in
 //! parallel (rayon), summarised by percentiles.
 //!
 //! Run `i` draws from its own stream `SplitMix64(splitmix64_at(seed, i))`, so results do not
 //! depend on the thread count or scheduling.
 
-use crate::output::{check_destination, errln, write_atomic};
-use crate::simulate::{plant_table, Overrides, Scenario};
-use ftofc_design_core::error::{EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
+use crate::rng::{splitmix64_at, SplitMix64};
+use crate::scenario::{plant_table, Overrides, Scenario};
+use crate::Metrics;
 use ftofc_design_core::{Error, Spec};
-use ftofc_runtime::sim::rng::{splitmix64_at, SplitMix64};
-use ftofc_runtime::sim::Metrics;
 use rayon::prelude::*;
 use std::fmt::Write as _;
-use std::io::{self, IsTerminal, Write};
-use std::path::Path;
 
 /// Options of one sweep.
 #[derive(Clone, Debug)]
@@ -25,7 +21,7 @@ pub struct SweepOptions {
     pub seed: u64,
     /// Worker threads (`None`: rayon's default).
     pub threads: Option<usize>,
-    /// Run gains that fail a design check.
+    /// Run gains that fail a design check (the caller's gate; the engine runs what it gets).
     pub allow_invalid: bool,
 }
 
@@ -73,11 +69,13 @@ pub fn draw(spec: &Spec, seed: u64, index: usize) -> Result<Overrides, Error> {
     Ok(ov)
 }
 
-/// Runs the sweep (no output); results in run order.
+/// Runs the sweep (no output); results in run order. `progress` is called once after each
+/// finished run, from the worker threads (the CLI advances its progress bar there; pass
+/// `&|| {}` for none).
 pub fn run_sweep(
     spec: &Spec,
     opts: &SweepOptions,
-    progress: &indicatif::ProgressBar,
+    progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<RunResult>, Error> {
     let base = Scenario::new(spec, &Overrides::default())?;
     let mut base = base;
@@ -95,7 +93,7 @@ pub fn run_sweep(
                     Err(Error::Numeric { .. }) => None,
                     Err(e) => return Err(e),
                 };
-                progress.inc(1);
+                progress();
                 Ok(RunResult {
                     index: i,
                     x0: sc.x0.clone(),
@@ -241,102 +239,4 @@ pub fn varied(spec: &Spec) -> Option<String> {
         parts.push("noise seeds".into());
     }
     Some(parts.join(", "))
-}
-
-/// The `sweep` subcommand, printing to `w`; returns the exit code: 0 when every run stayed
-/// finite, 1 ([`EXIT_CHECK_FAILED`]) when any run diverged (the summary and the CSV are still
-/// written: they are the result), 2 for bad input. `Err` only when writing to `w` failed.
-pub fn cmd_sweep(
-    w: &mut dyn Write,
-    spec_path: &Path,
-    opts: &SweepOptions,
-    csv: Option<&Path>,
-) -> io::Result<u8> {
-    let fail = |e: &Error| {
-        errln!("error: {e}");
-        e.exit_code()
-    };
-    if opts.threads == Some(0) || opts.runs == 0 {
-        errln!("error: --runs and --threads must be >= 1");
-        return Ok(EXIT_BAD_INPUT);
-    }
-    // A bad destination is refused before the runs.
-    if let Some(path) = csv {
-        if let Err(e) = check_destination(path, None) {
-            return Ok(fail(&e));
-        }
-    }
-    let spec = match ftofc_design_core::load_spec(spec_path) {
-        Ok(s) => s,
-        Err(e) => return Ok(fail(&e)),
-    };
-    let nx = match plant_table(&spec) {
-        Ok(p) => p.x0.len(),
-        Err(e) => return Ok(fail(&e)),
-    };
-    let report = match ftofc_design_core::design(&spec) {
-        Ok(r) => r,
-        Err(e) => return Ok(fail(&e)),
-    };
-    if let Err(code) = crate::cli::gate_invalid(&report, &spec.origin, opts.allow_invalid) {
-        return Ok(code);
-    }
-    let randomised = match varied(&spec) {
-        Some(v) => format!("randomised: {v}"),
-        None => {
-            if opts.runs > 1 {
-                errln!(
-                    "warning: {}: nothing varies between runs (no [sweep] range and no [plant] noise): all {} runs are identical",
-                    spec.origin,
-                    opts.runs
-                );
-            }
-            "nothing varies (no [sweep] range and no [plant] noise): all runs are identical".into()
-        }
-    };
-    let bar = if std::io::stderr().is_terminal() {
-        let b = indicatif::ProgressBar::new(opts.runs as u64);
-        if let Ok(style) = indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} runs {elapsed_precise} eta {eta}",
-        ) {
-            b.set_style(style);
-        }
-        b
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
-    let results = match run_sweep(&spec, opts, &bar) {
-        Ok(r) => r,
-        Err(e) => {
-            bar.abandon();
-            return Ok(fail(&e));
-        }
-    };
-    bar.finish_and_clear();
-    // The CSV is the result: it is written before anything is printed, so a closed stdout
-    // cannot lose it.
-    if let Some(path) = csv {
-        if let Err(e) = write_atomic(path, to_csv(&results, nx).as_bytes()) {
-            return Ok(fail(&e));
-        }
-    }
-    writeln!(
-        w,
-        "sweep of {} ({}): seed {}, {randomised}",
-        spec.name, spec.origin, opts.seed
-    )?;
-    write!(w, "{}", summary(&results))?;
-    if let Some(path) = csv {
-        writeln!(w, "wrote {}", path.display())?;
-    }
-    let diverged = results.iter().filter(|r| r.metrics.is_none()).count();
-    if diverged > 0 {
-        errln!(
-            "error: {}: {diverged} of {} runs diverged (exit {EXIT_CHECK_FAILED})",
-            spec.origin,
-            results.len()
-        );
-        return Ok(EXIT_CHECK_FAILED);
-    }
-    Ok(0)
 }

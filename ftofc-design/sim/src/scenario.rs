@@ -3,14 +3,14 @@
 //! `sweep` share.
 
 use crate::generated::{simulate_generated, OpenLoop};
+use crate::{
+    simulate_observer, BandLimitedWhite, Chain, Disturbance, Example3, Integrator, Manipulator,
+    ManipulatorParams, Metrics, PlantModel, SimConfig, SimError, SimResult,
+};
 use ftofc_design_core::spec::{
     DisturbanceSpec, Integrator as SpecIntegrator, PlantModel as SpecModel, PlantSpec,
 };
 use ftofc_design_core::{design, DesignReport, Error, Spec};
-use ftofc_runtime::sim::{
-    simulate_observer, BandLimitedWhite, Chain, Disturbance, Example3, Integrator, Manipulator,
-    ManipulatorParams, Metrics, PlantModel, SimConfig, SimError, SimResult,
-};
 use ftofc_runtime::Design;
 
 /// What a run may change relative to the spec's `[plant]` (used by `sweep`).
@@ -189,7 +189,7 @@ impl Scenario {
         origin: &str,
         v: impl FnMut(f64) -> f64,
     ) -> Result<SimResult, Error> {
-        use ftofc_runtime::sim::Plant as _;
+        use crate::Plant as _;
         let mut obs: OpenLoop =
             OpenLoop::new(&self.design, self.plant.nominal_gain()).map_err(|e| Error::Numeric {
                 origin: origin.to_string(),

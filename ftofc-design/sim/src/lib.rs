@@ -1,8 +1,12 @@
-//! Simulation: plants, disturbances, measurement noise, integrators, metrics, the closed-loop
-//! harness and baseline controllers (behind the `std` feature).
+//! Simulation library of ftofc: plants, disturbances, measurement noise, integrators, metrics,
+//! the closed-loop harness and baseline controllers; the macro-generated observer/controller
+//! for every `p` ([`generated`]), scenarios built from a spec ([`scenario`]), the Monte Carlo
+//! sweep engine ([`sweep`]) and the reproduction of the paper's examples ([`reproduce`]).
+//!
+//! The `ftofc-design` command line is a thin layer over this crate.
 //!
 //! ```
-//! use ftofc_runtime::sim::{baseline, simulate, Chain, Disturbance, SimConfig};
+//! use ftofc_sim::{baseline, simulate, Chain, Disturbance, SimConfig};
 //! // Example 1 plant, Gao's ADRC, 2 s.
 //! let plant = Chain::new(2, 1.0).unwrap();
 //! let mut ctl = baseline::adrc(2, 20.0, 4.0, 1e-3).unwrap();
@@ -16,11 +20,15 @@ pub mod baseline;
 mod closed_loop;
 mod disturbance;
 mod error;
+pub mod generated;
 mod integrate;
 mod metrics;
 mod noise;
 mod plant;
+pub mod reproduce;
 pub mod rng;
+pub mod scenario;
+pub mod sweep;
 
 pub use closed_loop::{
     simulate, simulate_observer, OutputFeedback, SimConfig, SimResult, StateObserver, Trajectory,

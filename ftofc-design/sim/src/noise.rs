@@ -13,7 +13,7 @@ use super::rng::gaussian_at;
 /// Spec form: `noise = { kind = "band_limited_white", power = 1e-6, sample_time = 1e-3, seed = 1 }`.
 ///
 /// ```
-/// use ftofc_runtime::sim::BandLimitedWhite;
+/// use ftofc_sim::BandLimitedWhite;
 /// let n = BandLimitedWhite::new(1e-4, 0.01, 7).unwrap();
 /// assert_eq!(n.value(0.001), n.value(0.009)); // held within one sample
 /// assert!((n.variance() - 1e-2).abs() < 1e-15);

@@ -17,7 +17,7 @@ fn mix(mut z: u64) -> u64 {
 /// `k`-th output (0-based) of the SplitMix64 stream started from `seed`, in O(1).
 ///
 /// ```
-/// use ftofc_runtime::sim::rng::{splitmix64_at, SplitMix64};
+/// use ftofc_sim::rng::{splitmix64_at, SplitMix64};
 /// let mut g = SplitMix64::new(7);
 /// g.next_u64();
 /// assert_eq!(g.next_u64(), splitmix64_at(7, 1));
@@ -42,7 +42,7 @@ fn box_muller(u1: f64, u2: f64) -> f64 {
 /// The `k`-th standard normal value of the stream `seed`, computed directly (counter based).
 ///
 /// ```
-/// use ftofc_runtime::sim::rng::gaussian_at;
+/// use ftofc_sim::rng::gaussian_at;
 /// assert_eq!(gaussian_at(3, 10), gaussian_at(3, 10));
 /// assert_ne!(gaussian_at(3, 10), gaussian_at(3, 11));
 /// ```
@@ -59,7 +59,7 @@ pub fn gaussian_at(seed: u64, k: u64) -> f64 {
 /// model-uncertainty factors in Monte Carlo sweeps).
 ///
 /// ```
-/// use ftofc_runtime::sim::rng::SplitMix64;
+/// use ftofc_sim::rng::SplitMix64;
 /// let mut g = SplitMix64::new(42);
 /// let u = g.uniform(-1.0, 1.0);
 /// assert!((-1.0..1.0).contains(&u));

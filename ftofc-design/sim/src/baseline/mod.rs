@@ -31,7 +31,7 @@ use super::error::SimError;
 /// product) as `s^n + L_1 s^{n-1} + ... + L_n`.
 ///
 /// ```
-/// use ftofc_runtime::sim::baseline::matched_bandwidth;
+/// use ftofc_sim::baseline::matched_bandwidth;
 /// // (s + 2)^3 = s^3 + 6 s^2 + 12 s + 8
 /// assert!((matched_bandwidth(&[6.0, 12.0, 8.0]).unwrap() - 2.0).abs() < 1e-12);
 /// ```
@@ -104,7 +104,7 @@ impl StateObserver for Eso {
 /// Linear ESO with bandwidth `w0` (`l_i = binom(n, i) w0^i`) + SPEC section 5 law, `rho = 0`.
 ///
 /// ```
-/// use ftofc_runtime::sim::baseline::{linear_eso_sliding, SlidingLaw};
+/// use ftofc_sim::baseline::{linear_eso_sliding, SlidingLaw};
 /// let law = SlidingLaw::new(vec![1.0], 2.0, 25.0, 0.0).unwrap(); // Example 1's a1, k2, theta
 /// let c = linear_eso_sliding(10.0, 1e-4, law).unwrap();
 /// assert_eq!(c.observer.gains(), &[30.0, 300.0, 1000.0]);
@@ -136,8 +136,8 @@ pub fn fixed_time_eso_sliding(
 /// comparison of the paper's Example 3).
 ///
 /// ```
-/// use ftofc_runtime::sim::baseline::{ramped_eso_sliding, GainRamp, SlidingLaw};
-/// use ftofc_runtime::sim::OutputFeedback;
+/// use ftofc_sim::baseline::{ramped_eso_sliding, GainRamp, SlidingLaw};
+/// use ftofc_sim::OutputFeedback;
 /// let law = SlidingLaw::new(vec![], 2.0, 0.0, 0.0).unwrap(); // p = 1: u = -2 y - xih_2
 /// let ramp = GainRamp::between(1.0, 4.0, 2.0).unwrap();
 /// let mut c = ramped_eso_sliding(4.0, ramp, 1e-3, law).unwrap();

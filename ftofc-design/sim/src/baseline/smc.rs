@@ -2,8 +2,8 @@
 //! fed by Levant's arbitrary-order robust exact differentiator (Levant 2003).
 
 use super::law::switch;
-use crate::sim::closed_loop::OutputFeedback;
-use crate::sim::error::{positive, SimError};
+use crate::closed_loop::OutputFeedback;
+use crate::error::{positive, SimError};
 
 /// Levant's recommended `lambda_0..lambda_5` (Levant 2003, "Higher-order sliding modes,
 /// differentiation and output-feedback control").
@@ -21,7 +21,7 @@ pub const MAX_DIFF_ORDER: usize = LAMBDA.len() - 1;
 /// `z_j` estimates `f^{(j)}`. Starts at `z = 0`.
 ///
 /// ```
-/// use ftofc_runtime::sim::baseline::LevantDifferentiator;
+/// use ftofc_sim::baseline::LevantDifferentiator;
 /// let mut d = LevantDifferentiator::new(2, 2.0, 1e-4).unwrap();
 /// for k in 0..100_000 {
 ///     d.update((k as f64 * 1e-4).sin());
@@ -141,7 +141,7 @@ impl QuasiContinuous3Smc {
     /// Validated constructor.
     ///
     /// ```
-    /// use ftofc_runtime::sim::baseline::{QuasiContinuous3Smc, SmcParams};
+    /// use ftofc_sim::baseline::{QuasiContinuous3Smc, SmcParams};
     /// assert!(QuasiContinuous3Smc::new(SmcParams { alpha: -1.0, ..Default::default() }).is_err());
     /// ```
     pub fn new(params: SmcParams) -> Result<Self, SimError> {

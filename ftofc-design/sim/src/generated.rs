@@ -6,7 +6,7 @@
 //! the boundary. [`simulate_generated`] picks the concrete type (and plant) once per run, so the
 //! harness loop calls the generated `step` directly, without a per-sample `match` on `p`.
 
-use ftofc_runtime::sim::{
+use crate::{
     simulate, Disturbance, OutputFeedback, Plant, PlantModel, SimConfig, SimError, SimResult,
     StateObserver,
 };
@@ -124,7 +124,7 @@ macro_rules! generated {
         }
 
         /// [`simulate`] with the generated type for `design.p()` and the concrete plant type
-        /// (a chain as [`FixedChain`](ftofc_runtime::sim::FixedChain)), chosen once (the
+        /// (a chain as [`FixedChain`](ftofc_sim::FixedChain)), chosen once (the
         /// [`Controller`] / [`PlantModel`] dispatch is kept only for a plant whose relative
         /// degree differs from `design.p()`).
         ///
@@ -266,7 +266,7 @@ impl<C: Generated> StateObserver for OpenLoop<C> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::simulate::{Overrides, Scenario};
+    use crate::scenario::{Overrides, Scenario};
     use ftofc_design_core::parse_spec;
 
     fn scenario(text: &str, name: &str) -> Scenario {
@@ -281,9 +281,18 @@ mod tests {
     #[test]
     fn concrete_dispatch_matches_the_dynamic_controller() {
         for (text, name) in [
-            (include_str!("../../specs/example1.toml"), "example1.toml"),
-            (include_str!("../../specs/example2.toml"), "example2.toml"),
-            (include_str!("../../specs/example3.toml"), "example3.toml"),
+            (
+                include_str!("../../../specs/example1.toml"),
+                "example1.toml",
+            ),
+            (
+                include_str!("../../../specs/example2.toml"),
+                "example2.toml",
+            ),
+            (
+                include_str!("../../../specs/example3.toml"),
+                "example3.toml",
+            ),
         ] {
             let sc = scenario(text, name);
             let fast =
@@ -301,7 +310,10 @@ mod tests {
     /// `OpenLoop` is the generated `observe` with the input the plant receives.
     #[test]
     fn open_loop_runs_the_generated_observe() {
-        let sc = scenario(include_str!("../../specs/example1.toml"), "example1.toml");
+        let sc = scenario(
+            include_str!("../../../specs/example1.toml"),
+            "example1.toml",
+        );
         let v = |t: f64| 0.3 * t.cos();
         let r = sc.run_observer("test", v).unwrap();
         let mut own = Ftofc2::from_design(&sc.design).unwrap();

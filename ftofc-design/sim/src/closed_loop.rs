@@ -48,7 +48,7 @@ pub trait StateObserver {
 /// Run settings.
 ///
 /// ```
-/// use ftofc_runtime::sim::SimConfig;
+/// use ftofc_sim::SimConfig;
 /// let c = SimConfig::new(1e-4, 10.0);
 /// assert_eq!(c.steps().unwrap(), 100_000);
 /// ```
@@ -219,7 +219,7 @@ pub struct SimResult {
 /// Runs `plant` in closed loop with `controller` from `x0` (calls `controller.reset()` first).
 ///
 /// ```
-/// use ftofc_runtime::sim::{simulate, Chain, Disturbance, OutputFeedback, SimConfig};
+/// use ftofc_sim::{simulate, Chain, Disturbance, OutputFeedback, SimConfig};
 /// /// `u = -y` on `x' = u`: `x_k = (1 - dt)^k`.
 /// struct P;
 /// impl OutputFeedback for P {

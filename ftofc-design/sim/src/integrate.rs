@@ -10,7 +10,7 @@ use super::plant::{Plant, MAX_STATES};
 /// fourth-order accurate for smooth `d` and constant `u`.
 ///
 /// ```
-/// use ftofc_runtime::sim::{Chain, Integrator};
+/// use ftofc_sim::{Chain, Integrator};
 /// let plant = Chain::new(1, 1.0).unwrap();
 /// let mut x = [0.0];
 /// Integrator::Euler.step(&plant, 0.0, 0.1, 2.0, |_| 0.0, &mut x);
@@ -78,7 +78,7 @@ impl core::str::FromStr for Integrator {
     type Err = super::SimError;
 
     /// ```
-    /// use ftofc_runtime::sim::Integrator;
+    /// use ftofc_sim::Integrator;
     /// assert_eq!("rk4".parse::<Integrator>().unwrap(), Integrator::Rk4);
     /// assert!("rk45".parse::<Integrator>().is_err());
     /// ```
