@@ -358,7 +358,7 @@ fn gains_failing_a_check_need_allow_invalid() {
 #[test]
 fn sweep_gain_factor_scales_the_plants_true_gain() {
     use ftofc_sim::scenario::{Overrides, Scenario};
-    use ftofc_sim::PlantModel;
+    use ftofc_sim::Chain;
     let text = chain_spec(
         2,
         "model = \"chain\"\nx0 = [1.0, 0.0]\nt_final = 0.01\nb0 = 1.5",
@@ -369,9 +369,10 @@ fn sweep_gain_factor_scales_the_plants_true_gain() {
             uncertainty: f,
             ..Overrides::default()
         };
-        match Scenario::new(&spec, &ov).unwrap().plant {
-            PlantModel::Chain(c) => c.true_gain(),
-            other => panic!("{other:?}"),
+        let plant = Scenario::new(&spec, &ov).unwrap().plant;
+        match plant.as_any().downcast_ref::<Chain>() {
+            Some(c) => c.true_gain(),
+            None => panic!("{plant:?}"),
         }
     };
     assert_eq!(gain(None), 1.5);

@@ -13,12 +13,13 @@
 
 use std::io::{self, Write};
 
-use super::disturbance::{Disturbance, DisturbanceSampler};
+use super::disturbance::{DisturbanceSampler, Signal};
 use super::error::{positive, SimError};
-use super::integrate::Integrator;
+use super::integrate::Integrate;
 use super::metrics::{sum_sq, Metrics, MetricsAccumulator, DEFAULT_TOL};
 use super::noise::{BandLimitedWhite, NoiseSampler};
-use super::plant::{Plant, MAX_ORDER, MAX_STATES};
+use super::plants::{Plant, MAX_ORDER, MAX_STATES};
+use ftofc_design_core::spec::{DisturbanceSpec, Integrator};
 
 /// An observer-based output-feedback controller stepped once per sample.
 ///
@@ -219,7 +220,7 @@ pub struct SimResult {
 /// Runs `plant` in closed loop with `controller` from `x0` (calls `controller.reset()` first).
 ///
 /// ```
-/// use ftofc_sim::{simulate, Chain, Disturbance, OutputFeedback, SimConfig};
+/// use ftofc_sim::{simulate, Chain, DisturbanceSpec, OutputFeedback, SimConfig};
 /// /// `u = -y` on `x' = u`: `x_k = (1 - dt)^k`.
 /// struct P;
 /// impl OutputFeedback for P {
@@ -228,13 +229,13 @@ pub struct SimResult {
 ///     fn reset(&mut self) {}
 /// }
 /// let plant = Chain::new(1, 1.0).unwrap();
-/// let r = simulate(&plant, &mut P, &Disturbance::None, &[1.0], &SimConfig::new(0.1, 1.0)).unwrap();
+/// let r = simulate(&plant, &mut P, &DisturbanceSpec::None, &[1.0], &SimConfig::new(0.1, 1.0)).unwrap();
 /// assert!((r.trajectory.row(9)[3] - 0.9f64.powi(9)).abs() < 1e-15);
 /// ```
 pub fn simulate<P, C>(
     plant: &P,
     controller: &mut C,
-    disturbance: &Disturbance,
+    disturbance: &DisturbanceSpec,
     x0: &[f64],
     config: &SimConfig,
 ) -> Result<SimResult, SimError>
@@ -257,7 +258,7 @@ where
 pub fn simulate_observer<P, O, F>(
     plant: &P,
     observer: &mut O,
-    disturbance: &Disturbance,
+    disturbance: &DisturbanceSpec,
     x0: &[f64],
     input: F,
     config: &SimConfig,
@@ -317,7 +318,7 @@ impl<O: StateObserver + ?Sized, F: FnMut(f64) -> f64> Driver for OpenDriver<'_, 
 fn run<P, D>(
     plant: &P,
     driver: &mut D,
-    disturbance: &Disturbance,
+    disturbance: &DisturbanceSpec,
     x0: &[f64],
     config: &SimConfig,
 ) -> Result<SimResult, SimError>

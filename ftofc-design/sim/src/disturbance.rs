@@ -1,61 +1,66 @@
-//! Exogenous disturbances `d(t)` entering the plant's last integrator (SPEC section 6).
+//! Exogenous disturbances `d(t)` entering the plant's last integrator (SPEC section 6): the
+//! spec's [`DisturbanceSpec`] evaluated as a signal, and its per-sample sampler.
 
 use core::f64::consts::PI;
-use core::str::FromStr;
 
-use super::error::{finite, non_negative, SimError};
+use crate::error::{finite, non_negative, SimError};
+use ftofc_design_core::spec::DisturbanceSpec;
 
-/// A disturbance signal `d(t)` and its exact time derivative.
+/// A disturbance `d(t)` (the spec's [`DisturbanceSpec`]) as a signal: its value, its exact
+/// time derivative and the check of its parameters.
 ///
-/// In the spec's `[plant]` table: `disturbance = { kind = "example1" }` or
+/// In the spec's `[plant]` table: `disturbance = "example1"` or
 /// `{ kind = "sine", amplitude = A, frequency = W, phase = P }` (`A sin(W t + P)`, `W` in rad/s,
-/// `P` in rad). A bare name parses with [`FromStr`].
+/// `P` in rad).
 ///
 /// ```
-/// use ftofc_sim::Disturbance;
-/// let d: Disturbance = "example1".parse().unwrap();
+/// use ftofc_sim::{DisturbanceSpec, Signal};
+/// let d = DisturbanceSpec::Example1;
 /// assert!((d.value(0.0) - 0.5).abs() < 1e-15);
-/// let s = Disturbance::Sine { amplitude: 2.0, frequency: 1.0, phase: 0.0 };
+/// let s = DisturbanceSpec::Sine { amplitude: 2.0, frequency: 1.0, phase: 0.0 };
 /// assert!((s.derivative(0.0) - 2.0).abs() < 1e-15);
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum Disturbance {
-    /// `d = 0`.
-    #[default]
-    None,
-    /// Example 1: `d = (sin t + cos t) / 2`.
-    Example1,
-    /// Example 3: `d = sin(0.8 pi t)`.
-    Example3,
-    /// `d = amplitude * sin(frequency * t + phase)`; `frequency = 0` gives the constant
-    /// `amplitude * sin(phase)`.
-    Sine {
-        /// Amplitude, in the units of `x_p'`.
-        amplitude: f64,
-        /// Angular frequency in rad/s (`>= 0`).
-        frequency: f64,
-        /// Phase in rad.
-        phase: f64,
-    },
+pub trait Signal {
+    /// A constant disturbance `c` (a `sine` of frequency 0 and phase pi/2).
+    fn constant(c: f64) -> Self
+    where
+        Self: Sized;
+    /// Checks the parameters: finite amplitude and phase, `frequency >= 0`.
+    fn validate(&self) -> Result<(), SimError>;
+    /// `d(t)`; `t` in seconds.
+    fn value(&self, t: f64) -> f64;
+    /// `d'(t)`, exact; needed for `xi_{p+1}' = S` bounds (`sigma_S`).
+    fn derivative(&self, t: f64) -> f64;
 }
 
-/// The accepted `kind` names, for error messages.
-pub const DISTURBANCE_KINDS: &str = "none, example1, example3, sine";
+/// `d(t) = a_s sin(theta(t)) + a_c cos(theta(t))` with `theta(t) = w t + phase`, as
+/// `(w, phase, a_s, a_c)`; every kind is of this form (`None`: all zero). The products
+/// `a_s sin + a_c cos` reproduce [`Signal::value`] exactly (`a = 1/2` scales exactly,
+/// `0 * cos` adds nothing).
+fn harmonic(d: &DisturbanceSpec) -> (f64, f64, f64, f64) {
+    match *d {
+        DisturbanceSpec::None => (0.0, 0.0, 0.0, 0.0),
+        DisturbanceSpec::Example1 => (1.0, 0.0, 0.5, 0.5),
+        DisturbanceSpec::Example3 => (0.8 * PI, 0.0, 1.0, 0.0),
+        DisturbanceSpec::Sine {
+            amplitude,
+            frequency,
+            phase,
+        } => (frequency, phase, amplitude, 0.0),
+    }
+}
 
-impl Disturbance {
-    /// A constant disturbance `c` (a `sine` of frequency 0 and phase pi/2).
-    pub fn constant(c: f64) -> Self {
-        Disturbance::Sine {
+impl Signal for DisturbanceSpec {
+    fn constant(c: f64) -> Self {
+        DisturbanceSpec::Sine {
             amplitude: c,
             frequency: 0.0,
             phase: PI / 2.0,
         }
     }
 
-    /// Checks the parameters: finite amplitude and phase, `frequency >= 0`.
-    pub fn validate(&self) -> Result<(), SimError> {
-        if let Disturbance::Sine {
+    fn validate(&self) -> Result<(), SimError> {
+        if let DisturbanceSpec::Sine {
             amplitude,
             frequency,
             phase,
@@ -68,34 +73,16 @@ impl Disturbance {
         Ok(())
     }
 
-    /// `d(t) = a_s sin(theta(t)) + a_c cos(theta(t))` with `theta(t) = w t + phase`, as
-    /// `(w, phase, a_s, a_c)`; every kind is of this form (`None`: all zero). The products
-    /// `a_s sin + a_c cos` reproduce [`Disturbance::value`] exactly (`a = 1/2` scales exactly,
-    /// `0 * cos` adds nothing).
-    fn harmonic(&self) -> (f64, f64, f64, f64) {
-        match *self {
-            Disturbance::None => (0.0, 0.0, 0.0, 0.0),
-            Disturbance::Example1 => (1.0, 0.0, 0.5, 0.5),
-            Disturbance::Example3 => (0.8 * PI, 0.0, 1.0, 0.0),
-            Disturbance::Sine {
-                amplitude,
-                frequency,
-                phase,
-            } => (frequency, phase, amplitude, 0.0),
-        }
-    }
-
-    /// `d(t)`; `t` in seconds.
     #[inline]
-    pub fn value(&self, t: f64) -> f64 {
+    fn value(&self, t: f64) -> f64 {
         match *self {
-            Disturbance::None => 0.0,
-            Disturbance::Example1 => {
+            DisturbanceSpec::None => 0.0,
+            DisturbanceSpec::Example1 => {
                 let (s, c) = t.sin_cos();
                 0.5 * (s + c)
             }
-            Disturbance::Example3 => (0.8 * PI * t).sin(),
-            Disturbance::Sine {
+            DisturbanceSpec::Example3 => (0.8 * PI * t).sin(),
+            DisturbanceSpec::Sine {
                 amplitude,
                 frequency,
                 phase,
@@ -103,16 +90,15 @@ impl Disturbance {
         }
     }
 
-    /// `d'(t)`, exact; needed for `xi_{p+1}' = S` bounds (`sigma_S`).
-    pub fn derivative(&self, t: f64) -> f64 {
+    fn derivative(&self, t: f64) -> f64 {
         match *self {
-            Disturbance::None => 0.0,
-            Disturbance::Example1 => {
+            DisturbanceSpec::None => 0.0,
+            DisturbanceSpec::Example1 => {
                 let (s, c) = t.sin_cos();
                 0.5 * (c - s)
             }
-            Disturbance::Example3 => 0.8 * PI * (0.8 * PI * t).cos(),
-            Disturbance::Sine {
+            DisturbanceSpec::Example3 => 0.8 * PI * (0.8 * PI * t).cos(),
+            DisturbanceSpec::Sine {
                 amplitude,
                 frequency,
                 phase,
@@ -130,12 +116,12 @@ pub const RESYNC_STEPS: u32 = 64;
 /// `(sin theta_k, cos theta_k)` advance by a fixed rotation by `w dt`, written in the
 /// increment form `s += b c - a s`, `c -= a c + b s` (`a = 2 sin^2(w dt / 2)`, `b = sin(w dt)`)
 /// that keeps small angles accurate. Every [`RESYNC_STEPS`] samples the pair is recomputed
-/// exactly from `theta(k dt)`, so the difference from [`Disturbance::value`]`(k dt)` stays at a
+/// exactly from `theta(k dt)`, so the difference from [`Signal::value`]`(k dt)` stays at a
 /// few rounding errors of `|a_s| + |a_c|` (about 1e-14 for the built-in kinds; tested).
 ///
 /// ```
-/// use ftofc_sim::{Disturbance, DisturbanceSampler};
-/// let d = Disturbance::Example1;
+/// use ftofc_sim::{DisturbanceSampler, DisturbanceSpec, Signal};
+/// let d = DisturbanceSpec::Example1;
 /// let mut s = DisturbanceSampler::new(&d, 1e-3);
 /// for k in 0..10_000 {
 ///     let t = k as f64 * 1e-3;
@@ -161,8 +147,8 @@ pub struct DisturbanceSampler {
 
 impl DisturbanceSampler {
     /// A sampler of `d` at `t_k = k dt` starting at `k = 0`.
-    pub fn new(d: &Disturbance, dt: f64) -> Self {
-        let (w, phase, a_s, a_c) = d.harmonic();
+    pub fn new(d: &DisturbanceSpec, dt: f64) -> Self {
+        let (w, phase, a_s, a_c) = harmonic(d);
         let half = (0.5 * w * dt).sin();
         Self {
             w,
@@ -197,30 +183,6 @@ impl DisturbanceSampler {
     }
 }
 
-impl FromStr for Disturbance {
-    type Err = SimError;
-
-    /// Parses a parameterless kind (`none`, `example1`, `example3`); `sine` needs its table.
-    fn from_str(s: &str) -> Result<Self, SimError> {
-        match s {
-            "none" => Ok(Disturbance::None),
-            "example1" => Ok(Disturbance::Example1),
-            "example3" => Ok(Disturbance::Example3),
-            "sine" => Err(SimError::UnknownName {
-                field: "plant.disturbance.kind",
-                name: s.to_owned(),
-                expected: "none, example1, example3 (sine needs a table: \
-                           { kind = \"sine\", amplitude, frequency, phase })",
-            }),
-            _ => Err(SimError::UnknownName {
-                field: "plant.disturbance.kind",
-                name: s.to_owned(),
-                expected: DISTURBANCE_KINDS,
-            }),
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -229,23 +191,23 @@ mod tests {
     #[test]
     fn sampler_stays_at_rounding_level_of_direct_evaluation() {
         let kinds = [
-            Disturbance::None,
-            Disturbance::Example1,
-            Disturbance::Example3,
-            Disturbance::Sine {
+            DisturbanceSpec::None,
+            DisturbanceSpec::Example1,
+            DisturbanceSpec::Example3,
+            DisturbanceSpec::Sine {
                 amplitude: 3.0,
                 frequency: 2.5,
                 phase: -0.4,
             },
-            Disturbance::Sine {
+            DisturbanceSpec::Sine {
                 amplitude: 1.0,
                 frequency: 400.0,
                 phase: 1.0,
             },
-            Disturbance::constant(0.7),
+            DisturbanceSpec::constant(0.7),
         ];
         for d in kinds {
-            let (_, _, a_s, a_c) = d.harmonic();
+            let (_, _, a_s, a_c) = harmonic(&d);
             let scale = a_s.abs() + a_c.abs();
             for (dt, steps) in [(1e-4, 200_000u64), (1e-2, 100_000), (0.37, 10_000)] {
                 let mut s = DisturbanceSampler::new(&d, dt);
@@ -265,7 +227,7 @@ mod tests {
                 }
                 // 64 rotations of a few ulp each, plus the rounding of the phase `w t + P`
                 // that the direct form itself has (an ulp of the angle, large for large t).
-                let (w, phase, _, _) = d.harmonic();
+                let (w, phase, _, _) = harmonic(&d);
                 let angle = w.abs() * steps as f64 * dt + phase.abs();
                 let bound = scale * f64::EPSILON * (4.0 * f64::from(RESYNC_STEPS) + 8.0 * angle);
                 assert!(worst <= bound, "{d:?} dt {dt}: {worst:e} > {bound:e}");
@@ -276,15 +238,15 @@ mod tests {
     #[test]
     fn harmonic_form_is_the_value() {
         for d in [
-            Disturbance::Example1,
-            Disturbance::Example3,
-            Disturbance::Sine {
+            DisturbanceSpec::Example1,
+            DisturbanceSpec::Example3,
+            DisturbanceSpec::Sine {
                 amplitude: -2.0,
                 frequency: 0.3,
                 phase: 2.0,
             },
         ] {
-            let (w, p, a_s, a_c) = d.harmonic();
+            let (w, p, a_s, a_c) = harmonic(&d);
             for t in [0.0, 0.1, 1.0, 7.3, 100.0] {
                 let (s, c) = (w * t + p).sin_cos();
                 assert_eq!(a_s * s + a_c * c, d.value(t), "{d:?} at {t}");

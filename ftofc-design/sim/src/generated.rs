@@ -7,10 +7,11 @@
 //! harness loop calls the generated `step` directly, without a per-sample `match` on `p`.
 
 use crate::{
-    simulate, Disturbance, OutputFeedback, Plant, PlantModel, SimConfig, SimError, SimResult,
+    simulate, Chain, DisturbanceSpec, OutputFeedback, Plant, SimConfig, SimError, SimResult,
     StateObserver,
 };
 use ftofc_runtime::{ftofc, Design, DesignError};
+use std::any::Any;
 
 /// What the harness needs of a generated observer/controller (`f64` state).
 ///
@@ -124,40 +125,39 @@ macro_rules! generated {
         }
 
         /// [`simulate`] with the generated type for `design.p()` and the concrete plant type
-        /// (a chain as [`FixedChain`](ftofc_sim::FixedChain)), chosen once (the
-        /// [`Controller`] / [`PlantModel`] dispatch is kept only for a plant whose relative
-        /// degree differs from `design.p()`).
+        /// `P`, chosen once per run (a chain whose order is `design.p()` runs as
+        /// [`FixedChain`](crate::FixedChain)), so the harness loop calls the generated `step`
+        /// directly, without a per-sample dispatch on `p` or on the plant.
         ///
         /// # Errors
         /// The outer error is the generated constructor's, the inner one the harness's.
-        pub fn simulate_generated(
+        pub fn simulate_generated<P: Plant + Any>(
             design: &Design,
-            plant: &PlantModel,
-            disturbance: &Disturbance,
+            plant: &P,
+            disturbance: &DisturbanceSpec,
             x0: &[f64],
             config: &SimConfig,
         ) -> Result<Result<SimResult, SimError>, DesignError> {
-            fn go<C: Generated, P: Plant>(
+            fn go<C: Generated, P: Plant + ?Sized>(
                 design: &Design,
                 plant: &P,
-                disturbance: &Disturbance,
+                disturbance: &DisturbanceSpec,
                 x0: &[f64],
                 config: &SimConfig,
             ) -> Result<Result<SimResult, SimError>, DesignError> {
                 let mut ctl = ClosedLoop::<C>::new(design, plant.nominal_gain())?;
                 Ok(simulate(plant, &mut ctl, disturbance, x0, config))
             }
+            let chain = (plant as &dyn Any).downcast_ref::<Chain>();
             let args = (design, disturbance, x0, config);
-            match (design.p(), plant) {
+            match design.p() {
                 // The chain with its order as a constant: the loop keeps the plant state in
                 // registers (same equations, same bits).
-                $(($p, PlantModel::Chain(c)) => match c.fixed::<$p>() {
+                $($p => match chain.and_then(|c| c.fixed::<$p>()) {
                     Some(f) => go::<$name, _>(args.0, &f, args.1, args.2, args.3),
-                    None => go::<Controller, _>(args.0, plant, args.1, args.2, args.3),
+                    None => go::<$name, P>(args.0, plant, args.1, args.2, args.3),
                 },)*
-                (2, PlantModel::Manipulator(m)) => go::<Ftofc2, _>(args.0, m, args.1, args.2, args.3),
-                (1, PlantModel::Example3(e)) => go::<Ftofc1, _>(args.0, e, args.1, args.2, args.3),
-                _ => go::<Controller, _>(args.0, plant, args.1, args.2, args.3),
+                found => Err(DesignError::WrongP { expected: 8, found }),
             }
         }
     };
@@ -295,13 +295,14 @@ mod tests {
             ),
         ] {
             let sc = scenario(text, name);
-            let fast =
-                simulate_generated(&sc.design, &sc.plant, &sc.disturbance, &sc.x0, &sc.config)
-                    .unwrap()
-                    .unwrap();
+            let fast = sc
+                .plant
+                .simulate_generated(&sc.design, &sc.disturbance, &sc.x0, &sc.config)
+                .unwrap()
+                .unwrap();
             let mut ctl =
                 ClosedLoop::<Controller>::new(&sc.design, sc.plant.nominal_gain()).unwrap();
-            let slow = simulate(&sc.plant, &mut ctl, &sc.disturbance, &sc.x0, &sc.config).unwrap();
+            let slow = simulate(&*sc.plant, &mut ctl, &sc.disturbance, &sc.x0, &sc.config).unwrap();
             assert_eq!(fast, slow, "{name}");
             assert!(fast.trajectory.len() > 10);
         }

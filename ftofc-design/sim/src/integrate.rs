@@ -1,36 +1,35 @@
-//! One-step integrators for the plant: explicit Euler (SPEC convention) and classical RK4.
+//! One-step integrators for the plant: explicit Euler (SPEC convention) and classical RK4, the
+//! spec's [`Integrator`] names.
 
-use super::plant::{Plant, MAX_STATES};
+use crate::plants::{Plant, MAX_STATES};
+use ftofc_design_core::spec::Integrator;
 
-/// Which integrator advances the plant over one step `dt`.
+/// Advancing the plant over one step `dt` by the spec's [`Integrator`].
 ///
-/// In both, the control `u` is held constant over the step (zero-order hold, as a sampled
-/// controller does). Euler uses the sample-k right-hand side `f(t_k, x_k, u_k, d(t_k))`; RK4
-/// evaluates the disturbance at its stage times `t_k`, `t_k + dt/2`, `t_k + dt`, so it is
+/// In both methods, the control `u` is held constant over the step (zero-order hold, as a
+/// sampled controller does). Euler uses the sample-k right-hand side `f(t_k, x_k, u_k, d(t_k))`;
+/// RK4 evaluates the disturbance at its stage times `t_k`, `t_k + dt/2`, `t_k + dt`, so it is
 /// fourth-order accurate for smooth `d` and constant `u`.
 ///
 /// ```
-/// use ftofc_sim::{Chain, Integrator};
+/// use ftofc_sim::{Chain, Integrate, Integrator};
 /// let plant = Chain::new(1, 1.0).unwrap();
 /// let mut x = [0.0];
 /// Integrator::Euler.step(&plant, 0.0, 0.1, 2.0, |_| 0.0, &mut x);
 /// assert!((x[0] - 0.2).abs() < 1e-15);
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Integrator {
-    /// Explicit (forward) Euler, order 1; the paper's method.
-    #[default]
-    Euler,
-    /// Classical Runge-Kutta, order 4.
-    Rk4,
-}
-
-impl Integrator {
+pub trait Integrate {
     /// Advances `x` (length `plant.state_dim()`) from `t` to `t + dt` under held input
     /// `u_plant` and disturbance `d(t)`. Allocation free.
+    fn step<P, D>(self, plant: &P, t: f64, dt: f64, u_plant: f64, d: D, x: &mut [f64])
+    where
+        P: Plant + ?Sized,
+        D: Fn(f64) -> f64;
+}
+
+impl Integrate for Integrator {
     #[inline]
-    pub fn step<P, D>(self, plant: &P, t: f64, dt: f64, u_plant: f64, d: D, x: &mut [f64])
+    fn step<P, D>(self, plant: &P, t: f64, dt: f64, u_plant: f64, d: D, x: &mut [f64])
     where
         P: Plant + ?Sized,
         D: Fn(f64) -> f64,
@@ -70,27 +69,6 @@ impl Integrator {
                     x[i] += dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
                 }
             }
-        }
-    }
-}
-
-impl core::str::FromStr for Integrator {
-    type Err = super::SimError;
-
-    /// ```
-    /// use ftofc_sim::Integrator;
-    /// assert_eq!("rk4".parse::<Integrator>().unwrap(), Integrator::Rk4);
-    /// assert!("rk45".parse::<Integrator>().is_err());
-    /// ```
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "euler" => Ok(Integrator::Euler),
-            "rk4" => Ok(Integrator::Rk4),
-            _ => Err(super::SimError::UnknownName {
-                field: "plant.integrator",
-                name: s.to_owned(),
-                expected: "euler, rk4",
-            }),
         }
     }
 }

@@ -3,15 +3,19 @@
 //! for every `p` ([`generated`]), scenarios built from a spec ([`scenario`]), the Monte Carlo
 //! sweep engine ([`sweep`]) and the reproduction of the paper's examples ([`reproduce`]).
 //!
-//! The `ftofc-design` command line is a thin layer over this crate.
+//! The vocabulary (plant models, disturbances, noise, integrators) is the design core's spec
+//! types ([`PlantModel`], [`DisturbanceSpec`], [`NoiseSpec`], [`Integrator`]), re-exported
+//! here; this crate adds their behaviour ([`Signal`], [`BandLimitedWhite`], [`Integrate`]) and
+//! maps each model to its plant ([`build`]). The `ftofc-design` command line is a thin layer
+//! over this crate.
 //!
 //! ```
-//! use ftofc_sim::{baseline, simulate, Chain, Disturbance, SimConfig};
+//! use ftofc_sim::{baseline, simulate, Chain, DisturbanceSpec, SimConfig};
 //! // Example 1 plant, Gao's ADRC, 2 s.
 //! let plant = Chain::new(2, 1.0).unwrap();
 //! let mut ctl = baseline::adrc(2, 20.0, 4.0, 1e-3).unwrap();
 //! let cfg = SimConfig { record_every: 100, ..SimConfig::new(1e-3, 2.0) };
-//! let r = simulate(&plant, &mut ctl, &Disturbance::Example1, &[1.0, -1.0], &cfg).unwrap();
+//! let r = simulate(&plant, &mut ctl, &DisturbanceSpec::Example1, &[1.0, -1.0], &cfg).unwrap();
 //! assert_eq!(r.trajectory.len(), 20);
 //! assert!(r.metrics.j_x > 0.0);
 //! ```
@@ -23,8 +27,9 @@ mod error;
 pub mod generated;
 mod integrate;
 mod metrics;
+mod model;
 mod noise;
-mod plant;
+mod plants;
 pub mod reproduce;
 pub mod rng;
 pub mod scenario;
@@ -34,12 +39,14 @@ pub use closed_loop::{
     simulate, simulate_observer, OutputFeedback, SimConfig, SimResult, StateObserver, Trajectory,
     MAX_RECORDED_VALUES, MAX_STEPS,
 };
-pub use disturbance::{Disturbance, DisturbanceSampler, DISTURBANCE_KINDS, RESYNC_STEPS};
+pub use disturbance::{DisturbanceSampler, Signal, RESYNC_STEPS};
 pub use error::SimError;
-pub use integrate::Integrator;
+pub use ftofc_design_core::spec::{DisturbanceSpec, Integrator, NoiseSpec, PlantModel};
+pub use integrate::Integrate;
 pub use metrics::{Metrics, MetricsAccumulator, DEFAULT_TOL};
+pub use model::{build, Model};
 pub use noise::BandLimitedWhite;
-pub use plant::{
-    Chain, Example3, FixedChain, Manipulator, ManipulatorParams, ModelKind, Plant, PlantModel,
-    MAX_ORDER, MAX_STATES, MODEL_NAMES,
+pub use plants::{
+    Chain, Example3, FixedChain, Manipulator, ManipulatorParams, Plant, PlantContext, MAX_ORDER,
+    MAX_STATES,
 };

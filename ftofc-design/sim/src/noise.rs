@@ -2,6 +2,7 @@
 
 use super::error::{non_negative, positive, SimError};
 use super::rng::gaussian_at;
+use ftofc_design_core::spec::NoiseSpec;
 
 /// Zero-order-held Gaussian sequence: on `[k Ts, (k+1) Ts)` the value is
 /// `sqrt(power / Ts) * N_k` with `N_k` the `k`-th standard normal draw of `seed`.
@@ -30,6 +31,17 @@ pub struct BandLimitedWhite {
 }
 
 impl BandLimitedWhite {
+    /// The noise of the spec's `[plant] noise` table, validated.
+    ///
+    /// ```
+    /// use ftofc_sim::{BandLimitedWhite, NoiseSpec};
+    /// let spec = NoiseSpec { power: 1e-6, sample_time: 1e-3, seed: 3 };
+    /// assert_eq!(BandLimitedWhite::from_spec(&spec), BandLimitedWhite::new(1e-6, 1e-3, 3));
+    /// ```
+    pub fn from_spec(n: &NoiseSpec) -> Result<Self, SimError> {
+        Self::new(n.power, n.sample_time, n.seed)
+    }
+
     /// Validated constructor.
     pub fn new(power: f64, sample_time: f64, seed: u64) -> Result<Self, SimError> {
         let n = Self {

@@ -271,7 +271,7 @@ fn run_ctl<C: OutputFeedback>(
     ctl: &mut C,
     origin: &str,
 ) -> Result<SimResult, Error> {
-    simulate(&sc.plant, ctl, &sc.disturbance, &sc.x0, &sc.config).map_err(|e| Error::Numeric {
+    simulate(&*sc.plant, ctl, &sc.disturbance, &sc.x0, &sc.config).map_err(|e| Error::Numeric {
         origin: origin.into(),
         what: e.to_string(),
     })

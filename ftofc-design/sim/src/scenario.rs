@@ -1,17 +1,14 @@
-//! `ftofc-design simulate`: a spec's `[plant]` in closed loop with the macro-generated
-//! observer/controller, in the runtime's harness; also the scenario builder `reproduce` and
-//! `sweep` share.
+//! Scenarios: a spec's `[plant]` in closed loop with the macro-generated observer/controller,
+//! in the harness (`ftofc-design simulate`); the scenario builder `reproduce` and `sweep` share.
 
-use crate::generated::{simulate_generated, OpenLoop};
-use crate::{
-    simulate_observer, BandLimitedWhite, Chain, Disturbance, Example3, Integrator, Manipulator,
-    ManipulatorParams, Metrics, PlantModel, SimConfig, SimError, SimResult,
-};
-use ftofc_design_core::spec::{
-    DisturbanceSpec, Integrator as SpecIntegrator, PlantModel as SpecModel, PlantSpec,
-};
+use crate::generated::OpenLoop;
+use crate::model::{build, Model};
+use crate::plants::PlantContext;
+use crate::{simulate_observer, BandLimitedWhite, Metrics, SimConfig, SimError, SimResult};
+use ftofc_design_core::spec::{DisturbanceSpec, PlantSpec};
 use ftofc_design_core::{design, DesignReport, Error, Spec};
 use ftofc_runtime::Design;
+use std::sync::Arc;
 
 /// What a run may change relative to the spec's `[plant]` (used by `sweep`).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -32,10 +29,10 @@ pub struct Scenario {
     pub report: DesignReport,
     /// The runtime design the generated code runs on.
     pub design: Design,
-    /// The plant.
-    pub plant: PlantModel,
+    /// The plant (of the spec's model, see [`build`]).
+    pub plant: Arc<dyn Model>,
     /// External disturbance.
-    pub disturbance: Disturbance,
+    pub disturbance: DisturbanceSpec,
     /// Initial plant state.
     pub x0: Vec<f64>,
     /// Harness settings (dt from the spec, integrator, noise, tolerance).
@@ -75,24 +72,6 @@ pub fn plant_table(spec: &Spec) -> Result<&PlantSpec, Error> {
     })
 }
 
-/// The runtime disturbance for the spec's.
-pub fn disturbance_of(d: &DisturbanceSpec) -> Disturbance {
-    match *d {
-        DisturbanceSpec::None => Disturbance::None,
-        DisturbanceSpec::Example1 => Disturbance::Example1,
-        DisturbanceSpec::Example3 => Disturbance::Example3,
-        DisturbanceSpec::Sine {
-            amplitude,
-            frequency,
-            phase,
-        } => Disturbance::Sine {
-            amplitude,
-            frequency,
-            phase,
-        },
-    }
-}
-
 /// The runtime design of a design report (the JSON contract of docs/DESIGN-JSON.md), accepting
 /// reports that failed a check (callers decide whether to run those).
 pub fn runtime_design(report: &DesignReport, origin: &str) -> Result<Design, Error> {
@@ -114,32 +93,13 @@ impl Scenario {
         let origin = spec.origin.as_str();
         let pl = plant_table(spec)?;
         let design = runtime_design(&report, origin)?;
-        let b0 = spec.controller.b0.value;
-        let plant: PlantModel = match pl.model {
-            SpecModel::Chain => {
-                // The plant's true gain (`plant.b0`, default the controller's `b0`), scaled by
-                // the sweep's draw.
-                let b_true = pl.b0.unwrap_or(b0);
-                let b = match ov.uncertainty {
-                    Some(f) => b_true * f,
-                    None => b_true,
-                };
-                Chain::new(spec.p, b0)
-                    .and_then(|c| c.with_true_gain(b))
-                    .map_err(|e| sim_err(origin, e))?
-                    .into()
-            }
-            SpecModel::Manipulator => {
-                let mut params = ManipulatorParams::default().with_seeded_uncertainty(pl.seed);
-                if let Some(r) = ov.uncertainty {
-                    params.uncertainty = r;
-                }
-                Manipulator::new(params)
-                    .map_err(|e| sim_err(origin, e))?
-                    .into()
-            }
-            SpecModel::Example3 => Example3.into(),
+        let cx = PlantContext {
+            plant: pl,
+            p: spec.p,
+            b0: spec.controller.b0.value,
+            uncertainty: ov.uncertainty,
         };
+        let plant = build(pl.model, &cx).map_err(|e| sim_err(origin, e))?;
         let x0 = ov.x0.clone().unwrap_or_else(|| pl.x0.clone());
         let noise = match &pl.noise {
             None => None,
@@ -149,10 +109,7 @@ impl Scenario {
             ),
         };
         let config = SimConfig {
-            integrator: match pl.integrator {
-                SpecIntegrator::Euler => Integrator::Euler,
-                SpecIntegrator::Rk4 => Integrator::Rk4,
-            },
+            integrator: pl.integrator,
             noise,
             ..SimConfig::new(spec.dt.value, pl.t_final)
         };
@@ -160,7 +117,7 @@ impl Scenario {
             report,
             design,
             plant,
-            disturbance: disturbance_of(&pl.disturbance),
+            disturbance: pl.disturbance.clone(),
             x0,
             config,
         })
@@ -169,18 +126,13 @@ impl Scenario {
     /// Runs the closed loop with the generated controller (see
     /// [`simulate_generated`](crate::generated::simulate_generated)).
     pub fn run(&self, origin: &str) -> Result<SimResult, Error> {
-        simulate_generated(
-            &self.design,
-            &self.plant,
-            &self.disturbance,
-            &self.x0,
-            &self.config,
-        )
-        .map_err(|e| Error::Numeric {
-            origin: origin.to_string(),
-            what: e.to_string(),
-        })?
-        .map_err(|e| sim_err(origin, e))
+        self.plant
+            .simulate_generated(&self.design, &self.disturbance, &self.x0, &self.config)
+            .map_err(|e| Error::Numeric {
+                origin: origin.to_string(),
+                what: e.to_string(),
+            })?
+            .map_err(|e| sim_err(origin, e))
     }
 
     /// Runs the generated observer open loop, the plant driven by the normalised input `v(t)`.
@@ -189,14 +141,13 @@ impl Scenario {
         origin: &str,
         v: impl FnMut(f64) -> f64,
     ) -> Result<SimResult, Error> {
-        use crate::Plant as _;
         let mut obs: OpenLoop =
             OpenLoop::new(&self.design, self.plant.nominal_gain()).map_err(|e| Error::Numeric {
                 origin: origin.to_string(),
                 what: e.to_string(),
             })?;
         simulate_observer(
-            &self.plant,
+            &*self.plant,
             &mut obs,
             &self.disturbance,
             &self.x0,

@@ -7,8 +7,8 @@ use ftofc_sim::baseline::{
     SlidingLaw, SmcParams,
 };
 use ftofc_sim::{
-    simulate, simulate_observer, Chain, Disturbance, Manipulator, ManipulatorParams, SimConfig,
-    SimResult, Trajectory,
+    simulate, simulate_observer, Chain, DisturbanceSpec, Manipulator, ManipulatorParams, Signal,
+    SimConfig, SimResult, Trajectory,
 };
 
 fn example1_law() -> SlidingLaw {
@@ -25,7 +25,7 @@ fn observe(eso: &mut Eso, dt: f64, t_f: f64) -> SimResult {
     simulate_observer(
         &plant,
         eso,
-        &Disturbance::constant(0.7),
+        &DisturbanceSpec::constant(0.7),
         &[1.0, -1.0],
         |t| 0.3 * t.sin(),
         &SimConfig::new(dt, t_f),
@@ -56,7 +56,7 @@ fn adrc_rejects_constant_disturbance() {
     let r = simulate(
         &plant,
         &mut c,
-        &Disturbance::constant(0.7),
+        &DisturbanceSpec::constant(0.7),
         &[1.0, -1.0],
         &cfg,
     )
@@ -79,8 +79,22 @@ fn linear_eso_error_does_not_depend_on_the_controller() {
     let cfg = SimConfig::new(1e-3, 5.0);
     let mut a = adrc(2, 10.0, 2.0, 1e-3).unwrap();
     let mut b = linear_eso_sliding(10.0, 1e-3, example1_law()).unwrap();
-    let ra = simulate(&plant, &mut a, &Disturbance::Example1, &[1.0, -1.0], &cfg).unwrap();
-    let rb = simulate(&plant, &mut b, &Disturbance::Example1, &[1.0, -1.0], &cfg).unwrap();
+    let ra = simulate(
+        &plant,
+        &mut a,
+        &DisturbanceSpec::Example1,
+        &[1.0, -1.0],
+        &cfg,
+    )
+    .unwrap();
+    let rb = simulate(
+        &plant,
+        &mut b,
+        &DisturbanceSpec::Example1,
+        &[1.0, -1.0],
+        &cfg,
+    )
+    .unwrap();
     assert!(
         (ra.metrics.j_u - rb.metrics.j_u).abs() > 1.0,
         "controllers must differ"
@@ -146,7 +160,7 @@ fn ramped_observer_with_linear_law_regulates_exponentially() {
     let r = simulate(
         &plant,
         &mut c,
-        &Disturbance::constant(0.7),
+        &DisturbanceSpec::constant(0.7),
         &[1.0],
         &SimConfig::new(1e-3, 12.0),
     )
@@ -198,7 +212,7 @@ fn regulate_example1(c: &mut EsoController, tol: f64) -> SimResult {
         record_every: 100,
         ..SimConfig::new(1e-4, 10.0)
     };
-    let r = simulate(&plant, c, &Disturbance::Example1, &[1.0, -1.0], &cfg).unwrap();
+    let r = simulate(&plant, c, &DisturbanceSpec::Example1, &[1.0, -1.0], &cfg).unwrap();
     for row in r.trajectory.rows().filter(|r| r[0] >= 9.0) {
         assert!(
             row[3].abs() < tol && row[4].abs() < tol,
@@ -242,7 +256,7 @@ fn third_order_smc_tracks_the_manipulator_reference() {
         record_every: 500,
         ..SimConfig::new(1e-4, 15.0)
     };
-    let r = simulate(&plant, &mut smc, &Disturbance::None, &[0.5, 0.0], &cfg).unwrap();
+    let r = simulate(&plant, &mut smc, &DisturbanceSpec::None, &[0.5, 0.0], &cfg).unwrap();
     for row in r.trajectory.rows().filter(|r| r[0] >= 12.0) {
         // y = a - cos t, and the Delta estimate z2 - u.
         assert!(row[1].abs() < 1e-4, "tracking error {}", row[1]);
@@ -317,7 +331,14 @@ fn harness_matches_a_hand_written_loop_of_the_same_equations() {
     let plant = Chain::new(2, 1.0).unwrap();
     let mut c = linear_eso_sliding(10.0, dt, example1_law()).unwrap();
     let cfg = SimConfig::new(dt, steps as f64 * dt);
-    let r = simulate(&plant, &mut c, &Disturbance::Example1, &[1.0, -1.0], &cfg).unwrap();
+    let r = simulate(
+        &plant,
+        &mut c,
+        &DisturbanceSpec::Example1,
+        &[1.0, -1.0],
+        &cfg,
+    )
+    .unwrap();
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
     assert!(
         rel(r.metrics.sum_x, sx) < 1e-9,

@@ -1,10 +1,11 @@
 //! Plants, noise, integrators, metrics and the harness against independently computed values.
 
 use ftofc_sim::{
-    simulate, BandLimitedWhite, Chain, Disturbance, Example3, FixedChain, Integrator, Manipulator,
-    ManipulatorParams, MetricsAccumulator, ModelKind, OutputFeedback, Plant, PlantModel, SimConfig,
-    SimError,
+    simulate, BandLimitedWhite, Chain, DisturbanceSpec, Example3, FixedChain, Integrate,
+    Integrator, Manipulator, ManipulatorParams, MetricsAccumulator, Model, OutputFeedback, Plant,
+    Signal, SimConfig, SimError,
 };
+use std::sync::Arc;
 
 /// `u = -gain * y`, estimates all 0.
 struct Proportional(f64);
@@ -52,7 +53,7 @@ fn harness_metrics_for_proportional_loop_match_closed_form() {
     let r = simulate(
         &plant,
         &mut Proportional(a),
-        &Disturbance::None,
+        &DisturbanceSpec::None,
         &[x0],
         &cfg,
     )
@@ -152,7 +153,7 @@ fn harness_adds_noise_to_measurement_only_and_is_reproducible() {
         simulate(
             &plant,
             &mut Proportional(0.0),
-            &Disturbance::Example1,
+            &DisturbanceSpec::Example1,
             &[1.0, -1.0],
             cfg,
         )
@@ -228,7 +229,13 @@ fn rk4_is_fourth_order_and_euler_first_order() {
 }
 
 /// `Delta` must equal `(xi_p(t + h) - xi_p(t)) / h - b0 u_plant` (finite difference).
-fn check_extended_state<P: Plant>(plant: &P, t: f64, x: &[f64], u_plant: f64, d: &Disturbance) {
+fn check_extended_state<P: Plant + ?Sized>(
+    plant: &P,
+    t: f64,
+    x: &[f64],
+    u_plant: f64,
+    d: &DisturbanceSpec,
+) {
     let p = plant.relative_degree();
     let nx = plant.state_dim();
     let mut xi = [0.0; 9];
@@ -257,19 +264,31 @@ fn check_extended_state<P: Plant>(plant: &P, t: f64, x: &[f64], u_plant: f64, d:
 #[test]
 fn extended_states_are_consistent_with_dynamics() {
     let chain = Chain::new(3, 2.0).unwrap().with_true_gain(2.5).unwrap();
-    check_extended_state(&chain, 0.3, &[1.0, -2.0, 0.5], 0.7, &Disturbance::Example1);
+    check_extended_state(
+        &chain,
+        0.3,
+        &[1.0, -2.0, 0.5],
+        0.7,
+        &DisturbanceSpec::Example1,
+    );
     let params = ManipulatorParams::default().with_seeded_uncertainty(3);
     let m = Manipulator::new(params).unwrap();
-    check_extended_state(&m, 4.0, &[0.4, -0.3], 5.0, &Disturbance::None);
+    check_extended_state(&m, 4.0, &[0.4, -0.3], 5.0, &DisturbanceSpec::None);
     check_extended_state(
         &Example3,
         1.1,
         &[0.5, -1.0, 2.0],
         0.3,
-        &Disturbance::Example3,
+        &DisturbanceSpec::Example3,
     );
-    let model = PlantModel::from(Example3);
-    check_extended_state(&model, 0.0, &[1.0, 1.0, 1.0], -1.0, &Disturbance::Example3);
+    let model: Arc<dyn Model> = Arc::new(Example3);
+    check_extended_state(
+        &*model,
+        0.0,
+        &[1.0, 1.0, 1.0],
+        -1.0,
+        &DisturbanceSpec::Example3,
+    );
     // Example 3's printed normal form: Delta = -x1 + d.
     let mut out = [0.0; 2];
     Example3.extended_state(0.25, &[0.5, 9.0, 9.0], 4.0, 0.2, &mut out);
@@ -286,7 +305,7 @@ fn trajectory_columns_follow_relative_degree() {
     let r = simulate(
         &plant,
         &mut Proportional(1.0),
-        &Disturbance::None,
+        &DisturbanceSpec::None,
         &[1.0, 0.0, 0.0],
         &cfg,
     )
@@ -309,21 +328,23 @@ fn trajectory_columns_follow_relative_degree() {
 #[test]
 fn bad_inputs_give_errors_naming_the_field() {
     let msg = |e: SimError| e.to_string();
-    let e = msg("robot".parse::<ModelKind>().unwrap_err());
-    assert!(e.contains("plant.model") && e.contains("\"robot\"") && e.contains("manipulator"));
-    let e = msg("square".parse::<Disturbance>().unwrap_err());
-    assert!(e.contains("plant.disturbance.kind") && e.contains("example3"));
-    let e = msg("sine".parse::<Disturbance>().unwrap_err());
+    // The names are the spec's (one vocabulary): the spec parser rejects unknown ones.
+    let e = plant_error("model = \"robot\"");
+    assert!(e.contains("plant.model") && e.contains("`robot`") && e.contains("manipulator"));
+    let e = plant_error("model = \"chain\"\ndisturbance = \"square\"");
+    assert!(e.contains("plant.disturbance") && e.contains("example3"));
+    let e = plant_error("model = \"chain\"\ndisturbance = \"sine\"");
     assert!(e.contains("amplitude"));
-    assert!(msg("rk5".parse::<Integrator>().unwrap_err()).contains("plant.integrator"));
+    let e = plant_error("model = \"chain\"\nintegrator = \"rk5\"");
+    assert!(e.contains("plant.integrator"));
 
     let plant = Chain::new(2, 1.0).unwrap();
-    let run = |x0: &[f64], cfg: SimConfig, d: Disturbance| {
+    let run = |x0: &[f64], cfg: SimConfig, d: DisturbanceSpec| {
         simulate(&plant, &mut Proportional(1.0), &d, x0, &cfg).unwrap_err()
     };
     let ok = SimConfig::new(0.01, 1.0);
     assert_eq!(
-        run(&[1.0, 2.0, 3.0], ok, Disturbance::None),
+        run(&[1.0, 2.0, 3.0], ok, DisturbanceSpec::None),
         SimError::Length {
             field: "plant.x0",
             expected: 2,
@@ -331,28 +352,28 @@ fn bad_inputs_give_errors_naming_the_field() {
         }
     );
     assert_eq!(
-        msg(run(&[1.0], ok, Disturbance::None)),
+        msg(run(&[1.0], ok, DisturbanceSpec::None)),
         "plant.x0 has length 1, expected 2"
     );
-    assert!(msg(run(&[f64::NAN, 0.0], ok, Disturbance::None)).contains("plant.x0"));
+    assert!(msg(run(&[f64::NAN, 0.0], ok, DisturbanceSpec::None)).contains("plant.x0"));
     assert!(msg(run(
         &[1.0, 0.0],
         SimConfig::new(-1.0, 1.0),
-        Disturbance::None
+        DisturbanceSpec::None
     ))
     .contains("dt"));
     assert!(msg(run(
         &[1.0, 0.0],
         SimConfig::new(0.1, 0.0),
-        Disturbance::None
+        DisturbanceSpec::None
     ))
     .contains("plant.t_final"));
     let every0 = SimConfig {
         record_every: 0,
         ..ok
     };
-    assert!(msg(run(&[1.0, 0.0], every0, Disturbance::None)).contains("every"));
-    let bad_sine = Disturbance::Sine {
+    assert!(msg(run(&[1.0, 0.0], every0, DisturbanceSpec::None)).contains("every"));
+    let bad_sine = DisturbanceSpec::Sine {
         amplitude: 1.0,
         frequency: -2.0,
         phase: 0.0,
@@ -366,7 +387,7 @@ fn bad_inputs_give_errors_naming_the_field() {
         }),
         ..ok
     };
-    assert!(msg(run(&[1.0, 0.0], noisy, Disturbance::None)).contains("plant.noise.power"));
+    assert!(msg(run(&[1.0, 0.0], noisy, DisturbanceSpec::None)).contains("plant.noise.power"));
     assert!(msg(BandLimitedWhite::new(1.0, 0.0, 1).unwrap_err()).contains("sample_time"));
     assert!(msg(Chain::new(9, 1.0).unwrap_err()).contains("plant.p"));
     assert!(msg(Chain::new(2, 0.0).unwrap_err()).contains("plant.b0"));
@@ -384,7 +405,7 @@ fn divergence_is_reported_not_propagated_as_nan() {
     let err = simulate(
         &plant,
         &mut Proportional(-1e6),
-        &Disturbance::None,
+        &DisturbanceSpec::None,
         &[1.0],
         &SimConfig::new(0.1, 100.0),
     )
@@ -392,18 +413,39 @@ fn divergence_is_reported_not_propagated_as_nan() {
     assert!(matches!(err, SimError::NonFinite { .. }), "{err}");
 }
 
+/// A chain spec (p = 2) whose `[plant]` table is `plant` plus `x0` and `t_final`.
+fn plant_spec(plant: &str) -> Result<ftofc_design_core::Spec, ftofc_design_core::Error> {
+    let text = format!(
+        "name = \"t\"\np = 2\ndt = 1e-3\n[observer]\nT = 1.0\nbandwidth = 3.0\n[controller]\nT = 1.0\n\
+         a = [1.0]\nk2 = 1.0\ntheta = 0.5\nphi = 0.2\n[plant]\n{plant}\nx0 = [1.0, -1.0]\nt_final = 0.2\n"
+    );
+    ftofc_design_core::parse_spec(&text, "t.toml")
+}
+
+/// The spec parser's message for a `[plant]` table it refuses.
+fn plant_error(plant: &str) -> String {
+    plant_spec(plant).unwrap_err().to_string()
+}
+
+/// The spec's disturbance and noise tables, as the simulation reads them.
 #[test]
-fn spec_tables_deserialize_with_kind_tags() {
-    let d: Disturbance =
-        serde_json::from_str(r#"{"kind":"sine","amplitude":2,"frequency":3,"phase":0.5}"#).unwrap();
+fn spec_tables_parse_with_kind_tags() {
+    let plant = |s: &str| plant_spec(s).unwrap().plant.unwrap();
+    let d = plant("model = \"chain\"\ndisturbance = { kind = \"sine\", amplitude = 2.0, frequency = 3.0, phase = 0.5 }").disturbance;
     assert!(close(d.value(1.0), 2.0 * 3.5f64.sin(), 1e-15));
-    let d: Disturbance = serde_json::from_str(r#"{"kind":"example3"}"#).unwrap();
-    assert_eq!(d, Disturbance::Example3);
-    let e = serde_json::from_str::<Disturbance>(r#"{"kind":"square"}"#).unwrap_err();
-    assert!(e.to_string().contains("square"), "{e}");
-    let n: BandLimitedWhite =
-        serde_json::from_str(r#"{"power":1e-6,"sample_time":0.001,"seed":3}"#).unwrap();
-    assert_eq!(n, BandLimitedWhite::new(1e-6, 1e-3, 3).unwrap());
+    let d = plant("model = \"chain\"\ndisturbance = \"example3\"").disturbance;
+    assert_eq!(d, DisturbanceSpec::Example3);
+    let e = plant_error("model = \"chain\"\ndisturbance = { kind = \"square\" }");
+    assert!(e.contains("square"), "{e}");
+    let n = plant("model = \"chain\"\nnoise = { kind = \"band_limited_white\", power = 1e-6, sample_time = 0.001, seed = 3 }").noise.unwrap();
+    assert_eq!(
+        BandLimitedWhite::from_spec(&n),
+        BandLimitedWhite::new(1e-6, 1e-3, 3)
+    );
+    assert_eq!(
+        plant("model = \"chain\"\nintegrator = \"rk4\"").integrator,
+        Integrator::Rk4
+    );
 }
 
 /// The chain of order `P` simulated as a [`Chain`] and as a [`FixedChain`] (Euler and RK4,
@@ -419,7 +461,7 @@ fn assert_fixed_chain_matches<const P: usize>() {
             record_every: 13,
             ..SimConfig::new(1e-3, 0.5)
         };
-        let d = Disturbance::Example1;
+        let d = DisturbanceSpec::Example1;
         let a = simulate(&chain, &mut Proportional(3.0), &d, &x0, &cfg).unwrap();
         let b = simulate(&fixed, &mut Proportional(3.0), &d, &x0, &cfg).unwrap();
         assert_eq!(a, b, "p = {P}, {integrator:?}");
@@ -447,7 +489,7 @@ fn oversized_recording_is_refused_up_front() {
     let e = simulate(
         &plant,
         &mut Proportional(1.0),
-        &Disturbance::None,
+        &DisturbanceSpec::None,
         &[1.0],
         &cfg,
     )

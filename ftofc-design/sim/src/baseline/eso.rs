@@ -3,7 +3,7 @@
 
 use super::law::binomial;
 use crate::error::{positive, SimError};
-use crate::plant::MAX_STATES;
+use crate::plants::MAX_STATES;
 
 /// Output-error injection `phi_i(e)` of an [`Eso`].
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,7 +1,7 @@
 //! Control laws that act on ESO estimates; shared by every ESO baseline.
 
 use crate::error::{non_negative, positive, SimError};
-use crate::plant::MAX_STATES;
+use crate::plants::MAX_STATES;
 
 /// Binomial coefficient `C(n, k)` as `f64` (exact for the small `n` used here).
 ///
