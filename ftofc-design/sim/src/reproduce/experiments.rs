@@ -2,11 +2,11 @@
 //! its figures into the [`Report`] and sets the template values of its section of
 //! `report.md`.
 
+use super::output::Report;
 use super::plot::{
     col, curve, e_col, error_panels, log_col, panel, states_panels, u_panel, xh_col, Panel,
 };
 use super::tables::{e, paper_table, table, Row};
-use super::{Report, NOISE, ROWS};
 use crate::baseline::{
     adrc, fixed_time_eso_sliding, linear_eso_sliding, matched_bandwidth, ramped_eso_sliding,
     GainRamp, QuasiContinuous3Smc, SlidingLaw, SmcParams,
@@ -15,7 +15,18 @@ use crate::scenario::{fmt_time, Overrides, Scenario};
 use crate::{
     simulate, Example3 as Ex3, Integrator, ManipulatorParams, OutputFeedback, SimError, SimResult,
 };
+use ftofc_design_core::spec::NoiseSpec;
 use ftofc_design_core::{design, DesignReport, Error, Spec};
+
+/// Rows recorded per run (every `N / ROWS` steps) for the figures.
+const ROWS: usize = 1000;
+/// Measurement noise of Section 6.1 (the paper does not state its power): variance
+/// `power / sample_time = 1e-6`, i.e. a standard deviation of 1e-3 on `y`.
+pub(super) const NOISE: NoiseSpec = NoiseSpec {
+    power: 1e-9,
+    sample_time: 1e-3,
+    seed: 2024,
+};
 
 /// A [`SimError`] of the reproduction as a numeric error.
 fn num(e: SimError) -> Error {
