@@ -507,3 +507,28 @@ fn oversized_recording_is_refused_up_front() {
         "{msg}"
     );
 }
+
+/// Every registered model's plant agrees with the spec's vocabulary: the state count the spec
+/// validates `x0` against and the relative degree it requires (see CONTRIBUTING.md, "Adding a
+/// plant").
+#[test]
+fn registered_plants_agree_with_the_spec_models() {
+    use ftofc_sim::{build, PlantContext, PlantModel};
+    let chain = plant_spec("model = \"chain\"").unwrap();
+    for (model, p) in [
+        (PlantModel::Chain, 2),
+        (PlantModel::Manipulator, 2),
+        (PlantModel::Example3, 1),
+    ] {
+        let pl = chain.plant.as_ref().unwrap();
+        let cx = PlantContext {
+            plant: pl,
+            p,
+            b0: 1.0,
+            uncertainty: None,
+        };
+        let plant = build(model, &cx).unwrap();
+        assert_eq!(plant.state_dim(), model.state_dim(p), "{}", model.name());
+        assert_eq!(plant.relative_degree(), p, "{}", model.name());
+    }
+}
