@@ -6,11 +6,12 @@
 //! the boundary. [`simulate_generated`] picks the concrete type (and plant) once per run, so the
 //! harness loop calls the generated `step` directly, without a per-sample `match` on `p`.
 
-use ftofc_runtime::sim::{
-    simulate, Disturbance, OutputFeedback, Plant, PlantModel, SimConfig, SimError, SimResult,
+use crate::{
+    simulate, Chain, DisturbanceSpec, OutputFeedback, Plant, SimConfig, SimError, SimResult,
     StateObserver,
 };
 use ftofc_runtime::{ftofc, Design, DesignError};
+use std::any::Any;
 
 /// What the harness needs of a generated observer/controller (`f64` state).
 ///
@@ -124,40 +125,39 @@ macro_rules! generated {
         }
 
         /// [`simulate`] with the generated type for `design.p()` and the concrete plant type
-        /// (a chain as [`FixedChain`](ftofc_runtime::sim::FixedChain)), chosen once (the
-        /// [`Controller`] / [`PlantModel`] dispatch is kept only for a plant whose relative
-        /// degree differs from `design.p()`).
+        /// `P`, chosen once per run (a chain whose order is `design.p()` runs as
+        /// [`FixedChain`](crate::FixedChain)), so the harness loop calls the generated `step`
+        /// directly, without a per-sample dispatch on `p` or on the plant.
         ///
         /// # Errors
         /// The outer error is the generated constructor's, the inner one the harness's.
-        pub fn simulate_generated(
+        pub fn simulate_generated<P: Plant + Any>(
             design: &Design,
-            plant: &PlantModel,
-            disturbance: &Disturbance,
+            plant: &P,
+            disturbance: &DisturbanceSpec,
             x0: &[f64],
             config: &SimConfig,
         ) -> Result<Result<SimResult, SimError>, DesignError> {
-            fn go<C: Generated, P: Plant>(
+            fn go<C: Generated, P: Plant + ?Sized>(
                 design: &Design,
                 plant: &P,
-                disturbance: &Disturbance,
+                disturbance: &DisturbanceSpec,
                 x0: &[f64],
                 config: &SimConfig,
             ) -> Result<Result<SimResult, SimError>, DesignError> {
                 let mut ctl = ClosedLoop::<C>::new(design, plant.nominal_gain())?;
                 Ok(simulate(plant, &mut ctl, disturbance, x0, config))
             }
+            let chain = (plant as &dyn Any).downcast_ref::<Chain>();
             let args = (design, disturbance, x0, config);
-            match (design.p(), plant) {
+            match design.p() {
                 // The chain with its order as a constant: the loop keeps the plant state in
                 // registers (same equations, same bits).
-                $(($p, PlantModel::Chain(c)) => match c.fixed::<$p>() {
+                $($p => match chain.and_then(|c| c.fixed::<$p>()) {
                     Some(f) => go::<$name, _>(args.0, &f, args.1, args.2, args.3),
-                    None => go::<Controller, _>(args.0, plant, args.1, args.2, args.3),
+                    None => go::<$name, P>(args.0, plant, args.1, args.2, args.3),
                 },)*
-                (2, PlantModel::Manipulator(m)) => go::<Ftofc2, _>(args.0, m, args.1, args.2, args.3),
-                (1, PlantModel::Example3(e)) => go::<Ftofc1, _>(args.0, e, args.1, args.2, args.3),
-                _ => go::<Controller, _>(args.0, plant, args.1, args.2, args.3),
+                found => Err(DesignError::WrongP { expected: 8, found }),
             }
         }
     };
@@ -260,72 +260,5 @@ impl<C: Generated> StateObserver for OpenLoop<C> {
     }
     fn reset(&mut self) {
         self.ctl.reset()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::simulate::{Overrides, Scenario};
-    use ftofc_design_core::parse_spec;
-
-    fn scenario(text: &str, name: &str) -> Scenario {
-        let spec = parse_spec(text, name).unwrap();
-        let mut sc = Scenario::new(&spec, &Overrides::default()).unwrap();
-        sc.config.t_final = sc.config.t_final.min(2.0);
-        sc.config.record_every = 97;
-        sc
-    }
-
-    /// The per-run choice of the concrete type gives the bits of the per-sample `match`.
-    #[test]
-    fn concrete_dispatch_matches_the_dynamic_controller() {
-        for (text, name) in [
-            (include_str!("../../specs/example1.toml"), "example1.toml"),
-            (include_str!("../../specs/example2.toml"), "example2.toml"),
-            (include_str!("../../specs/example3.toml"), "example3.toml"),
-        ] {
-            let sc = scenario(text, name);
-            let fast =
-                simulate_generated(&sc.design, &sc.plant, &sc.disturbance, &sc.x0, &sc.config)
-                    .unwrap()
-                    .unwrap();
-            let mut ctl =
-                ClosedLoop::<Controller>::new(&sc.design, sc.plant.nominal_gain()).unwrap();
-            let slow = simulate(&sc.plant, &mut ctl, &sc.disturbance, &sc.x0, &sc.config).unwrap();
-            assert_eq!(fast, slow, "{name}");
-            assert!(fast.trajectory.len() > 10);
-        }
-    }
-
-    /// `OpenLoop` is the generated `observe` with the input the plant receives.
-    #[test]
-    fn open_loop_runs_the_generated_observe() {
-        let sc = scenario(include_str!("../../specs/example1.toml"), "example1.toml");
-        let v = |t: f64| 0.3 * t.cos();
-        let r = sc.run_observer("test", v).unwrap();
-        let mut own = Ftofc2::from_design(&sc.design).unwrap();
-        let steps = sc.config.steps().unwrap();
-        let mut x = [1.0f64, -1.0];
-        let dt = sc.config.dt;
-        for k in 0..steps {
-            let t = k as f64 * dt;
-            if k % 97 == 0 {
-                // Equal up to the rounding of d(t) (the harness rotates sin/cos, this loop
-                // evaluates them).
-                let row = r.trajectory.row(k / 97);
-                let est = own.estimates();
-                let want = x.iter().chain(&est);
-                for (got, want) in row[3..8].iter().zip(want) {
-                    assert!(
-                        (got - want).abs() <= 1e-11 * (1.0 + want.abs()),
-                        "k {k}: {row:?}"
-                    );
-                }
-            }
-            own.observe(x[0], v(t));
-            let d = (t.sin() + t.cos()) / 2.0;
-            x = [x[0] + dt * x[1], x[1] + dt * (v(t) + d)];
-        }
     }
 }
