@@ -3,7 +3,8 @@
 //!
 //! Use it through `ftofc_runtime::ftofc`; the generated code refers to
 //! `::ftofc_runtime::__private` only. The pipeline is `attr` (parse the attribute) ->
-//! `valid` (check it, run the compile-time design for `spec = "..."`) -> `expand` (emit code).
+//! `valid` (check it) -> `spec` (run the compile-time design for `spec = "..."`, feature
+//! `spec`) -> `expand` (emit code).
 //! Errors are spanned on the offending tokens; on error the struct is emitted unchanged next to
 //! the `compile_error!`s so the user sees one clear message, not a cascade.
 
@@ -42,6 +43,38 @@ fn run(
             "#[ftofc] goes on a unit struct, for example `pub struct Loop;`",
         )
     })?;
-    let model = valid::validate(args, item)?;
+    let mut model = valid::validate(&args, item)?;
+    if let Some(lit) = &args.spec {
+        model.embedded = Some(load_spec(lit, model.p, model.float)?);
+    }
     Ok(expand::expand(&model))
+}
+
+#[cfg(feature = "spec")]
+fn load_spec(lit: &syn::LitStr, p: usize, float: attr::FloatTy) -> syn::Result<valid::Embedded> {
+    spec::load(lit, p, float)
+}
+
+/// Without feature `spec` the design library is not linked: say which feature to enable.
+#[cfg(not(feature = "spec"))]
+fn load_spec(lit: &syn::LitStr, _p: usize, _float: attr::FloatTy) -> syn::Result<valid::Embedded> {
+    Err(syn::Error::new_spanned(lit, MISSING_SPEC_FEATURE))
+}
+
+/// The error for `spec = "..."` without feature `spec`.
+#[cfg(not(feature = "spec"))]
+const MISSING_SPEC_FEATURE: &str = "`spec = ...` needs the `spec` feature of ftofc-runtime: \
+     ftofc-runtime = { ..., features = [\"spec\"] } (it runs the design library at compile time)";
+
+#[cfg(all(test, not(feature = "spec")))]
+mod tests {
+    #[test]
+    fn spec_without_the_feature_names_the_feature() {
+        let attr: proc_macro2::TokenStream = quote::quote!(p = 2, spec = "specs/example1.toml");
+        let item = quote::quote!(
+            struct Loop;
+        );
+        let msg = super::run(attr, item).err().unwrap().to_string();
+        assert!(msg.contains("features = [\"spec\"]"), "{msg}");
+    }
 }

@@ -56,8 +56,9 @@ pub struct Model {
     pub embedded: Option<Embedded>,
 }
 
-/// Validates the arguments and the item.
-pub fn validate(args: Args, item: syn::ItemStruct) -> syn::Result<Model> {
+/// Validates the arguments and the item; the compile-time design (`args.spec`) is loaded by
+/// the caller into `Model::embedded`.
+pub fn validate(args: &Args, item: syn::ItemStruct) -> syn::Result<Model> {
     let mut errors: Option<syn::Error> = None;
     let mut push = |e: syn::Error| match &mut errors {
         Some(all) => all.combine(e),
@@ -95,28 +96,10 @@ pub fn validate(args: Args, item: syn::ItemStruct) -> syn::Result<Model> {
     if let Some(e) = errors {
         return Err(e);
     }
-    let p = p.unwrap_or(1);
-    let embedded = match &args.spec {
-        None => None,
-        Some(lit) => Some(load_spec(lit, p, args.float)?),
-    };
     Ok(Model {
-        p,
+        p: p.unwrap_or(1),
         float: args.float,
         item,
-        embedded,
+        embedded: None,
     })
-}
-
-#[cfg(feature = "spec")]
-fn load_spec(lit: &syn::LitStr, p: usize, float: FloatTy) -> syn::Result<Embedded> {
-    crate::spec::load(lit, p, float)
-}
-
-#[cfg(not(feature = "spec"))]
-fn load_spec(lit: &syn::LitStr, _p: usize, _float: FloatTy) -> syn::Result<Embedded> {
-    Err(syn::Error::new_spanned(
-        lit,
-        "`spec = \"...\"` needs feature `spec` of ftofc-runtime (the compile-time design library)",
-    ))
 }

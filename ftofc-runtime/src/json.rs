@@ -1,76 +1,83 @@
-//! Reading the design document (`docs/DESIGN-JSON.md`) that `ftofc-design design --json` writes.
+//! Reading the design document (`docs/DESIGN-JSON.md`) that `ftofc-design design --json` writes,
+//! through its serde types ([`ftofc_document::DesignReport`], the same types the design tool
+//! writes).
 //!
 //! Unknown keys are ignored so later versions of the design tool can add fields.
 
-use crate::{Design, DesignError, DesignParts, MAX_COEFFS, MAX_N, MAX_P};
-use serde_json::Value;
+use crate::{Design, DesignError, DesignParts};
+use ftofc_document::{field, DesignReport, Kind};
+use serde_path_to_error::{Path, Segment};
 
-fn get<'v>(v: &'v Value, key: &str, field: &'static str) -> Result<&'v Value, DesignError> {
-    v.get(key).ok_or(DesignError::Missing { field })
+/// Where the document as a whole is meant (it is not a JSON object).
+const DOCUMENT: &str = "design document";
+
+/// The name of the missing field in serde's "missing field `x`" message.
+fn missing_name(message: &str) -> Option<&str> {
+    let rest = message.strip_prefix("missing field `")?;
+    rest.split('`').next()
 }
 
-fn num(v: &Value, key: &str, field: &'static str) -> Result<f64, DesignError> {
-    get(v, key, field)?.as_f64().ok_or(DesignError::Type {
-        field,
-        index: None,
-        expected: "a number",
-    })
-}
-
-fn num_or(v: &Value, key: &str, field: &'static str, default: f64) -> Result<f64, DesignError> {
-    match v.get(key) {
-        None | Some(Value::Null) => Ok(default),
-        Some(_) => num(v, key, field),
+/// Turns a deserialization error at `path` into the [`DesignError`] naming the field: its
+/// dotted path as spelled in `docs/DESIGN-JSON.md`, the row for an array of arrays (entry `i`
+/// of `observer.gain_polynomials`), and what the field holds.
+fn field_error(path: &Path, error: &serde_json::Error) -> DesignError {
+    let mut keys = String::new();
+    let mut row = None;
+    for segment in path.iter() {
+        match segment {
+            Segment::Map { key } => {
+                if !keys.is_empty() {
+                    keys.push('.');
+                }
+                keys.push_str(key);
+            }
+            Segment::Seq { index } => {
+                row.get_or_insert(*index);
+            }
+            Segment::Enum { .. } | Segment::Unknown => {}
+        }
     }
-}
-
-fn opt_num(v: &Value, key: &str, field: &'static str) -> Result<Option<f64>, DesignError> {
-    match v.get(key) {
-        None | Some(Value::Null) => Ok(None),
-        Some(_) => num(v, key, field).map(Some),
+    let message = error.to_string();
+    if let Some(name) = missing_name(&message) {
+        let full = if keys.is_empty() {
+            name.to_string()
+        } else {
+            format!("{keys}.{name}")
+        };
+        let field = field(&full).map_or(DOCUMENT, |(f, _)| f);
+        return DesignError::Missing { field };
     }
-}
-
-fn uint(v: &Value, key: &str, field: &'static str) -> Result<usize, DesignError> {
-    get(v, key, field)?
-        .as_u64()
-        .and_then(|x| usize::try_from(x).ok())
-        .ok_or(DesignError::Type {
-            field,
+    match field(&keys) {
+        Some((field, kind)) => {
+            let index = if kind == Kind::Rows { row } else { None };
+            DesignError::Type {
+                field,
+                index,
+                expected: kind.expected(index.is_some()),
+            }
+        }
+        None => DesignError::Type {
+            field: DOCUMENT,
             index: None,
-            expected: "a non-negative integer",
-        })
+            expected: Kind::Object.expected(false),
+        },
+    }
 }
 
-/// Reads an array of numbers into `out`, returning its length (a longer array is reported
-/// with its true length so the length error is exact).
-fn array(
-    v: &Value,
-    field: &'static str,
-    index: Option<usize>,
-    out: &mut [f64],
-) -> Result<usize, DesignError> {
-    let arr = v.as_array().ok_or(DesignError::Type {
-        field,
-        index,
-        expected: "an array of numbers",
+fn read(json: &str) -> Result<DesignReport, DesignError> {
+    let de = &mut serde_json::Deserializer::from_str(json);
+    let doc: DesignReport = serde_path_to_error::deserialize(de).map_err(|e| {
+        let inner = e.inner();
+        if inner.is_data() {
+            field_error(e.path(), inner)
+        } else {
+            DesignError::Syntax {
+                line: inner.line(),
+                column: inner.column(),
+            }
+        }
     })?;
-    if arr.len() > out.len() {
-        return Err(DesignError::Length {
-            field,
-            index,
-            expected: out.len(),
-            found: arr.len(),
-        });
-    }
-    for (slot, x) in out.iter_mut().zip(arr) {
-        *slot = x.as_f64().ok_or(DesignError::Type {
-            field,
-            index,
-            expected: "an array of numbers",
-        })?;
-    }
-    Ok(arr.len())
+    Ok(doc)
 }
 
 impl Design {
@@ -112,82 +119,35 @@ impl Design {
     }
 
     fn parse_json(json: &str, allow_invalid: bool) -> Result<Design, DesignError> {
-        let doc: Value = serde_json::from_str(json).map_err(|e| DesignError::Syntax {
-            line: e.line(),
-            column: e.column(),
-        })?;
-        let p = uint(&doc, "p", "p")?;
-        let m = uint(&doc, "m", "m")?;
-        let dt = num(&doc, "dt", "dt")?;
-        let valid = get(&doc, "valid", "valid")?
-            .as_bool()
-            .ok_or(DesignError::Type {
-                field: "valid",
-                index: None,
-                expected: "true or false",
-            })?;
-        let obs = get(&doc, "observer", "observer")?;
-        let ctl = get(&doc, "controller", "controller")?;
-
-        let mut l = [0.0; MAX_N];
-        let nl = array(get(obs, "L", "observer.L")?, "observer.L", None, &mut l)?;
-        let polys_v = get(obs, "gain_polynomials", "observer.gain_polynomials")?
-            .as_array()
-            .ok_or(DesignError::Type {
-                field: "observer.gain_polynomials",
-                index: None,
-                expected: "an array of arrays of numbers",
-            })?;
-        if polys_v.len() > MAX_N {
-            return Err(DesignError::Length {
-                field: "observer.gain_polynomials",
-                index: None,
-                expected: p + 1,
-                found: polys_v.len(),
-            });
-        }
-        let mut poly = [[0.0; MAX_COEFFS]; MAX_N];
-        let mut lens = [0usize; MAX_N];
-        for (i, (pv, (row, len))) in polys_v
-            .iter()
-            .zip(poly.iter_mut().zip(lens.iter_mut()))
-            .enumerate()
-        {
-            *len = array(pv, "observer.gain_polynomials", Some(i), row)?;
-        }
-        let mut a = [0.0; MAX_P - 1];
-        let na = array(get(ctl, "a", "controller.a")?, "controller.a", None, &mut a)?;
-
-        let mut rows: [&[f64]; MAX_N] = [&[]; MAX_N];
-        for ((slot, row), len) in rows.iter_mut().zip(poly.iter()).zip(lens.iter()) {
-            *slot = row.get(..*len).unwrap_or(&[]);
-        }
-        let parts = DesignParts {
-            p,
-            m,
-            dt,
-            t_o: num(obs, "T", "observer.T")?,
-            w_o: num_or(obs, "w", "observer.w", 1.0)?,
-            l: l.get(..nl).unwrap_or(&[]),
-            gain_polynomials: rows.get(..polys_v.len()).unwrap_or(&[]),
-            t_c: num(ctl, "T", "controller.T")?,
-            w_c: num_or(ctl, "w", "controller.w", 1.0)?,
-            a: a.get(..na).unwrap_or(&[]),
-            k2: num(ctl, "k2", "controller.k2")?,
-            theta: num(ctl, "theta", "controller.theta")?,
-            phi: num_or(ctl, "phi", "controller.phi", 0.0)?,
-            b0: num_or(ctl, "b0", "controller.b0", 1.0)?,
-            u_min: opt_num(ctl, "u_min", "controller.u_min")?,
-            u_max: opt_num(ctl, "u_max", "controller.u_max")?,
-            valid,
-        };
-        if p == 0 {
+        let doc = read(json)?;
+        if doc.p == 0 {
             return Err(DesignError::Range {
                 field: "p",
                 rule: "must be in 1..=8",
                 value: 0.0,
             });
         }
+        let (o, c) = (&doc.observer, &doc.controller);
+        let rows: Vec<&[f64]> = o.gain_polynomials.iter().map(Vec::as_slice).collect();
+        let parts = DesignParts {
+            p: doc.p,
+            m: doc.m,
+            dt: doc.dt,
+            t_o: o.t,
+            w_o: o.w,
+            l: &o.l,
+            gain_polynomials: &rows,
+            t_c: c.t,
+            w_c: c.w,
+            a: &c.a,
+            k2: c.k2,
+            theta: c.theta,
+            phi: c.phi,
+            b0: c.b0,
+            u_min: c.u_min,
+            u_max: c.u_max,
+            valid: doc.valid,
+        };
         if allow_invalid {
             Design::from_parts_allow_invalid(parts)
         } else {

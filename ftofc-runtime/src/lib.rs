@@ -17,8 +17,9 @@ pub use error::DesignError;
 /// Generates the observer/controller for relative degree `p` on a unit struct.
 ///
 /// Keys: `p = N` (`1..=8`, required), `float = f32 | f64` (default `f64`),
-/// `spec = "path.toml"` (design and verify at compile time, relative to the using crate's
-/// `CARGO_MANIFEST_DIR`; `new()` then takes no argument). See the crate documentation.
+/// `spec = "path.toml"` (feature `spec`: design and verify at compile time, relative to the
+/// using crate's `CARGO_MANIFEST_DIR`; `new()` then takes no argument; without the feature it
+/// is a compile error naming it). See the crate documentation.
 ///
 /// The generated type has, besides `new`/`from_design`, `estimates`, `time`, `reset`, ...:
 /// - `step(y) -> u`: control for sample `y_k`, then the observer update with that `u_k`;

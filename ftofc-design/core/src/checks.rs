@@ -10,29 +10,8 @@ use crate::poly::Poly;
 use crate::rational::{e_over_one_plus_e, e_over_one_plus_e_coarse, to_f64, Enclosure, Q};
 use crate::routh::routh_hurwitz_int;
 use num_bigint::BigInt;
-use serde::Serialize;
 
-/// One named check with its one-line detail.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Check {
-    /// Stable name, e.g. `"Remark 4"`.
-    pub name: String,
-    /// Outcome.
-    pub passed: bool,
-    /// One line: the numbers behind the outcome.
-    pub detail: String,
-}
-
-impl Check {
-    /// Builds a check.
-    pub fn new(name: &str, passed: bool, detail: impl Into<String>) -> Check {
-        Check {
-            name: name.to_string(),
-            passed,
-            detail: detail.into(),
-        }
-    }
-}
+pub use ftofc_document::Check;
 
 /// Exact decision whether every root of a polynomial lies left of `-beta`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

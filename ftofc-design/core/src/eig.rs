@@ -7,8 +7,7 @@
 
 use faer::Mat;
 
-/// An eigenvalue `(re, im)`.
-pub type Eigenvalue = [f64; 2];
+pub use ftofc_document::Eigenvalue;
 
 /// Errors of the floating-point eigen-solver.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

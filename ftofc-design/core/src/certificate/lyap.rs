@@ -27,7 +27,6 @@ use super::exact::{ratio_to_f64, rational_upper};
 use super::lyapeq;
 use super::sdp::{self, Block, LmiProblem};
 use clarabel::solver::SolverStatus;
-use serde::Serialize;
 
 /// How a certificate is searched; every certificate is re-verified exactly either way.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -72,69 +71,7 @@ impl Default for CertOptions {
     }
 }
 
-/// What the solver said, for the report.
-#[derive(Clone, Debug, Serialize, PartialEq)]
-pub struct SolverOutcome {
-    /// Clarabel's status (`Solved`, `PrimalInfeasible`, ...), or `not run`.
-    pub status: String,
-    /// Interior-point iterations.
-    pub iterations: u32,
-}
-
-impl SolverOutcome {
-    pub(crate) fn not_run(why: &str) -> Self {
-        Self {
-            status: format!("not run ({why})"),
-            iterations: 0,
-        }
-    }
-}
-
-/// Result of the controller certificate search (Theorem 1's Lyapunov inequality).
-#[derive(Clone, Debug, Serialize)]
-pub struct ControllerCertificate {
-    /// `P` in the original `omega` coordinates (row by row), `None` when none was found or
-    /// when `p = 1`.
-    #[serde(rename = "P")]
-    pub p: Option<Vec<Vec<f64>>>,
-    /// Exactly verified `alpha`: `A_t(rho)^T P + P A_t(rho) + alpha I` is negative definite at
-    /// both ends of `[0, rho_max]` (so on all of it). `None` when there is nothing to certify.
-    pub alpha: Option<f64>,
-    /// True when the exact re-check passed (and for the vacuous `p = 1` case).
-    pub verified: bool,
-    /// True for `p = 1`: there is no reduced motion and nothing to certify.
-    pub vacuous: bool,
-    /// How it was found and checked (names the Lyapunov equation or the Clarabel SDP).
-    pub method: String,
-    /// Clarabel's answer (`not run` when the Lyapunov-equation candidate was verified).
-    pub solver: SolverOutcome,
-    /// One line for the report.
-    pub detail: String,
-}
-
-/// Result of the observer certificate search (Remark 4).
-#[derive(Clone, Debug, Serialize)]
-pub struct ObserverCertificate {
-    /// `P` for `A_o` (row by row), `None` when no certificate was found.
-    #[serde(rename = "P")]
-    pub p: Option<Vec<Vec<f64>>>,
-    /// The decay rate certified: a rational upper bound of `beta_o` (so it covers `beta_o`).
-    pub beta: f64,
-    /// The largest decay rate `beta*` for which a certificate was found and exactly verified
-    /// (bisection); `None` when not even `beta = 0` has one. The margin is `beta* - beta_o`.
-    pub beta_max: Option<f64>,
-    /// Exactly verified `eps` in `A_o^T P + P A_o + 2 beta P <= -eps I`.
-    pub eps: Option<f64>,
-    /// True when the exact re-check at `beta` passed.
-    pub verified: bool,
-    /// How it was found and checked (names the Lyapunov equation or the Clarabel SDP).
-    pub method: String,
-    /// Clarabel's answer at `beta` (`not run` when the Lyapunov-equation candidate was
-    /// verified).
-    pub solver: SolverOutcome,
-    /// One line for the report.
-    pub detail: String,
-}
+pub use ftofc_document::{ControllerCertificate, ObserverCertificate, SolverOutcome};
 
 /// `C_a`: ones on the super-diagonal, last row `(-a_1, ..., -a_{p-1})`; row-major, order
 /// `a.len()`.

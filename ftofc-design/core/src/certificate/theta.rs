@@ -36,33 +36,8 @@ use super::sdp::{self, Block, LmiProblem};
 use clarabel::solver::SolverStatus;
 use num_bigint::BigInt;
 use num_rational::BigRational;
-use serde::Serialize;
 
-/// Result of [`theta_bound`].
-#[derive(Clone, Debug, Serialize)]
-pub struct ThetaBound {
-    /// Exactly verified bound on `|E(t)|` (same units as `theta`), `None` without `sigma_S`
-    /// or without a verified certificate.
-    pub bound: Option<f64>,
-    /// The bound per unit `sigma_S`: `sqrt(gamma)` (verified when `verified`).
-    pub bound_per_sigma: Option<f64>,
-    /// The `observer.sigma_S` used, if any.
-    #[serde(rename = "sigma_S")]
-    pub sigma_s: Option<f64>,
-    /// The line-search value of `lambda` (1/s).
-    pub lambda: Option<f64>,
-    /// True when the ellipsoid certificate passed the exact re-check.
-    pub verified: bool,
-    /// `Some(theta > bound)` when `sigma_S` is given and the bound is verified.
-    pub passes: Option<bool>,
-    /// How the ellipsoid was found (Lyapunov equation or Clarabel SDP) and checked.
-    pub method: String,
-    /// Clarabel's answer at the chosen `lambda` (`not run` when the Lyapunov-equation
-    /// ellipsoid was verified).
-    pub solver: SolverOutcome,
-    /// One line for the report.
-    pub detail: String,
-}
+pub use ftofc_document::ThetaBound;
 
 /// Coefficients `c` (length `p + 1`) of `E = c^T e`, `e = xi - xih`, for surface `a` (`p - 1`
 /// values), `k2` and the current `rho_c`:

@@ -1,0 +1,120 @@
+//! The Lyapunov certificates part of the document (present when certificates were searched).
+
+use alloc::format;
+use alloc::string::String;
+use alloc::vec::Vec;
+use serde::{Deserialize, Serialize};
+
+/// What the solver said, for the report.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[serde(default)]
+pub struct SolverOutcome {
+    /// Clarabel's status (`Solved`, `PrimalInfeasible`, ...), or `not run`.
+    pub status: String,
+    /// Interior-point iterations.
+    pub iterations: u32,
+}
+
+impl SolverOutcome {
+    /// The solver was not run, and why (`status` is `not run (why)`, no iterations).
+    ///
+    /// ```
+    /// let s = ftofc_document::SolverOutcome::not_run("data not finite");
+    /// assert_eq!((s.status.as_str(), s.iterations), ("not run (data not finite)", 0));
+    /// ```
+    pub fn not_run(why: &str) -> Self {
+        Self {
+            status: format!("not run ({why})"),
+            iterations: 0,
+        }
+    }
+}
+
+/// Result of the controller certificate search (Theorem 1's Lyapunov inequality).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ControllerCertificate {
+    /// `P` in the original `omega` coordinates (row by row), `None` when none was found or
+    /// when `p = 1`.
+    #[serde(rename = "P")]
+    pub p: Option<Vec<Vec<f64>>>,
+    /// Exactly verified `alpha`: `A_t(rho)^T P + P A_t(rho) + alpha I` is negative definite at
+    /// both ends of `[0, rho_max]` (so on all of it). `None` when there is nothing to certify.
+    pub alpha: Option<f64>,
+    /// True when the exact re-check passed (and for the vacuous `p = 1` case).
+    pub verified: bool,
+    /// True for `p = 1`: there is no reduced motion and nothing to certify.
+    pub vacuous: bool,
+    /// How it was found and checked (names the Lyapunov equation or the Clarabel SDP).
+    pub method: String,
+    /// Clarabel's answer (`not run` when the Lyapunov-equation candidate was verified).
+    pub solver: SolverOutcome,
+    /// One line for the report.
+    pub detail: String,
+}
+
+/// Result of the observer certificate search (Remark 4).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ObserverCertificate {
+    /// `P` for `A_o` (row by row), `None` when no certificate was found.
+    #[serde(rename = "P")]
+    pub p: Option<Vec<Vec<f64>>>,
+    /// The decay rate certified: a rational upper bound of `beta_o` (so it covers `beta_o`).
+    pub beta: f64,
+    /// The largest decay rate `beta*` for which a certificate was found and exactly verified
+    /// (bisection); `None` when not even `beta = 0` has one. The margin is `beta* - beta_o`.
+    pub beta_max: Option<f64>,
+    /// Exactly verified `eps` in `A_o^T P + P A_o + 2 beta P <= -eps I`.
+    pub eps: Option<f64>,
+    /// True when the exact re-check at `beta` passed.
+    pub verified: bool,
+    /// How it was found and checked (names the Lyapunov equation or the Clarabel SDP).
+    pub method: String,
+    /// Clarabel's answer at `beta` (`not run` when the Lyapunov-equation candidate was
+    /// verified).
+    pub solver: SolverOutcome,
+    /// One line for the report.
+    pub detail: String,
+}
+
+/// Result of the `theta` bound (an invariant-ellipsoid certificate, see the core's
+/// `certificate::theta_bound`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ThetaBound {
+    /// Exactly verified bound on `|E(t)|` (same units as `theta`), `None` without `sigma_S`
+    /// or without a verified certificate.
+    pub bound: Option<f64>,
+    /// The bound per unit `sigma_S`: `sqrt(gamma)` (verified when `verified`).
+    pub bound_per_sigma: Option<f64>,
+    /// The `observer.sigma_S` used, if any.
+    #[serde(rename = "sigma_S")]
+    pub sigma_s: Option<f64>,
+    /// The line-search value of `lambda` (1/s).
+    pub lambda: Option<f64>,
+    /// True when the ellipsoid certificate passed the exact re-check.
+    pub verified: bool,
+    /// `Some(theta > bound)` when `sigma_S` is given and the bound is verified.
+    pub passes: Option<bool>,
+    /// How the ellipsoid was found (Lyapunov equation or Clarabel SDP) and checked.
+    pub method: String,
+    /// Clarabel's answer at the chosen `lambda` (`not run` when the Lyapunov-equation
+    /// ellipsoid was verified).
+    pub solver: SolverOutcome,
+    /// One line for the report.
+    pub detail: String,
+}
+
+/// The Lyapunov certificates (Lyapunov equation or Clarabel SDP, re-verified exactly; each
+/// certificate's `method` says which).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct CertificatesReport {
+    /// Theorem 1 / Corollary 1 certificate for `A_t(rho)`.
+    pub controller: ControllerCertificate,
+    /// Remark 4 certificate for `A_o` and the largest certified decay rate.
+    pub observer: ObserverCertificate,
+    /// Invariant-ellipsoid bound behind `theta`.
+    pub theta: ThetaBound,
+}

@@ -1,0 +1,144 @@
+//! The field table matches what the types serialize, and a document reads back as written.
+
+use ftofc_document::*;
+use serde_json::Value;
+use std::collections::BTreeMap;
+
+fn solver() -> SolverOutcome {
+    SolverOutcome {
+        status: "Solved".into(),
+        iterations: 6,
+    }
+}
+
+/// A document with every optional field present, so every path appears in its JSON.
+fn full() -> DesignReport {
+    DesignReport {
+        name: "x".into(),
+        p: 2,
+        m: 0,
+        dt: 1e-4,
+        valid: true,
+        checks: vec![Check::new("A_o Hurwitz", true, "d")],
+        observer: ObserverReport {
+            t: 5.0,
+            w: 1.0,
+            l: vec![6.0, 11.0, 6.0],
+            k: 3,
+            eigenvalues: vec![[-1.0, 0.0]],
+            beta_printed: 0.3,
+            beta_exact: 0.4,
+            remark4_printed: true,
+            remark4_exact: true,
+            gain_polynomials: vec![vec![1.0, 2.0]],
+            sigma_s: Some(0.5),
+        },
+        controller: ControllerReport {
+            t: 5.0,
+            w: 1.0,
+            a: vec![1.0],
+            eigenvalues: vec![[-1.0, 0.0]],
+            k2: 2.0,
+            theta: 25.0,
+            phi: 0.1,
+            b0: 1.0,
+            u_min: Some(-1.0),
+            u_max: Some(1.0),
+            rho_max_printed: 0.1,
+            rho_max_exact: 0.14,
+            corollary1_printed: true,
+            corollary1: true,
+        },
+        discretization: DiscretizationReport {
+            method: "euler".into(),
+            dt: 1e-4,
+            max_spectral_radius: 0.9,
+            worst_t: Some(0.5),
+            samples: 33,
+            stable: true,
+        },
+        certificates: Some(CertificatesReport {
+            controller: ControllerCertificate {
+                p: Some(vec![vec![2.0]]),
+                alpha: Some(3.0),
+                verified: true,
+                vacuous: false,
+                method: "m".into(),
+                solver: solver(),
+                detail: "d".into(),
+            },
+            observer: ObserverCertificate {
+                p: Some(vec![vec![2.0]]),
+                beta: 0.4,
+                beta_max: Some(1.9),
+                eps: Some(4.0),
+                verified: true,
+                method: "m".into(),
+                solver: solver(),
+                detail: "d".into(),
+            },
+            theta: ThetaBound {
+                bound: Some(1.6),
+                bound_per_sigma: Some(2.3),
+                sigma_s: Some(0.7),
+                lambda: Some(1.1),
+                verified: true,
+                passes: Some(true),
+                method: "m".into(),
+                solver: solver(),
+                detail: "d".into(),
+            },
+        }),
+    }
+}
+
+fn kind_of(v: &Value) -> Kind {
+    match v {
+        Value::Object(_) => Kind::Object,
+        Value::String(_) => Kind::String,
+        Value::Bool(_) => Kind::Bool,
+        Value::Number(n) if n.is_f64() => Kind::Number,
+        Value::Number(_) => Kind::Count,
+        Value::Array(a) => match a.first() {
+            Some(Value::Object(_)) => Kind::Objects,
+            Some(Value::Array(_)) => Kind::Rows,
+            _ => Kind::Numbers,
+        },
+        Value::Null => panic!("the full document has no null"),
+    }
+}
+
+fn walk(prefix: &str, v: &Value, out: &mut BTreeMap<String, Kind>) {
+    let fields = match v {
+        Value::Object(m) => m.iter().collect::<Vec<_>>(),
+        Value::Array(a) => match a.first() {
+            Some(Value::Object(m)) => m.iter().collect(),
+            _ => return,
+        },
+        _ => return,
+    };
+    for (k, child) in fields {
+        let path = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        out.insert(path.clone(), kind_of(child));
+        walk(&path, child, out);
+    }
+}
+
+#[test]
+fn the_field_table_is_what_the_types_serialize() {
+    let mut seen = BTreeMap::new();
+    walk("", &serde_json::to_value(full()).unwrap(), &mut seen);
+    let table: BTreeMap<String, Kind> = FIELDS.iter().map(|(p, k)| (p.to_string(), *k)).collect();
+    assert_eq!(seen, table);
+}
+
+#[test]
+fn a_document_reads_back_as_written() {
+    let doc = full();
+    let back: DesignReport = serde_json::from_str(&serde_json::to_string(&doc).unwrap()).unwrap();
+    assert_eq!(back, doc);
+}
