@@ -2,7 +2,7 @@
 # Cold release build cost of a minimal user crate of the runtime (`#[ftofc(p = 3)]` with feature
 # `std`) against a crate depending only on syn (full), quote, proc-macro2, serde (derive) and
 # serde_json: each built once with its own empty target directory, offline, from the local
-# registry cache. Prints both wall times and their ratio (docs/PERFORMANCE.md).
+# registry cache. Prints wall and CPU times and their ratios (docs/PERFORMANCE.md).
 #
 #   scripts/build-cost.sh            # uses a fresh temporary directory, removed afterwards
 set -euo pipefail
@@ -77,16 +77,18 @@ RS
 cp "$repo/Cargo.lock" "$work/user/Cargo.lock"
 cp "$repo/Cargo.lock" "$work/baseline/Cargo.lock"
 
+# Prints "wall cpu" in seconds (cpu = user + sys of cargo and everything it ran; on a shared
+# machine the cpu time is the steadier of the two).
 build() {
-    local dir="$1" start end
-    start=$(date +%s.%N)
-    (cd "$dir" && CARGO_TARGET_DIR="$dir/target" cargo build --release --offline --quiet)
-    end=$(date +%s.%N)
-    echo "$end - $start" | bc
+    local dir="$1"
+    local TIMEFORMAT='%R %U %S'
+    { time (cd "$dir" && CARGO_TARGET_DIR="$dir/target" cargo build --release --offline --quiet) ; } 2>&1 |
+        tail -1 | awk '{ printf "%.1f %.1f\n", $1, $2 + $3 }'
 }
 
-user=$(build "$work/user")
-baseline=$(build "$work/baseline")
-printf 'user crate (#[ftofc(p = 3)], feature std): %6.1f s\n' "$user"
-printf 'baseline (syn, quote, proc-macro2, serde, serde_json): %6.1f s\n' "$baseline"
-printf 'ratio: %.2f\n' "$(echo "$user / $baseline" | bc -l)"
+read -r user_wall user_cpu < <(build "$work/user")
+read -r base_wall base_cpu < <(build "$work/baseline")
+printf 'user crate (#[ftofc(p = 3)], feature std):              wall %6.1f s, cpu %6.1f s\n' "$user_wall" "$user_cpu"
+printf 'baseline (syn, quote, proc-macro2, serde, serde_json): wall %6.1f s, cpu %6.1f s\n' "$base_wall" "$base_cpu"
+printf 'ratio user/baseline: wall %.2f, cpu %.2f\n' \
+    "$(echo "$user_wall / $base_wall" | bc -l)" "$(echo "$user_cpu / $base_cpu" | bc -l)"
