@@ -14,7 +14,7 @@ use ftofc_sim::sweep::{run_sweep, SweepOptions};
 const EX1: &str = include_str!("../../specs/example1.toml");
 const EX1_SWEEP: &str = include_str!("../../specs/example1-sweep.toml");
 
-/// The same equations as the generated p = 2 code (SPEC sections 2, 4, 5), written by hand with
+/// The same equations as the generated p = 2 code (docs/MATH.md sections 2, 4, 5), written by hand with
 /// the same gain polynomials and the same `mu - 1/2` recursion; returns `J_x`.
 fn scalar_loop(l: [f64; 3], polys: &[Vec<f64>], dt: f64, t_o: f64, t_c: f64, steps: usize) -> f64 {
     let (a1, k2, theta) = (1.0, 2.0, 25.0);

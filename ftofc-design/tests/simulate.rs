@@ -120,7 +120,7 @@ fn zero_state_without_disturbance_is_the_analytic_zero_run() {
     assert!(out.contains("100 samples"), "{out}");
 }
 
-/// Example 1 equations written out from SPEC sections 2, 4, 5 (not the generated code), with the
+/// Example 1 equations written out from docs/MATH.md sections 2, 4, 5 (not the generated code), with the
 /// gain polynomials of the design document; returns (J_x, J_u, J_e, x(t_f)).
 fn reference_example1(
     doc: &serde_json::Value,

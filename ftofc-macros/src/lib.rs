@@ -1,5 +1,5 @@
 //! `#[ftofc(p = N)]`: turns a unit struct into a specialized, allocation-free and panic-free
-//! finite-time extended state observer plus output-feedback controller (SPEC sections 4-5).
+//! finite-time extended state observer plus output-feedback controller (docs/MATH.md sections 4-5).
 //!
 //! Use it through `ftofc_runtime::ftofc`; the generated code refers to
 //! `::ftofc_runtime::__private` only. The pipeline is `attr` (parse the attribute) ->

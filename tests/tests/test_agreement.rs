@@ -1,4 +1,4 @@
-//! Example 1 (SPEC 6): the generated observer against the design library's dense
+//! Example 1 (docs/MATH.md section 6): the generated observer against the design library's dense
 //! `M^{-1}(w + mu_o L)` gains in a plain loop, and `z = M e` against `z' = A_o z + mu_o b S`.
 
 use ftofc_runtime::{ftofc, Design};

@@ -53,7 +53,7 @@ fn embedded_design_is_example1() {
     );
     // Poles -2, -3, -4: (s+2)(s+3)(s+4) = s^3 + 9 s^2 + 26 s + 24.
     assert_eq!(d.l(), &[9.0, 26.0, 24.0]);
-    // SPEC: at t = 0 (x = 1) every polynomial is finite; after T_o the gains are L.
+    // docs/MATH.md section 4: at t = 0 (x = 1) every polynomial is finite; after T_o the gains are L.
     assert!(d.gain_polynomial(2).iter().all(|c| c.is_finite()));
 }
 

@@ -1,5 +1,5 @@
 //! Behaviour of the generated `step` against hand computations and an independent plain
-//! implementation of SPEC sections 4-5 (direct `exp`, `Vec`s, loops).
+//! implementation of docs/MATH.md sections 4-5 (direct `exp`, `Vec`s, loops).
 
 use ftofc_runtime::{ftofc, Design, DesignError, DesignParts};
 
@@ -68,7 +68,7 @@ fn p1_first_two_steps_by_hand() {
     assert_eq!(c.step(0.2), u0, "reset restarts the time-varying gains");
 }
 
-/// Plain reference of SPEC 4-5: gains from the polynomials with `mu` by direct `exp`.
+/// Plain reference of docs/MATH.md sections 4-5: gains from the polynomials with `mu` by direct `exp`.
 pub struct Reference {
     p: usize,
     dt: f64,
@@ -114,7 +114,7 @@ impl Reference {
         self.k as f64 * self.dt
     }
 
-    /// The control law of SPEC section 5 at the current sample.
+    /// The control law of docs/MATH.md section 5 at the current sample.
     fn law(&self, y: f64) -> f64 {
         let p = self.p;
         let t = self.t();
@@ -140,7 +140,7 @@ impl Reference {
         (v / self.b0).clamp(self.lim.0, self.lim.1)
     }
 
-    /// The observer of SPEC section 4, one Euler step with the applied physical input `u`.
+    /// The observer of docs/MATH.md section 4, one Euler step with the applied physical input `u`.
     fn observe(&mut self, y: f64, u: f64) {
         let (p, n) = (self.p, self.p + 1);
         let t = self.t();
@@ -503,7 +503,7 @@ fn control_changes_no_state() {
 }
 
 /// With an input the controller did not choose (beyond its limits, so not clamped either),
-/// `observe` is the reference observer of SPEC section 4 with `b0 = 2` and the same schedule.
+/// `observe` is the reference observer of docs/MATH.md section 4 with `b0 = 2` and the same schedule.
 #[test]
 fn observe_matches_reference_with_external_input() {
     let d = Design::from_parts(P3_DESIGN).unwrap();

@@ -3,7 +3,7 @@
 //! verified only when the inequality holds exactly for the matrix that is reported. Each
 //! certificate's `method` names the search that produced it ([`CertSearch`]).
 //!
-//! What this module decides (SPEC sections 3-5):
+//! What this module decides (docs/MATH.md sections 3-5):
 //! - [`controller_certificate`]: Theorem 1 / Corollary 1, `P >= I` with
 //!   `A_t(rho)^T P + P A_t(rho) <= -alpha I` at `rho = 0` and `rho = rho_max`.
 //! - [`observer_certificate`]: Remark 4, `P >= I` with `A_o^T P + P A_o + 2 beta P <= -eps I` at

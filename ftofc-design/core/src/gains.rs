@@ -1,4 +1,4 @@
-//! Time-varying FT-ESO gains `g_i(x)`, `x = 1/mu_1`, derived as exact polynomials (SPEC section 4),
+//! Time-varying FT-ESO gains `g_i(x)`, `x = 1/mu_1`, derived as exact polynomials (docs/MATH.md section 4),
 //! the symbolic proof that they make `z = M e` obey `z' = A_o z + mu_o b S`, and an independent
 //! dense floating-point construction of `g(t) = M^{-1}(w + mu_o L)` to compare against.
 //!
@@ -521,7 +521,7 @@ mod tests {
 
     #[test]
     fn p1_matches_hand_derivation() {
-        // SPEC: g_1 = L_1 + (2 - x) k / T_o for p = 1.
+        // docs/MATH.md section 4: g_1 = L_1 + (2 - x) k / T_o for p = 1.
         for (m, t_o, l1) in [(0usize, 5.0, 3.0), (2, 0.5, 10.0)] {
             let k = 1 + m + 1;
             let d = derive(1, k, &from_decimal_f64(t_o).unwrap(), &qs(&[l1, 2.0]));

@@ -2,7 +2,7 @@
 //! `prod (s - lambda)`, exactly, for any multiplicity (repeated poles are fine here, unlike
 //! python-control's `place`).
 //!
-//! Conventions (SPEC sections 3-4): `det(sI - A_o) = s^n + L_1 s^{n-1} + ... + L_n` and
+//! Conventions (docs/MATH.md sections 3-4): `det(sI - A_o) = s^n + L_1 s^{n-1} + ... + L_n` and
 //! `det(sI - C_a) = s^{p-1} + a_{p-1} s^{p-2} + ... + a_1`.
 
 use crate::error::{Error, Result};

@@ -1,5 +1,5 @@
 //! The time-varying gain `mu(t, T) = (1 + e^{t/T}) / 2`, its rate `rho = mu'/mu`, and the
-//! printed and exact bounds that follow from it (SPEC section 2).
+//! printed and exact bounds that follow from it (docs/MATH.md section 2).
 //!
 //! The paper prints `0 <= rho < 1/(2T)`; for the implemented `mu` the exact range on `[0, T)` is
 //! `[1/(2T), e/((1+e) T))`, and `rho = 0` after saturation. The toolkit decides on the exact

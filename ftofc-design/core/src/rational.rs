@@ -121,7 +121,7 @@ pub fn euler_e() -> Enclosure {
     }
 }
 
-/// Rigorous enclosure of `e / (1 + e)`, the factor in every exact bound of SPEC section 2
+/// Rigorous enclosure of `e / (1 + e)`, the factor in every exact bound of docs/MATH.md section 2
 /// (`e/(1+e) = 1 - 1/(1+e)` is increasing in `e`).
 /// Computed once per process.
 pub fn e_over_one_plus_e() -> Enclosure {

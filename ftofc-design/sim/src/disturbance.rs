@@ -1,4 +1,4 @@
-//! Exogenous disturbances `d(t)` entering the plant's last integrator (SPEC section 6): the
+//! Exogenous disturbances `d(t)` entering the plant's last integrator (docs/MATH.md section 6): the
 //! spec's [`DisturbanceSpec`] evaluated as a signal, and its per-sample sampler.
 
 use core::f64::consts::PI;

@@ -1,4 +1,4 @@
-//! One-step integrators for the plant: explicit Euler (SPEC convention) and classical RK4, the
+//! One-step integrators for the plant: explicit Euler (docs/MATH.md, Conventions) and classical RK4, the
 //! spec's [`Integrator`] names.
 
 use crate::plants::{Plant, MAX_STATES};

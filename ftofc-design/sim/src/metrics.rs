@@ -1,4 +1,4 @@
-//! Performance indices of SPEC section 6: `J_x`, `J_u`, `J_e`, observer convergence time, peak `|u|`.
+//! Performance indices of docs/MATH.md section 6: `J_x`, `J_u`, `J_e`, observer convergence time, peak `|u|`.
 
 /// Summary of one run over the samples `t_k = k dt`, `k = 0..N-1`.
 ///
@@ -36,7 +36,7 @@ pub(crate) fn sum_sq(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |acc, x| acc + x * x)
 }
 
-/// Default tolerance of the observer convergence time (SPEC/issue: 0.05).
+/// Default tolerance of the observer convergence time (docs/MATH.md section 6: 0.05).
 pub const DEFAULT_TOL: f64 = 0.05;
 
 /// Accumulates [`Metrics`] one sample at a time, without allocating.

@@ -307,7 +307,7 @@ fn bad_baseline_parameters_name_the_field() {
 
 #[test]
 fn harness_matches_a_hand_written_loop_of_the_same_equations() {
-    // Example 1 with LESO (w0 = 10) + SPEC section 5 law, written out by hand.
+    // Example 1 with LESO (w0 = 10) + docs/MATH.md section 5 law, written out by hand.
     let (dt, steps) = (1e-4, 20_000);
     let (l1, l2, l3) = (30.0, 300.0, 1000.0);
     let (mut x1, mut x2, mut h1, mut h2, mut h3) = (1.0f64, -1.0f64, 0.0f64, 0.0f64, 0.0f64);

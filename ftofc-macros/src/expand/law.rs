@@ -51,7 +51,7 @@ pub(super) fn law(cx: &Ctx) -> TokenStream {
         quote!()
     };
     quote! {
-        /// The output-feedback law (SPEC section 5) at sample `k` for a finite `y`:
+        /// The output-feedback law (docs/MATH.md section 5) at sample `k` for a finite `y`:
         /// `clamp(v / b0, u_min, u_max)`.
         #[inline(always)]
         #strict

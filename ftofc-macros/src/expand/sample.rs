@@ -16,7 +16,7 @@ pub(super) fn step(cx: &Ctx) -> TokenStream {
         /// The control uses the estimates of sample `k`; then the observer is advanced
         /// by one explicit-Euler step `dt` with every right-hand side at sample `k`
         /// (`t_k`, `y_k`, `xih_k`, the applied `u_k`). `u_k = clamp(v / b0, u_min,
-        /// u_max)` where `v` is the output-feedback law (SPEC section 5); the observer
+        /// u_max)` where `v` is the output-feedback law (docs/MATH.md section 5); the observer
         /// sees `b0 u_k`. `step(y)` is exactly [`Self::control`]`(y)` followed by
         /// [`Self::observe`]`(y, u_k)`, in one code path. A non-finite `y` (or a state
         /// that would overflow) skips the update: estimates held, last finite `u`

@@ -1,6 +1,6 @@
-//! Comparison implementations of the same equations as the generated `step` (SPEC 4-5),
+//! Comparison implementations of the same equations as the generated `step` (docs/MATH.md sections 4-5),
 //! shared by the criterion bench and the callgrind example.
-// The scalar version reads like the equations on purpose (indices as in SPEC 4-5).
+// The scalar version reads like the equations on purpose (indices as in docs/MATH.md sections 4-5).
 #![allow(dead_code, missing_docs, clippy::needless_range_loop)]
 
 use ftofc_runtime::{ftofc, Design, DesignParts};

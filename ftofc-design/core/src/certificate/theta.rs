@@ -1,4 +1,4 @@
-//! A bound on the estimation-error terms that `theta` must dominate (SPEC section 5, eq. 45),
+//! A bound on the estimation-error terms that `theta` must dominate (docs/MATH.md section 5, eq. 45),
 //! from an invariant-ellipsoid certificate instead of simulation.
 //!
 //! With the output-feedback law, `sigma' = -(rho_c + k2) sigma - theta sgn(sigmah) + E(t)` where

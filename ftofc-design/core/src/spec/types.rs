@@ -163,7 +163,7 @@ pub struct NoiseSpec {
 /// Plant integration method.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Integrator {
-    /// Explicit Euler, sample-k right-hand sides (SPEC convention).
+    /// Explicit Euler, sample-k right-hand sides (docs/MATH.md, Conventions).
     Euler,
     /// Classical Runge-Kutta 4 for the plant (controller still sampled at `dt`).
     Rk4,

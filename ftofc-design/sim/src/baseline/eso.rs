@@ -10,7 +10,7 @@ use crate::plants::MAX_STATES;
 pub enum Injection {
     /// `phi_i(e) = e`.
     Linear,
-    /// Bi-limit homogeneous (SPEC section 7):
+    /// Bi-limit homogeneous (docs/MATH.md section 7):
     /// `phi_i(e) = (|e|^{a_i} + |e|^{b_i}) sgn(e)`, `a_i = i a - (i - 1)`, `b_i = i b - (i - 1)`,
     /// with `a` in `(1 - 1/n, 1)` and `b` in `(1, 1 + 1/n)`. `a = b = 1` gives `2 e`.
     BiLimit {

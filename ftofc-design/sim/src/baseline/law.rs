@@ -29,7 +29,7 @@ pub(crate) fn switch(v: f64, phi: f64) -> f64 {
     }
 }
 
-/// SPEC section 5 output-feedback law with constant gains (`rho_c = 0`):
+/// docs/MATH.md section 5 output-feedback law with constant gains (`rho_c = 0`):
 ///
 /// `sigmah = xih_p + a_1 y + sum_{i=2}^{p-1} a_i xih_i` (`p = 1`: `sigmah = y`),
 /// `u = -k2 sigmah - sum_{i=1}^{p-1} a_i xih_{i+1} - xih_{p+1} - theta sw(sigmah)`,
@@ -172,7 +172,7 @@ impl PdLaw {
 /// The control laws an [`EsoController`](super::EsoController) can use.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ControlLaw {
-    /// SPEC section 5 law, constant gains.
+    /// docs/MATH.md section 5 law, constant gains.
     Sliding(SlidingLaw),
     /// ADRC PD law.
     Pd(PdLaw),

@@ -1,8 +1,8 @@
 //! Baseline observers and controllers for comparisons, run in the same harness as the FT-OFC.
 //!
 //! - [`Eso`]: extended state observer with linear (bandwidth) or bi-limit homogeneous
-//!   fixed-time injection (SPEC section 7),
-//! - [`ControlLaw`]: the SPEC section 5 output-feedback law with constant gains (`rho = 0`)
+//!   fixed-time injection (docs/MATH.md section 7),
+//! - [`ControlLaw`]: the docs/MATH.md section 5 output-feedback law with constant gains (`rho = 0`)
 //!   and Gao's ADRC PD law,
 //! - [`GainRamp`]: exponential time-varying gains for an `Eso` (Guo and Zhao's time-varying-gain
 //!   ESO), the "time-varying exponential approach" of Example 3's comparison,
@@ -101,7 +101,7 @@ impl StateObserver for Eso {
     }
 }
 
-/// Linear ESO with bandwidth `w0` (`l_i = binom(n, i) w0^i`) + SPEC section 5 law, `rho = 0`.
+/// Linear ESO with bandwidth `w0` (`l_i = binom(n, i) w0^i`) + docs/MATH.md section 5 law, `rho = 0`.
 ///
 /// ```
 /// use ftofc_sim::baseline::{linear_eso_sliding, SlidingLaw};
@@ -122,7 +122,7 @@ pub fn adrc(p: usize, w0: f64, wc: f64, dt: f64) -> Result<EsoController, SimErr
     )
 }
 
-/// Bi-limit fixed-time ESO (see [`Eso::fixed_time_bandwidth`]) + SPEC section 5 law, `rho = 0`.
+/// Bi-limit fixed-time ESO (see [`Eso::fixed_time_bandwidth`]) + docs/MATH.md section 5 law, `rho = 0`.
 pub fn fixed_time_eso_sliding(
     w0: f64,
     dt: f64,
@@ -131,7 +131,7 @@ pub fn fixed_time_eso_sliding(
     with_sliding_law(law, |p| Eso::fixed_time_bandwidth(p, w0, dt))
 }
 
-/// Linear ESO of final bandwidth `w0` with the exponential gain ramp `ramp` + SPEC section 5 law,
+/// Linear ESO of final bandwidth `w0` with the exponential gain ramp `ramp` + docs/MATH.md section 5 law,
 /// `rho = 0`. With `theta = 0` the law is linear and the whole loop converges exponentially (the
 /// comparison of the paper's Example 3).
 ///
@@ -155,7 +155,7 @@ pub fn ramped_eso_sliding(
     })
 }
 
-/// The observer `observer(p)` for the law's relative degree `p`, closed by the SPEC section 5 law.
+/// The observer `observer(p)` for the law's relative degree `p`, closed by the docs/MATH.md section 5 law.
 fn with_sliding_law(
     law: SlidingLaw,
     observer: impl FnOnce(usize) -> Result<Eso, SimError>,

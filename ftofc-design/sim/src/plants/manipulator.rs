@@ -4,7 +4,7 @@ use super::{Plant, PlantContext};
 use crate::error::{finite, positive, SimError};
 use crate::rng::SplitMix64;
 
-/// Parameters of the one-link manipulator of Example 2 (SPEC section 6).
+/// Parameters of the one-link manipulator of Example 2 (docs/MATH.md section 6).
 ///
 /// `M a'' + (1 + r) (F(a, a') + G(a)) = tau - tau_d(t) + Xi(t - T_f) Lambda(t) + M d(t)` with
 /// - `F = friction_viscous a' + friction_cos cos(3 a)` (printed: `0.8 a' + 1.2 cos(3a)`),

@@ -1,4 +1,4 @@
-//! Plant models in the SPEC section 1 class, with their normal-form (extended) state.
+//! Plant models in the docs/MATH.md section 1 class, with their normal-form (extended) state.
 //!
 //! Every plant is integrated with a physical input `u_plant`; the harness applies
 //! `u_plant = u / b0` (`b0` = [`Plant::nominal_gain`]) to the controller's normalised `u`,
