@@ -11,6 +11,17 @@ use ftofc_sim::sweep::{run_sweep, summary, to_csv, varied, SweepOptions};
 use std::io::{self, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 
+/// Refuses a bad CSV destination before any work, then loads the spec and requires its
+/// `[plant]` table; `Err` is the exit code (the error is printed).
+fn load_with_plant(spec_path: &Path, csv: Option<&Path>) -> Result<ftofc_design_core::Spec, u8> {
+    if let Some(path) = csv {
+        check_destination(path, None).map_err(|e| fail(&e))?;
+    }
+    let spec = ftofc_design_core::load_spec(spec_path).map_err(|e| fail(&e))?;
+    plant_table(&spec).map_err(|e| fail(&e))?;
+    Ok(spec)
+}
+
 /// The `simulate` subcommand, printing to `w`; returns the exit code. `Err` only when writing to
 /// `w` failed.
 pub(crate) fn cmd_simulate(
@@ -25,20 +36,11 @@ pub(crate) fn cmd_simulate(
         errln!("error: --tol: must be a finite number > 0, got {tol}");
         return Ok(EXIT_BAD_INPUT);
     }
-    // A bad destination is refused before the simulation.
-    if let Some(path) = csv {
-        if let Err(e) = check_destination(path, None) {
-            return Ok(fail(&e));
-        }
-    }
-    let spec = match ftofc_design_core::load_spec(spec_path) {
+    let spec = match load_with_plant(spec_path, csv) {
         Ok(s) => s,
-        Err(e) => return Ok(fail(&e)),
+        Err(code) => return Ok(code),
     };
     let origin = spec.origin.clone();
-    if let Err(e) = plant_table(&spec) {
-        return Ok(fail(&e));
-    }
     let mut sc = match Scenario::new(&spec, &Overrides::default()) {
         Ok(s) => s,
         Err(e) => return Ok(fail(&e)),
@@ -92,20 +94,11 @@ pub(crate) fn cmd_sweep(
         errln!("error: --runs and --threads must be >= 1");
         return Ok(EXIT_BAD_INPUT);
     }
-    // A bad destination is refused before the runs.
-    if let Some(path) = csv {
-        if let Err(e) = check_destination(path, None) {
-            return Ok(fail(&e));
-        }
-    }
-    let spec = match ftofc_design_core::load_spec(spec_path) {
+    let spec = match load_with_plant(spec_path, csv) {
         Ok(s) => s,
-        Err(e) => return Ok(fail(&e)),
+        Err(code) => return Ok(code),
     };
-    let nx = match plant_table(&spec) {
-        Ok(p) => p.x0.len(),
-        Err(e) => return Ok(fail(&e)),
-    };
+    let nx = plant_table(&spec).map_or(0, |p| p.x0.len());
     let report = match ftofc_design_core::design(&spec) {
         Ok(r) => r,
         Err(e) => return Ok(fail(&e)),
