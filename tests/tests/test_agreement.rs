@@ -63,7 +63,7 @@ fn generated_observer_matches_dense_gains_to_1e12() {
             scale[i] = scale[i].max(e_ref.abs());
         }
         let g = if *t < t_o {
-            ftofc_design_core::gains::dense_gains(p, m, t_o, &l, *t)
+            ftofc_design_core::dense_gains(p, m, t_o, &l, *t)
         } else {
             l.clone()
         };

@@ -12,22 +12,48 @@
 //!   must dominate (the paper's eq. 45, which it evaluates from simulation).
 use ftofc_faer_blas as _;
 
-pub mod balance;
 mod controller;
 mod dense;
-pub mod dyadic;
-pub mod exact;
 mod lyapeq;
 mod observer;
 pub(crate) mod sdp;
 mod search;
-pub mod theta;
 mod types;
 mod verify;
 
+#[cfg(feature = "internals")]
+pub mod balance;
+#[cfg(not(feature = "internals"))]
+mod balance;
+#[cfg(feature = "internals")]
+pub mod dyadic;
+#[cfg(not(feature = "internals"))]
+mod dyadic;
+#[cfg(feature = "internals")]
+pub mod exact;
+#[cfg(not(feature = "internals"))]
+mod exact;
+#[cfg(feature = "internals")]
+pub mod theta;
+#[cfg(not(feature = "internals"))]
+mod theta;
+
+pub use types::{CertOptions, CertSearch};
+
+#[cfg(feature = "internals")]
 pub use controller::{controller_certificate, verify_controller};
+#[cfg(feature = "internals")]
 pub use observer::{observer_certificate, verify_observer};
+#[cfg(feature = "internals")]
 pub use theta::{error_functional, theta_bound, ThetaBound};
-pub use types::{
-    CertOptions, CertSearch, ControllerCertificate, ObserverCertificate, SolverOutcome,
-};
+#[cfg(feature = "internals")]
+pub use types::{ControllerCertificate, ObserverCertificate, SolverOutcome};
+
+#[cfg(not(feature = "internals"))]
+pub(crate) use controller::controller_certificate;
+#[cfg(not(feature = "internals"))]
+pub(crate) use observer::observer_certificate;
+#[cfg(not(feature = "internals"))]
+pub(crate) use theta::theta_bound;
+#[cfg(not(feature = "internals"))]
+pub(crate) use types::SolverOutcome;

@@ -35,6 +35,7 @@ pub fn binom(n: usize, k: usize) -> i64 {
     (0..k).fold(1i64, |acc, i| acc * (n - i) as i64 / (i + 1) as i64)
 }
 
+#[cfg_attr(not(feature = "internals"), allow(dead_code))] // used by tests and `internals` users
 /// The exact symbolic objects of the derivation for one `(p, m, T_o, L)`.
 ///
 /// Held on integer polynomials in `y = x/2` (module docs, "Integer form"); the rational
@@ -227,6 +228,7 @@ impl<I: Int> Scaled<I> {
             .collect()
     }
 
+    #[cfg_attr(not(feature = "internals"), allow(dead_code))] // used by tests and `internals` users
     /// Each `q_i` of `qs` as `T_o^{-e(i)} q_i(x/2)`, a rational polynomial in `x`.
     fn t_polys(&self, qs: &[Vec<I>], e: impl Fn(usize) -> usize) -> Vec<Poly> {
         qs.iter()
@@ -424,6 +426,7 @@ impl GainDerivation {
         Q::new(a.clone(), b.clone())
     }
 
+    #[cfg_attr(not(feature = "internals"), allow(dead_code))] // used by tests and `internals` users
     /// `P_0 .. P_n`: `mu_o^{(r)} / mu_o` as polynomials in `x`.
     pub fn derivative_ratios(&self) -> Vec<Poly> {
         match &self.scaled {
@@ -432,6 +435,7 @@ impl GainDerivation {
         }
     }
 
+    #[cfg_attr(not(feature = "internals"), allow(dead_code))] // used by tests and `internals` users
     /// `N(x) = M / mu_o`, row-major, `n x n`.
     pub fn n_matrix(&self) -> Vec<Vec<Poly>> {
         match &self.scaled {
@@ -440,6 +444,7 @@ impl GainDerivation {
         }
     }
 
+    #[cfg_attr(not(feature = "internals"), allow(dead_code))] // used by tests and `internals` users
     /// `W(x) = w / mu_o`.
     pub fn w_vector(&self) -> Vec<Poly> {
         match &self.scaled {
@@ -448,6 +453,7 @@ impl GainDerivation {
         }
     }
 
+    #[cfg_attr(not(feature = "internals"), allow(dead_code))] // used by tests and `internals` users
     /// True when the integer form fits in `i128` (no `BigInt` fallback was needed).
     pub fn fits_i128(&self) -> bool {
         matches!(self.scaled, ScaledForm::Small(_))

@@ -7,27 +7,60 @@
 //! assert_eq!(report.observer.l.len(), report.p + 1);
 //! ```
 
+//! # Public API
+//!
+//! - The design entry points [`design`], [`design_with`], [`design_str`], [`design_str_with`],
+//!   [`design_file`] and their options [`DesignOptions`]; the result [`DesignReport`] (the
+//!   JSON document of `ftofc-design design --json`) and [`report::render_text`].
+//! - The spec: [`parse_spec`], [`load_spec`], [`Spec`] and its table types in [`spec`].
+//! - Errors: [`Error`], [`Result`] and the CLI exit codes in [`error`].
+//! - The certificate search options [`certificate::CertOptions`], [`certificate::CertSearch`].
+//! - [`dense_gains`]: the observer gains at a time `t`, in floating point.
+//!
+//! # Cargo features
+//!
+//! - `internals`: makes the computational modules public (exact arithmetic, polynomials,
+//!   eigenvalues, pole placement, gain derivation, the certificate searches). Not a stable API;
+//!   for profiling and tests (core's own tests, benches and examples enable it).
+
+/// Declares modules that are public with the `internals` feature and private without it.
+macro_rules! internal_mods {
+    ($($(#[$attr:meta])* $name:ident;)*) => {
+        $(
+            $(#[$attr])*
+            #[cfg(feature = "internals")]
+            pub mod $name;
+            #[cfg(not(feature = "internals"))]
+            mod $name;
+        )*
+    };
+}
+
 pub mod certificate;
-pub mod checks;
-pub mod design;
-pub mod discretize;
-pub mod eig;
+mod design;
 pub mod error;
-pub mod gains;
-pub mod int;
-pub mod place;
-pub mod poly;
-pub mod profile;
-pub mod rational;
 pub mod report;
-pub mod routh;
 pub mod spec;
+
+internal_mods! {
+    checks;
+    discretize;
+    eig;
+    gains;
+    int;
+    place;
+    poly;
+    profile;
+    rational;
+    routh;
+}
 
 pub use checks::Check;
 pub use design::{
     design, design_file, design_str, design_str_with, design_with, DesignOptions, DesignReport,
 };
 pub use error::{Error, Result};
+pub use gains::dense_gains;
 pub use spec::{load_spec, parse_spec, Spec};
 
 /// The embedded example spec (`specs/example1.toml`), designed when the CLI runs without

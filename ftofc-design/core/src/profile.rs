@@ -13,15 +13,7 @@ pub fn mu(t: f64, big_t: f64) -> f64 {
     0.5 * (1.0 + (t / big_t).exp())
 }
 
-/// `mu(t, T)` with the saturation of eq. (48): `w mu(T, T)` for `t >= T`.
-pub fn mu_saturated(t: f64, big_t: f64, w: f64) -> f64 {
-    if t < big_t {
-        mu(t, big_t)
-    } else {
-        w * mu(big_t, big_t)
-    }
-}
-
+#[cfg_attr(not(feature = "internals"), allow(dead_code))] // used by tests and `internals` users
 /// `rho(t) = mu'/mu = (1/T)(1 - 1/(2 mu))` before `T`, 0 after.
 pub fn rho(t: f64, big_t: f64) -> f64 {
     if t < big_t {

@@ -87,6 +87,7 @@ pub struct Enclosure {
 }
 
 impl Enclosure {
+    #[cfg_attr(not(feature = "internals"), allow(dead_code))] // used by tests and `internals` users
     /// Midpoint as `f64`, for reporting.
     pub fn to_f64(&self) -> f64 {
         to_f64(&((&self.lo + &self.hi) / q_int(2)))
@@ -158,15 +159,6 @@ pub fn e_over_one_plus_e_coarse(digits: u32) -> Enclosure {
     );
     debug_assert!(lo <= tight.lo && hi >= tight.hi);
     Enclosure { lo, hi }
-}
-
-/// Formats a rational compactly: integers as integers, others as `num/den (~float)`.
-pub fn display(q: &Q) -> String {
-    if q.is_integer() {
-        q.numer().to_string()
-    } else {
-        format!("{}/{} (~{:.6e})", q.numer(), q.denom(), to_f64(q))
-    }
 }
 
 #[cfg(test)]

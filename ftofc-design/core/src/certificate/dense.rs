@@ -16,6 +16,7 @@ pub(crate) fn max_abs(m: &Mat<f64>) -> f64 {
     big
 }
 
+#[cfg_attr(not(feature = "internals"), allow(dead_code))] // used by tests and `internals` users
 /// True when every entry is finite.
 pub(crate) fn all_finite(m: &Mat<f64>) -> bool {
     (0..m.ncols()).all(|j| (0..m.nrows()).all(|i| m[(i, j)].is_finite()))
@@ -210,6 +211,7 @@ pub(crate) fn max_eig(m: &Mat<f64>) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
+#[cfg_attr(not(feature = "internals"), allow(dead_code))] // used by tests and `internals` users
 /// A square matrix given row by row (the report's form of `P`), `None` unless every row has
 /// the order's length.
 pub(crate) fn from_rows(p: &[Vec<f64>]) -> Option<Mat<f64>> {

@@ -144,11 +144,6 @@ impl DyadicMat {
         Self::from_f64(&a)
     }
 
-    /// Entry `(i, j)` as `(mantissa, exponent)`.
-    pub fn part(&self, i: usize, j: usize) -> (BigInt, i64) {
-        (self.m[i * self.n + j].clone(), self.e)
-    }
-
     /// The transpose.
     pub fn transpose(&self) -> Self {
         let n = self.n;

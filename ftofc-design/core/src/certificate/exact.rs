@@ -10,6 +10,7 @@ use faer::Mat;
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 
+#[cfg_attr(not(feature = "internals"), allow(dead_code))] // used by tests and `internals` users
 /// A dense row-major square matrix of exact rationals.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RatMat {
@@ -37,6 +38,7 @@ pub fn rational_upper(x: f64) -> Option<BigRational> {
     rational(x + bump)
 }
 
+#[cfg_attr(not(feature = "internals"), allow(dead_code))] // used by tests and `internals` users
 impl RatMat {
     /// The exact image of a square `f64` matrix; `None` when an entry is not finite or the
     /// matrix is not square.

@@ -147,6 +147,7 @@ pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> Obser
     }
 }
 
+#[cfg_attr(not(feature = "internals"), allow(dead_code))] // used by tests and `internals` users
 /// Re-verifies an observer certificate: exact check that `P - I > 0` and
 /// `-(A_o^T P + P A_o + 2 beta P)` is positive definite (`beta` rounded up). Returns the
 /// verified `eps`.

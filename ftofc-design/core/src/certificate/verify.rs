@@ -192,6 +192,7 @@ pub(crate) fn finish(pb: &Mat<f64>, bal: &Balanced) -> (Mat<f64>, Result<f64, Re
     last
 }
 
+#[cfg_attr(not(feature = "internals"), allow(dead_code))] // used by tests and `internals` users
 /// Re-checks a reported `P` (original coordinates) exactly against the inequalities.
 pub(crate) fn verify_reported(p: &[Vec<f64>], ineqs: &[Ineq]) -> Option<f64> {
     let pf = from_rows(p)?;
