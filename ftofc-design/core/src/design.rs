@@ -45,6 +45,14 @@ impl Default for DesignOptions {
 
 impl DesignOptions {
     /// The exact checks only (no certificates): what the `design` benchmark measures.
+    ///
+    /// ```
+    /// use ftofc_design_core::{design_str_with, DesignOptions, EXAMPLE1_SPEC};
+    ///
+    /// let report = design_str_with(EXAMPLE1_SPEC, "example1.toml", &DesignOptions::checks_only())?;
+    /// assert!(report.certificates.is_none());
+    /// # Ok::<(), ftofc_design_core::Error>(())
+    /// ```
     pub fn checks_only() -> Self {
         DesignOptions {
             certificates: false,
@@ -69,6 +77,16 @@ fn verdict(bc: &BoundCheck) -> &'static str {
 }
 
 /// Designs and checks a validated spec, certificates included.
+///
+/// ```
+/// use ftofc_design_core::{design, parse_spec, EXAMPLE1_SPEC};
+///
+/// let spec = parse_spec(EXAMPLE1_SPEC, "example1.toml")?;
+/// let report = design(&spec)?;
+/// assert!(report.valid);
+/// assert!(report.certificates.is_some());
+/// # Ok::<(), ftofc_design_core::Error>(())
+/// ```
 pub fn design(spec: &Spec) -> Result<DesignReport> {
     design_with(spec, &DesignOptions::default())
 }
@@ -347,6 +365,16 @@ fn theta_bound_check(x: &Analysis<'_>, c: &CertificatesReport) -> Check {
 }
 
 /// Designs and checks a validated spec with explicit options.
+///
+/// ```
+/// use ftofc_design_core::{design_with, parse_spec, DesignOptions, EXAMPLE1_SPEC};
+///
+/// let spec = parse_spec(EXAMPLE1_SPEC, "example1.toml")?;
+/// let report = design_with(&spec, &DesignOptions::checks_only())?;
+/// assert!(report.valid);
+/// assert_eq!(report.observer.l.len(), spec.p + 1);
+/// # Ok::<(), ftofc_design_core::Error>(())
+/// ```
 pub fn design_with(spec: &Spec, opts: &DesignOptions) -> Result<DesignReport> {
     let x = analyse(spec)?;
     let mut checks: Vec<Check> = CHECKS.iter().filter_map(|check| check(&x)).collect();
@@ -417,16 +445,42 @@ fn report(
 }
 
 /// Parses, validates and designs a spec given as TOML text (certificates included).
+///
+/// ```
+/// use ftofc_design_core::{design_str, EXAMPLE1_SPEC};
+///
+/// let report = design_str(EXAMPLE1_SPEC, "example1.toml")?;
+/// assert!(report.valid);
+/// assert!(report.checks.iter().all(|c| c.passed));
+/// # Ok::<(), ftofc_design_core::Error>(())
+/// ```
 pub fn design_str(text: &str, origin: &str) -> Result<DesignReport> {
     design(&parse_spec(text, origin)?)
 }
 
 /// Parses, validates and designs a spec given as TOML text, with explicit options.
+///
+/// ```
+/// use ftofc_design_core::{design_str_with, DesignOptions, EXAMPLE1_SPEC};
+///
+/// let report = design_str_with(EXAMPLE1_SPEC, "example1.toml", &DesignOptions::checks_only())?;
+/// assert_eq!(report.observer.l.len(), report.p + 1);
+/// # Ok::<(), ftofc_design_core::Error>(())
+/// ```
 pub fn design_str_with(text: &str, origin: &str, opts: &DesignOptions) -> Result<DesignReport> {
     design_with(&parse_spec(text, origin)?, opts)
 }
 
-/// Reads, validates and designs a spec file.
+/// Reads, validates and designs a spec file (certificates included).
+///
+/// ```
+/// use std::path::Path;
+///
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../specs/example1.toml");
+/// let report = ftofc_design_core::design_file(Path::new(path))?;
+/// assert!(report.valid);
+/// # Ok::<(), ftofc_design_core::Error>(())
+/// ```
 pub fn design_file(path: &Path) -> Result<DesignReport> {
     design(&load_spec(path)?)
 }

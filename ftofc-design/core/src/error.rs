@@ -56,6 +56,13 @@ pub enum Error {
 
 impl Error {
     /// The exit code the CLI uses for this error (always [`EXIT_BAD_INPUT`]).
+    ///
+    /// ```
+    /// use ftofc_design_core::{error::EXIT_BAD_INPUT, parse_spec};
+    ///
+    /// let err = parse_spec("not toml [", "bad.toml").unwrap_err();
+    /// assert_eq!(err.exit_code(), EXIT_BAD_INPUT);
+    /// ```
     pub fn exit_code(&self) -> u8 {
         EXIT_BAD_INPUT
     }

@@ -483,6 +483,13 @@ pub fn gains_from_polynomials(coeffs: &[Vec<f64>], t: f64, t_o: f64) -> Vec<f64>
 /// Direct numeric `g(t) = M^{-1}(w + mu_o L)` at `t < T_o`, built without the polynomials:
 /// `mu_o^{(r)}(t) = 2^{-k} sum_j C(k, j) (j/T_o)^r e^{j t/T_o}` (binomial expansion of
 /// `((1 + e^{t/T})/2)^k`), `M` and `w` from their definitions, and an LU solve (faer).
+///
+/// ```
+/// // p = 1, m = 1, T_o = 5 and the observer gains L = (2, 1), at t = 0.5.
+/// let g = ftofc_design_core::dense_gains(1, 1, 5.0, &[2.0, 1.0], 0.5);
+/// assert_eq!(g.len(), 2);
+/// assert!(g.iter().all(|x| x.is_finite()));
+/// ```
 pub fn dense_gains(p: usize, m: usize, t_o: f64, l: &[f64], t: f64) -> Vec<f64> {
     let n = p + 1;
     let k = p + m + 1;

@@ -28,6 +28,16 @@ fn poly(c: &[f64]) -> String {
 }
 
 /// Renders the report as text: gains, eigenvalues, both bounds, each check and the verdict.
+///
+/// ```
+/// use ftofc_design_core::{design_str_with, report::render_text, DesignOptions, EXAMPLE1_SPEC};
+///
+/// let opts = DesignOptions::checks_only();
+/// let report = design_str_with(EXAMPLE1_SPEC, "example1.toml", &opts)?;
+/// let text = render_text(&report, "example1.toml");
+/// assert!(text.contains(&report.name));
+/// # Ok::<(), ftofc_design_core::Error>(())
+/// ```
 pub fn render_text(r: &DesignReport, origin: &str) -> String {
     let mut s = String::new();
     let o = &r.observer;

@@ -17,8 +17,7 @@ mod validate;
 
 pub use types::{
     ControllerSpec, DisturbanceSpec, GainSource, Integrator, NoiseSpec, Num, ObserverSpec,
-    PlantModel, PlantSpec, Pole, Spec, SweepSpec, MAX_GAIN, MAX_M, MAX_POLE, MAX_STEPS, MAX_TIME,
-    MIN_PHI,
+    PlantModel, PlantSpec, Pole, Spec, SweepSpec,
 };
 
 use crate::error::{Error, Result};
@@ -28,12 +27,31 @@ use std::path::Path;
 ///
 /// A type error or a missing or unknown key names the dotted field it is in (`observer.T:
 /// invalid type: string "five", expected f64`), followed by the parser's line excerpt.
+///
+/// ```
+/// use ftofc_design_core::{parse_spec, Error, EXAMPLE1_SPEC};
+///
+/// let spec = parse_spec(EXAMPLE1_SPEC, "example1.toml")?;
+/// assert_eq!(spec.origin, "example1.toml");
+/// assert!(matches!(parse_spec("p = 1", "bad.toml"), Err(Error::Parse { .. })));
+/// # Ok::<(), Error>(())
+/// ```
 pub fn parse_spec(text: &str, origin: &str) -> Result<Spec> {
     let raw = parse::raw_spec(text, origin)?;
     validate::spec(raw, origin)
 }
 
 /// Reads, parses and validates a spec file.
+///
+/// ```
+/// use std::path::Path;
+///
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../specs/example1.toml");
+/// let spec = ftofc_design_core::load_spec(Path::new(path))?;
+/// assert!(spec.p >= 1);
+/// assert!(ftofc_design_core::load_spec(Path::new("no/such/spec.toml")).is_err());
+/// # Ok::<(), ftofc_design_core::Error>(())
+/// ```
 pub fn load_spec(path: &Path) -> Result<Spec> {
     let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
         path: path.to_path_buf(),
