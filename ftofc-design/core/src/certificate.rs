@@ -4,11 +4,11 @@
 //! certificate's `method` names the search that produced it ([`CertSearch`]).
 //!
 //! What this module decides (SPEC sections 3-5):
-//! - [`controller_certificate`]: Theorem 1 / Corollary 1, `P >= I` with
+//! - `controller_certificate`: Theorem 1 / Corollary 1, `P >= I` with
 //!   `A_t(rho)^T P + P A_t(rho) <= -alpha I` at `rho = 0` and `rho = rho_max`.
-//! - [`observer_certificate`]: Remark 4, `P >= I` with `A_o^T P + P A_o + 2 beta P <= -eps I` at
+//! - `observer_certificate`: Remark 4, `P >= I` with `A_o^T P + P A_o + 2 beta P <= -eps I` at
 //!   `beta = beta_o`, and the largest `beta*` for which such a certificate is found.
-//! - [`theta_bound`]: an invariant-ellipsoid bound on the estimation-error terms that `theta`
+//! - `theta_bound`: an invariant-ellipsoid bound on the estimation-error terms that `theta`
 //!   must dominate (the paper's eq. 45, which it evaluates from simulation).
 use ftofc_faer_blas as _;
 

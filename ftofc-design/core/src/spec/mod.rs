@@ -8,7 +8,7 @@
 //! Layers, lowest first: `types` (the public types and limits, which pole placement also
 //! reads), `raw` (the serde mirror of the file), `parse` (TOML to the mirror, error messages),
 //! `validate` (one module per table, and the placed gains' range through
-//! [`crate::place`]).
+//! `crate::place`).
 
 mod parse;
 mod raw;
