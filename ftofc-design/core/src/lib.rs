@@ -47,13 +47,14 @@ internal_mods! {
     discretize;
     eig;
     gains;
-    int;
-    place;
     poly;
-    profile;
     rational;
-    routh;
 }
+
+mod int;
+mod place;
+mod profile;
+mod routh;
 
 pub use checks::Check;
 pub use design::{

@@ -13,8 +13,8 @@ pub fn mu(t: f64, big_t: f64) -> f64 {
     0.5 * (1.0 + (t / big_t).exp())
 }
 
-#[cfg_attr(not(feature = "internals"), allow(dead_code))] // used by tests and `internals` users
 /// `rho(t) = mu'/mu = (1/T)(1 - 1/(2 mu))` before `T`, 0 after.
+#[cfg(test)] // only the tests, which check it against `mu`
 pub fn rho(t: f64, big_t: f64) -> f64 {
     if t < big_t {
         (1.0 - 0.5 / mu(t, big_t)) / big_t
