@@ -11,7 +11,7 @@ use num_integer::Integer;
 use num_traits::{Signed, ToPrimitive, Zero};
 
 /// An exact integer ring with overflow reporting.
-pub trait Int: Clone + PartialEq + std::fmt::Debug + Sized {
+pub(crate) trait Int: Clone + PartialEq + std::fmt::Debug + Sized {
     /// From a machine integer.
     fn from_i64(v: i64) -> Self;
     /// From a big integer, `None` when it does not fit.
@@ -121,7 +121,10 @@ impl Int for BigInt {
 /// `fast` and `big` are the same generic function instantiated twice (Rust closures cannot be
 /// generic): `fast_or_big(|| f::<i128>(..), || f::<BigInt>(..))`. The `BigInt` run never
 /// overflows, so its `None` would be a logic error.
-pub fn fast_or_big<T>(fast: impl FnOnce() -> Option<T>, big: impl FnOnce() -> Option<T>) -> T {
+pub(crate) fn fast_or_big<T>(
+    fast: impl FnOnce() -> Option<T>,
+    big: impl FnOnce() -> Option<T>,
+) -> T {
     fast()
         .or_else(big)
         .expect("BigInt arithmetic does not overflow")
@@ -129,7 +132,10 @@ pub fn fast_or_big<T>(fast: impl FnOnce() -> Option<T>, big: impl FnOnce() -> Op
 
 /// Collects `len` fallible values into a vector allocated once (`collect::<Option<Vec<_>>>`
 /// cannot see the length and regrows).
-pub fn collect_exact<T>(len: usize, items: impl Iterator<Item = Option<T>>) -> Option<Vec<T>> {
+pub(crate) fn collect_exact<T>(
+    len: usize,
+    items: impl Iterator<Item = Option<T>>,
+) -> Option<Vec<T>> {
     let mut out = Vec::with_capacity(len);
     for item in items {
         out.push(item?);
@@ -138,12 +144,12 @@ pub fn collect_exact<T>(len: usize, items: impl Iterator<Item = Option<T>>) -> O
 }
 
 /// Converts big integers, `None` when one does not fit.
-pub fn from_bigs<I: Int>(v: &[BigInt]) -> Option<Vec<I>> {
+pub(crate) fn from_bigs<I: Int>(v: &[BigInt]) -> Option<Vec<I>> {
     collect_exact(v.len(), v.iter().map(I::from_big))
 }
 
 /// Drops trailing zeros (the canonical form).
-pub fn trim<I: Int>(mut v: Vec<I>) -> Vec<I> {
+pub(crate) fn trim<I: Int>(mut v: Vec<I>) -> Vec<I> {
     while v.last().is_some_and(I::is_zero) {
         v.pop();
     }
@@ -152,7 +158,7 @@ pub fn trim<I: Int>(mut v: Vec<I>) -> Vec<I> {
 
 /// Brings `num / den` (a polynomial over a non-zero denominator) to lowest terms in place:
 /// trailing zeros trimmed, `den > 0`, no common factor (`den = 1` for the zero polynomial).
-pub fn lowest_terms<I: Int>(num: &mut Vec<I>, den: &mut I) -> Option<()> {
+pub(crate) fn lowest_terms<I: Int>(num: &mut Vec<I>, den: &mut I) -> Option<()> {
     while num.last().is_some_and(I::is_zero) {
         num.pop();
     }
@@ -174,12 +180,12 @@ pub fn lowest_terms<I: Int>(num: &mut Vec<I>, den: &mut I) -> Option<()> {
 }
 
 /// `a + b`.
-pub fn add<I: Int>(a: &[I], b: &[I]) -> Option<Vec<I>> {
+pub(crate) fn add<I: Int>(a: &[I], b: &[I]) -> Option<Vec<I>> {
     combine(a, b, I::plus)
 }
 
 /// `a - b`.
-pub fn sub<I: Int>(a: &[I], b: &[I]) -> Option<Vec<I>> {
+pub(crate) fn sub<I: Int>(a: &[I], b: &[I]) -> Option<Vec<I>> {
     combine(a, b, I::minus)
 }
 
@@ -194,7 +200,7 @@ fn combine<I: Int>(a: &[I], b: &[I], op: impl Fn(&I, &I) -> Option<I>) -> Option
 }
 
 /// `a * b` (schoolbook; the polynomials here have degree at most about 10).
-pub fn mul<I: Int>(a: &[I], b: &[I]) -> Option<Vec<I>> {
+pub(crate) fn mul<I: Int>(a: &[I], b: &[I]) -> Option<Vec<I>> {
     if a.is_empty() || b.is_empty() {
         return Some(Vec::new());
     }
@@ -211,13 +217,13 @@ pub fn mul<I: Int>(a: &[I], b: &[I]) -> Option<Vec<I>> {
 }
 
 /// `c a`.
-pub fn scale<I: Int>(a: &[I], c: &I) -> Option<Vec<I>> {
+pub(crate) fn scale<I: Int>(a: &[I], c: &I) -> Option<Vec<I>> {
     let out = collect_exact(a.len(), a.iter().map(|x| x.times(c)))?;
     Some(trim(out))
 }
 
 /// Formal derivative.
-pub fn derivative<I: Int>(a: &[I]) -> Option<Vec<I>> {
+pub(crate) fn derivative<I: Int>(a: &[I]) -> Option<Vec<I>> {
     let out = collect_exact(
         a.len().saturating_sub(1),
         a.iter()
@@ -229,12 +235,12 @@ pub fn derivative<I: Int>(a: &[I]) -> Option<Vec<I>> {
 }
 
 /// Non-negative gcd of the coefficients (0 for the zero polynomial).
-pub fn content<I: Int>(a: &[I]) -> Option<I> {
+pub(crate) fn content<I: Int>(a: &[I]) -> Option<I> {
     a.iter().try_fold(I::zero(), |g, x| g.gcd_with(x))
 }
 
 /// `a` divided by its content, with a positive leading coefficient (zero stays zero).
-pub fn primitive<I: Int>(a: &[I]) -> Option<Vec<I>> {
+pub(crate) fn primitive<I: Int>(a: &[I]) -> Option<Vec<I>> {
     let Some(lead) = a.last() else {
         return Some(Vec::new());
     };
@@ -247,7 +253,7 @@ pub fn primitive<I: Int>(a: &[I]) -> Option<Vec<I>> {
 
 /// Pseudo-remainder of `a` by a non-zero `b`: the remainder of `lc(b)^(deg a - deg b + 1) a`
 /// divided by `b`, computed without fractions.
-pub fn pseudo_rem<I: Int>(a: &[I], b: &[I]) -> Option<Vec<I>> {
+pub(crate) fn pseudo_rem<I: Int>(a: &[I], b: &[I]) -> Option<Vec<I>> {
     let db = b.len() - 1;
     let lead = &b[db];
     let mut r = a.to_vec();
@@ -275,7 +281,7 @@ pub fn pseudo_rem<I: Int>(a: &[I], b: &[I]) -> Option<Vec<I>> {
 /// Primitive greatest common divisor over the integers (positive leading coefficient), by the
 /// primitive polynomial remainder sequence: `gcd(a, b) = gcd(b, pp(prem(a, b)))` up to units,
 /// and by Gauss's lemma the primitive gcd in `Z[v]` is the rational gcd up to a constant.
-pub fn gcd<I: Int>(a: &[I], b: &[I]) -> Option<Vec<I>> {
+pub(crate) fn gcd<I: Int>(a: &[I], b: &[I]) -> Option<Vec<I>> {
     let (mut a, mut b) = (primitive(a)?, primitive(b)?);
     if a.len() < b.len() {
         std::mem::swap(&mut a, &mut b);
@@ -293,7 +299,7 @@ pub fn gcd<I: Int>(a: &[I], b: &[I]) -> Option<Vec<I>> {
 ///
 /// With `e(t) = sum_j c_j v^{n-j} t^j`, `v^n f(s - u/v) = e(v s - u)`: a Taylor shift of `e` by
 /// `-u` (Horner, `n (n + 1)/2` multiply-adds), then coefficient `m` times `v^m`.
-pub fn shift_scaled<I: Int>(c: &[I], u: &I, v: &I) -> Option<Vec<I>> {
+pub(crate) fn shift_scaled<I: Int>(c: &[I], u: &I, v: &I) -> Option<Vec<I>> {
     let Some(n) = c.len().checked_sub(1) else {
         return Some(Vec::new());
     };
@@ -323,13 +329,13 @@ pub fn shift_scaled<I: Int>(c: &[I], u: &I, v: &I) -> Option<Vec<I>> {
 
 /// Arithmetic modulo the Mersenne prime `2^61 - 1`.
 mod modp {
-    pub const P: u64 = (1 << 61) - 1;
+    pub(crate) const P: u64 = (1 << 61) - 1;
 
-    pub fn mul(a: u64, b: u64) -> u64 {
+    pub(crate) fn mul(a: u64, b: u64) -> u64 {
         ((u128::from(a) * u128::from(b)) % u128::from(P)) as u64
     }
 
-    pub fn sub(a: u64, b: u64) -> u64 {
+    pub(crate) fn sub(a: u64, b: u64) -> u64 {
         if a >= b {
             a - b
         } else {
@@ -338,7 +344,7 @@ mod modp {
     }
 
     /// Inverse of a non-zero residue (Fermat: `a^(P-2)`).
-    pub fn inv(a: u64) -> u64 {
+    pub(crate) fn inv(a: u64) -> u64 {
         let (mut base, mut e, mut acc) = (a, P - 2, 1u64);
         while e > 0 {
             if e & 1 == 1 {
@@ -358,7 +364,7 @@ mod modp {
 /// primitive integer gcd `h` divides `f` and `f'` in `Z[v]`, its leading coefficient divides
 /// `lc(f)`, which `P` does not divide, so `h mod P` keeps its degree and divides both residues.
 /// So `Some(0)` proves that `f` is squarefree.
-pub fn derivative_gcd_degree_mod_p(f: &[BigInt]) -> Option<usize> {
+pub(crate) fn derivative_gcd_degree_mod_p(f: &[BigInt]) -> Option<usize> {
     let big_p = BigInt::from(modp::P);
     let residue = |x: &BigInt| -> u64 {
         let r = x.mod_floor(&big_p);

@@ -13,7 +13,7 @@ use num_traits::One;
 
 /// A placed gain vector with its characteristic polynomial.
 #[derive(Clone, Debug, PartialEq)]
-pub struct PlacedGains {
+pub(crate) struct PlacedGains {
     /// Exact gains (`L_1..L_n` or `a_1..a_{p-1}`).
     pub exact: Vec<Q>,
     /// The same as `f64`.
@@ -64,7 +64,7 @@ fn check_range(spec: &Spec, table: &str, source: &GainSource, values: &[f64]) ->
 }
 
 /// Observer gains `L` (`p + 1` values).
-pub fn observer_gains(spec: &Spec) -> Result<PlacedGains> {
+pub(crate) fn observer_gains(spec: &Spec) -> Result<PlacedGains> {
     let n = spec.p + 1;
     let source = &spec.observer.gains;
     let (exact, char_poly) = match source {
@@ -89,7 +89,7 @@ pub fn observer_gains(spec: &Spec) -> Result<PlacedGains> {
 }
 
 /// Sliding-surface gains `a` (`p - 1` values, empty for p = 1).
-pub fn surface_gains(spec: &Spec) -> Result<PlacedGains> {
+pub(crate) fn surface_gains(spec: &Spec) -> Result<PlacedGains> {
     let order = spec.p - 1;
     let source = &spec.controller.gains;
     let (exact, char_poly) = match source {

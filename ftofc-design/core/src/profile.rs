@@ -9,13 +9,13 @@ use crate::rational::{q_frac, Q};
 use std::f64::consts::E;
 
 /// `mu(t, T)` before saturation.
-pub fn mu(t: f64, big_t: f64) -> f64 {
+pub(crate) fn mu(t: f64, big_t: f64) -> f64 {
     0.5 * (1.0 + (t / big_t).exp())
 }
 
 /// `rho(t) = mu'/mu = (1/T)(1 - 1/(2 mu))` before `T`, 0 after.
 #[cfg(test)] // only the tests, which check it against `mu`
-pub fn rho(t: f64, big_t: f64) -> f64 {
+pub(crate) fn rho(t: f64, big_t: f64) -> f64 {
     if t < big_t {
         (1.0 - 0.5 / mu(t, big_t)) / big_t
     } else {
@@ -24,37 +24,37 @@ pub fn rho(t: f64, big_t: f64) -> f64 {
 }
 
 /// Printed `rho_max = 1/(2T)` (Corollary 1 as printed).
-pub fn rho_max_printed(big_t: f64) -> f64 {
+pub(crate) fn rho_max_printed(big_t: f64) -> f64 {
     0.5 / big_t
 }
 
 /// Exact `sup rho = e/((1+e) T)`.
-pub fn rho_max_exact(big_t: f64) -> f64 {
+pub(crate) fn rho_max_exact(big_t: f64) -> f64 {
     E / ((1.0 + E) * big_t)
 }
 
 /// Observer exponent `k = p + m + 1` (`mu_o = mu_1^k`).
-pub fn observer_exponent(p: usize, m: usize) -> usize {
+pub(crate) fn observer_exponent(p: usize, m: usize) -> usize {
     p + m + 1
 }
 
 /// Printed Remark 4 bound `beta_o = k/(2 T_o)`.
-pub fn beta_printed(k: usize, t_o: f64) -> f64 {
+pub(crate) fn beta_printed(k: usize, t_o: f64) -> f64 {
     k as f64 / (2.0 * t_o)
 }
 
 /// Exact Remark 4 bound `beta_o = k e/((1+e) T_o)`.
-pub fn beta_exact(k: usize, t_o: f64) -> f64 {
+pub(crate) fn beta_exact(k: usize, t_o: f64) -> f64 {
     k as f64 * E / ((1.0 + E) * t_o)
 }
 
 /// Exact printed bound as a rational: `k / (2 T_o)`.
-pub fn beta_printed_q(k: usize, t_o: &Q) -> Q {
+pub(crate) fn beta_printed_q(k: usize, t_o: &Q) -> Q {
     q_frac(k as i64, 2) / t_o
 }
 
 /// Printed `rho_max` as a rational: `1/(2T)`.
-pub fn rho_max_printed_q(big_t: &Q) -> Q {
+pub(crate) fn rho_max_printed_q(big_t: &Q) -> Q {
     q_frac(1, 2) / big_t
 }
 

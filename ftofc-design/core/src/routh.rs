@@ -6,7 +6,7 @@ use crate::poly::Poly;
 
 /// Outcome of the Routh-Hurwitz test.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Routh {
+pub(crate) struct Routh {
     /// True when every root has a negative real part.
     pub hurwitz: bool,
     /// Sign changes in the first column (the number of roots in the open right half-plane when
@@ -19,7 +19,7 @@ pub struct Routh {
 
 impl Routh {
     /// One-line explanation.
-    pub fn describe(&self) -> String {
+    pub(crate) fn describe(&self) -> String {
         match (self.hurwitz, self.sign_changes, self.zero_pivot_row) {
             (true, _, _) => "Routh array: first column all positive".to_string(),
             (false, _, Some(row)) => format!(
@@ -38,7 +38,7 @@ impl Routh {
 ///
 /// The array is built fraction-free on the integer numerators (the polynomial times its
 /// positive common denominator), see [`routh_hurwitz_int`].
-pub fn routh_hurwitz(poly: &Poly) -> Routh {
+pub(crate) fn routh_hurwitz(poly: &Poly) -> Routh {
     let nums = poly.numerators();
     fast_or_big(
         || routh_hurwitz_int(&from_bigs::<i128>(nums)?),
@@ -51,7 +51,7 @@ pub fn routh_hurwitz(poly: &Poly) -> Routh {
 ///
 /// Each new row is `|c0|`-scaled (a positive factor, so signs are unchanged) and divided by the
 /// gcd of its entries.
-pub fn routh_hurwitz_int<I: Int>(asc: &[I]) -> Option<Routh> {
+pub(crate) fn routh_hurwitz_int<I: Int>(asc: &[I]) -> Option<Routh> {
     let Some(n) = asc.len().checked_sub(1) else {
         return Some(Routh {
             hurwitz: false,
