@@ -4,30 +4,56 @@
 //! certificate's `method` names the search that produced it ([`CertSearch`]).
 //!
 //! What this module decides (docs/MATH.md sections 3-5):
-//! - [`controller_certificate`]: Theorem 1 / Corollary 1, `P >= I` with
+//! - `controller_certificate`: Theorem 1 / Corollary 1, `P >= I` with
 //!   `A_t(rho)^T P + P A_t(rho) <= -alpha I` at `rho = 0` and `rho = rho_max`.
-//! - [`observer_certificate`]: Remark 4, `P >= I` with `A_o^T P + P A_o + 2 beta P <= -eps I` at
+//! - `observer_certificate`: Remark 4, `P >= I` with `A_o^T P + P A_o + 2 beta P <= -eps I` at
 //!   `beta = beta_o`, and the largest `beta*` for which such a certificate is found.
-//! - [`theta_bound`]: an invariant-ellipsoid bound on the estimation-error terms that `theta`
+//! - `theta_bound`: an invariant-ellipsoid bound on the estimation-error terms that `theta`
 //!   must dominate (the paper's eq. 45, which it evaluates from simulation).
 use ftofc_faer_blas as _;
 
-pub mod balance;
 mod controller;
 mod dense;
-pub mod dyadic;
-pub mod exact;
 mod lyapeq;
 mod observer;
 pub(crate) mod sdp;
 mod search;
-pub mod theta;
 mod types;
 mod verify;
 
+#[cfg(feature = "internals")]
+pub mod balance;
+#[cfg(not(feature = "internals"))]
+mod balance;
+#[cfg(feature = "internals")]
+pub mod dyadic;
+#[cfg(not(feature = "internals"))]
+mod dyadic;
+#[cfg(feature = "internals")]
+pub mod exact;
+#[cfg(not(feature = "internals"))]
+mod exact;
+#[cfg(feature = "internals")]
+pub mod theta;
+#[cfg(not(feature = "internals"))]
+mod theta;
+
+pub use types::{CertOptions, CertSearch};
+
+#[cfg(feature = "internals")]
 pub use controller::{controller_certificate, verify_controller};
+#[cfg(feature = "internals")]
 pub use observer::{observer_certificate, verify_observer};
+#[cfg(feature = "internals")]
 pub use theta::{error_functional, theta_bound, ThetaBound};
-pub use types::{
-    CertOptions, CertSearch, ControllerCertificate, ObserverCertificate, SolverOutcome,
-};
+#[cfg(feature = "internals")]
+pub use types::{ControllerCertificate, ObserverCertificate, SolverOutcome};
+
+#[cfg(not(feature = "internals"))]
+pub(crate) use controller::controller_certificate;
+#[cfg(not(feature = "internals"))]
+pub(crate) use observer::observer_certificate;
+#[cfg(not(feature = "internals"))]
+pub(crate) use theta::theta_bound;
+#[cfg(not(feature = "internals"))]
+pub(crate) use types::SolverOutcome;
