@@ -515,11 +515,10 @@ fn oversized_recording_is_refused_up_front() {
 fn registered_plants_agree_with_the_spec_models() {
     use ftofc_sim::{build, PlantContext, PlantModel};
     let chain = plant_spec("model = \"chain\"").unwrap();
-    for (model, p) in [
-        (PlantModel::Chain, 2),
-        (PlantModel::Manipulator, 2),
-        (PlantModel::Example3, 1),
-    ] {
+    // Every registered model, at the relative degree it requires (the chain, which takes the
+    // design's, at p = 2).
+    for model in PlantModel::ALL {
+        let p = model.relative_degree().unwrap_or(2);
         let pl = chain.plant.as_ref().unwrap();
         let cx = PlantContext {
             plant: pl,

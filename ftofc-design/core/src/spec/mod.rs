@@ -17,8 +17,8 @@ mod validate;
 
 pub use types::{
     ControllerSpec, DisturbanceSpec, GainSource, Integrator, NoiseSpec, Num, ObserverSpec,
-    PlantModel, PlantSpec, Pole, Spec, SweepSpec, MAX_GAIN, MAX_M, MAX_POLE, MAX_STEPS, MAX_TIME,
-    MIN_PHI,
+    PlantDescriptor, PlantModel, PlantSpec, Pole, Spec, SweepSpec, MAX_GAIN, MAX_M, MAX_POLE,
+    MAX_STEPS, MAX_TIME, MIN_PHI,
 };
 
 use crate::error::{Error, Result};

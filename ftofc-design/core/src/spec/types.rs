@@ -109,23 +109,64 @@ pub enum PlantModel {
     Example3,
 }
 
+/// What the spec knows of a plant model: one row of the registry [`PlantModel::descriptor`].
+#[derive(Clone, Copy, Debug)]
+pub struct PlantDescriptor {
+    /// Name as written in the spec (`plant.model`).
+    pub name: &'static str,
+    /// The relative degree the model requires, or `None` if it takes the design's `p`.
+    pub relative_degree: Option<usize>,
+    /// Number of plant states for relative degree `p`.
+    pub state_dim: fn(usize) -> usize,
+}
+
 impl PlantModel {
+    /// Every model, in the order the "known:" list of an unknown name gives them.
+    pub const ALL: [PlantModel; 3] = [
+        PlantModel::Chain,
+        PlantModel::Manipulator,
+        PlantModel::Example3,
+    ];
+
+    /// The model's registry row: its name, relative degree and state count.
+    pub fn descriptor(self) -> PlantDescriptor {
+        match self {
+            PlantModel::Chain => PlantDescriptor {
+                name: "chain",
+                relative_degree: None,
+                state_dim: |p| p,
+            },
+            PlantModel::Manipulator => PlantDescriptor {
+                name: "manipulator",
+                relative_degree: Some(2),
+                state_dim: |_| 2,
+            },
+            PlantModel::Example3 => PlantDescriptor {
+                name: "example3",
+                relative_degree: Some(1),
+                state_dim: |_| 3,
+            },
+        }
+    }
+
+    /// The model spelled `name` in the spec, if any.
+    pub fn from_name(name: &str) -> Option<PlantModel> {
+        PlantModel::ALL.into_iter().find(|m| m.name() == name)
+    }
+
     /// Number of plant states for relative degree `p`.
     pub fn state_dim(self, p: usize) -> usize {
-        match self {
-            PlantModel::Chain => p,
-            PlantModel::Manipulator => 2,
-            PlantModel::Example3 => 3,
-        }
+        (self.descriptor().state_dim)(p)
+    }
+
+    /// The relative degree the model requires, or `None` if it takes the design's `p`.
+    pub fn relative_degree(self) -> Option<usize> {
+        self.descriptor().relative_degree
     }
 
     /// Name as written in the spec.
     pub fn name(self) -> &'static str {
-        match self {
-            PlantModel::Chain => "chain",
-            PlantModel::Manipulator => "manipulator",
-            PlantModel::Example3 => "example3",
-        }
+        self.descriptor().name
     }
 }
 

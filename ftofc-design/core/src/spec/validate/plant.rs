@@ -87,23 +87,14 @@ pub(super) fn validate(cx: &Ctx, pl: RawPlant, p: usize, dt: f64) -> Result<Plan
 
 /// `plant.model`: a known model whose relative degree (if fixed) is `p`.
 fn model(cx: &Ctx, name: &str, p: usize) -> Result<PlantModel> {
-    let model = match name {
-        "chain" => PlantModel::Chain,
-        "manipulator" => PlantModel::Manipulator,
-        "example3" => PlantModel::Example3,
-        other => {
-            return cx.err(
-                "plant.model",
-                format!("unknown model `{other}`; known: chain, manipulator, example3"),
-            )
-        }
+    let Some(model) = PlantModel::from_name(name) else {
+        let known: Vec<&str> = PlantModel::ALL.iter().map(|m| m.name()).collect();
+        return cx.err(
+            "plant.model",
+            format!("unknown model `{name}`; known: {}", known.join(", ")),
+        );
     };
-    let needs_p = match model {
-        PlantModel::Chain => None,
-        PlantModel::Manipulator => Some(2),
-        PlantModel::Example3 => Some(1),
-    };
-    if let Some(np) = needs_p {
+    if let Some(np) = model.relative_degree() {
         if np != p {
             return cx.err(
                 "plant.model",
