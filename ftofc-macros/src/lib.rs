@@ -11,6 +11,7 @@
 use proc_macro::TokenStream;
 
 mod attr;
+mod converted;
 mod expand;
 #[cfg(feature = "spec")]
 mod spec;

@@ -5,6 +5,7 @@
 //! reads the same typed fields as every other consumer of the document.
 
 use crate::attr::FloatTy;
+use crate::converted::{A_FIELD, L_FIELD, POLYS_FIELD, SCALARS};
 use crate::valid::Embedded;
 use ftofc_design_core::DesignReport;
 use std::path::PathBuf;
@@ -101,42 +102,27 @@ fn underflows(v: f64, float: FloatTy) -> bool {
 }
 
 /// Every value the generated `from_design` converts to the float type, with the field its
-/// error would name and whether it must stay positive (a step, rate or growth that `f32` would
-/// flush to zero): the design's numbers and the derived `1/phi` (when `phi > 0`), `1/b0`,
-/// `1/T_c` and the per-sample growth factors `e^{dt/T} - 1` (as `Design::from_parts`
-/// computes them, to within a few ulp). Keep in step with `from_design` in `expand.rs`.
+/// error would name and whether it must stay positive: the arrays, then the scalar rows of
+/// [`SCALARS`] that the generated code converts for this design (the emitter reads the same
+/// rows).
 fn converted(e: &Embedded) -> Vec<(String, f64, bool)> {
     let mut out = Vec::new();
     for (i, v) in e.l.iter().enumerate() {
-        out.push((format!("observer.L[{i}]"), *v, false));
+        out.push((format!("{L_FIELD}[{i}]"), *v, false));
     }
     for (i, c) in e.polys.iter().enumerate() {
         for (j, v) in c.iter().enumerate() {
-            out.push((format!("observer.gain_polynomials[{i}][{j}]"), *v, false));
+            out.push((format!("{POLYS_FIELD}[{i}][{j}]"), *v, false));
         }
     }
     for (i, v) in e.a.iter().enumerate() {
-        out.push((format!("controller.a[{i}]"), *v, false));
+        out.push((format!("{A_FIELD}[{i}]"), *v, false));
     }
-    out.push(("dt".into(), e.dt, true));
-    out.push(("controller.k2".into(), e.k2, false));
-    out.push(("controller.theta".into(), e.theta, false));
-    out.push(("controller.b0".into(), e.b0, false));
-    if e.phi > 0.0 {
-        out.push(("controller.phi (as 1/phi)".into(), 1.0 / e.phi, false));
+    for s in SCALARS {
+        if let Some(v) = (s.value)(e) {
+            out.push((s.shown.to_string(), v, s.positive));
+        }
     }
-    out.push(("controller.b0 (as 1/b0)".into(), 1.0 / e.b0, false));
-    out.push(("controller.T (as 1/T_c)".into(), 1.0 / e.t_c, true));
-    out.push((
-        "observer.T (as the growth e^(dt/T_o) - 1)".into(),
-        (e.dt / e.t_o).exp_m1(),
-        true,
-    ));
-    out.push((
-        "controller.T (as the growth e^(dt/T_c) - 1)".into(),
-        (e.dt / e.t_c).exp_m1(),
-        true,
-    ));
     out
 }
 

@@ -2,8 +2,14 @@
 //! the private all-zero `__inert` fallback.
 
 use super::Ctx;
-use proc_macro2::TokenStream;
-use quote::quote;
+use crate::converted::{Conversion, Scalar, A_FIELD, L_FIELD, POLYS_FIELD, SCALARS};
+use proc_macro2::{Ident, TokenStream};
+use quote::{format_ident, quote};
+
+/// The local a guarded conversion is bound to: the member without its leading `__`.
+fn local(s: &Scalar) -> Ident {
+    format_ident!("{}", s.member.trim_start_matches("__"))
+}
 
 /// `new`: from a runtime design, or (`embedded`) from [`Self::DESIGN`] without an argument.
 pub(super) fn new_fn(cx: &Ctx, embedded: bool) -> TokenStream {
@@ -49,6 +55,31 @@ pub(super) fn from_design(cx: &Ctx) -> TokenStream {
         poly_idx,
         ..
     } = cx;
+    let (l_field, polys_field, a_field) = (L_FIELD, POLYS_FIELD, A_FIELD);
+    let guards = SCALARS.iter().filter_map(|s| match s.conversion {
+        Conversion::Guarded(guard) => {
+            let (local, guard, expr, field) = (local(s), guard(), (s.expr)(), s.field);
+            Some(quote! {
+                let #local = if #guard {
+                    cvt(#expr, #field)?
+                } else {
+                    0.0
+                };
+            })
+        }
+        _ => None,
+    });
+    let scalars = SCALARS.iter().map(|s| {
+        let (member, expr, field) = (format_ident!("{}", s.member), (s.expr)(), s.field);
+        match s.conversion {
+            Conversion::Checked => quote!(#member: cvt(#expr, #field)?,),
+            Conversion::Guarded(_) => {
+                let local = local(s);
+                quote!(#member: #local,)
+            }
+            Conversion::Lossy => quote!(#member: <#f as #private::Float>::lossy(#expr),),
+        }
+    });
     quote! {
         /// Builds the controller from any validated design with the same `p`.
         ///
@@ -66,31 +97,17 @@ pub(super) fn from_design(cx: &Ctx) -> TokenStream {
                 });
             }
             let cvt = |v: f64, field: &'static str| <#f as #private::Float>::from_design(v, field);
-            let inv_phi = if design.phi() > 0.0 {
-                cvt(1.0 / design.phi(), "controller.phi")?
-            } else {
-                0.0
-            };
+            #(#guards)*
             ::core::result::Result::Ok(Self {
                 __xh: [0.0; #n],
-                __l: #private::convert::<#f, #n>(design.l(), "observer.L", ::core::option::Option::None)?,
+                __l: #private::convert::<#f, #n>(design.l(), #l_field, ::core::option::Option::None)?,
                 #(#poly_fields: #private::convert::<#f, #poly_lens>(
                     design.gain_polynomial(#poly_idx),
-                    "observer.gain_polynomials",
+                    #polys_field,
                     ::core::option::Option::Some(#poly_idx),
                 )?,)*
-                __a: #private::convert::<#f, { #pv - 1 }>(design.a(), "controller.a", ::core::option::Option::None)?,
-                __dt: cvt(design.dt(), "dt")?,
-                __k2: cvt(design.k2(), "controller.k2")?,
-                __theta: cvt(design.theta(), "controller.theta")?,
-                __inv_phi: inv_phi,
-                __b0: cvt(design.b0(), "controller.b0")?,
-                __inv_b0: cvt(1.0 / design.b0(), "controller.b0")?,
-                __u_min: <#f as #private::Float>::lossy(design.u_min().unwrap_or(f64::NEG_INFINITY)),
-                __u_max: <#f as #private::Float>::lossy(design.u_max().unwrap_or(f64::INFINITY)),
-                __inv_tc: cvt(1.0 / design.t_c(), "controller.T")?,
-                __em1_o: cvt(design.growth_o(), "observer.T")?,
-                __em1_c: cvt(design.growth_c(), "controller.T")?,
+                __a: #private::convert::<#f, { #pv - 1 }>(design.a(), #a_field, ::core::option::Option::None)?,
+                #(#scalars)*
                 __q_o: 0.5,
                 __comp_o: 0.0,
                 __q_c: 0.5,
