@@ -15,10 +15,11 @@ pub const MAX_COEFFS: usize = MAX_P + 2;
 ///
 /// ```
 /// use ftofc_runtime::{Design, DesignParts};
-/// // p = 1: g_1(x) = L_1 + (2 - x) k / T_o with k = p + m + 1 = 2, g_2 from the design tool.
+/// // p = 1, L = (3, 2), T_o = 5, k = p + m + 1 = 2: g_1(x) = L_1 + (2 - x) k / T_o and
+/// // g_2(x) = 3.36 - 0.8 x + 0.06 x^2, as `ftofc-design design` derives them.
 /// const D: Design = match Design::from_parts(DesignParts {
 ///     l: &[3.0, 2.0],
-///     gain_polynomials: &[&[3.8, -0.4], &[2.0, 1.0, 0.5]],
+///     gain_polynomials: &[&[3.8, -0.4], &[3.36, -0.8, 0.06]],
 ///     a: &[],
 ///     ..DesignParts::EMPTY
 /// }) {
