@@ -42,7 +42,9 @@ pub(super) fn new_fn(cx: &Ctx, embedded: bool) -> TokenStream {
     }
 }
 
-/// `from_design`: converts every design value to the float type, naming the field on failure.
+/// `from_design`: converts every design value to the float type, naming the field on failure:
+/// the arrays, then the rows of [`SCALARS`] in their order (the list the compile-time float
+/// check of `spec = "..."` reads too).
 pub(super) fn from_design(cx: &Ctx) -> TokenStream {
     let Ctx {
         p,
