@@ -17,7 +17,7 @@ mod validate;
 
 pub use types::{
     ControllerSpec, DisturbanceSpec, GainSource, Integrator, NoiseSpec, Num, ObserverSpec,
-    PlantModel, PlantSpec, Pole, Spec, SweepSpec,
+    PlantDescriptor, PlantModel, PlantSpec, Pole, Spec, SweepSpec,
 };
 
 use crate::error::{Error, Result};
