@@ -62,7 +62,9 @@ enum Command {
     /// Check specs (files, or folders of *.toml): one line each.
     #[command(after_help = EXAMPLES)]
     Check {
-        /// Spec files or folders.
+        /// Spec files or folders. A folder contributes every entry whose name ends in `.toml`,
+        /// sorted (subfolders are not searched); an entry that is not a readable regular file
+        /// (a dangling or looping link, a folder, a FIFO) is an error naming it (exit 2).
         #[arg(required = true)]
         paths: Vec<PathBuf>,
         /// How the Lyapunov certificates are searched (each is re-verified exactly either way).
@@ -279,24 +281,40 @@ fn cmd_design(
     Ok(exit_for(&report))
 }
 
-/// Expands folders into their `*.toml` files (sorted, not recursive).
+/// Expands folders into their `*.toml` entries (sorted, not recursive). Every entry whose name
+/// ends in `.toml` counts: one that is not a readable regular file once links are followed (a
+/// dangling or looping link, a folder, a FIFO) is an error naming it, so that no spec of a
+/// folder is skipped silently (and a FIFO is never opened, which could block).
 fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
+    let unreadable = |path: &Path, source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    };
     let mut files = Vec::new();
     for p in paths {
-        if p.is_dir() {
-            let entries = std::fs::read_dir(p).map_err(|source| Error::Read {
-                path: p.clone(),
-                source,
-            })?;
-            let mut found: Vec<PathBuf> = entries
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|f| f.is_file() && f.extension().is_some_and(|x| x == "toml"))
-                .collect();
-            found.sort();
-            files.extend(found);
-        } else {
+        if !p.is_dir() {
             files.push(p.clone());
+            continue;
         }
+        let mut found = Vec::new();
+        for entry in std::fs::read_dir(p).map_err(|e| unreadable(p, e))? {
+            let f = entry.map_err(|e| unreadable(p, e))?.path();
+            if f.extension().is_none_or(|x| x != "toml") {
+                continue;
+            }
+            let meta = std::fs::metadata(&f).map_err(|e| unreadable(&f, e))?;
+            if !meta.is_file() {
+                let kind = if meta.is_dir() {
+                    "a folder"
+                } else {
+                    "not a regular file"
+                };
+                return Err(unreadable(&f, io::Error::other(kind)));
+            }
+            found.push(f);
+        }
+        found.sort();
+        files.extend(found);
     }
     Ok(files)
 }

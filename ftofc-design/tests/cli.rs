@@ -107,6 +107,50 @@ fn check_mixes_exit_codes_by_severity() {
     assert_eq!(run(&["check", "no/such/file.toml"]).status.code(), Some(2));
 }
 
+/// A folder's `*.toml` entry that cannot be read (dangling link, link loop, FIFO, folder) is an
+/// error naming it, not a silent skip: the readable spec beside it would otherwise pass alone.
+#[cfg(unix)]
+#[test]
+fn check_of_a_folder_refuses_unreadable_toml_entries() {
+    let spec = std::fs::read_to_string(root().join("specs/example1.toml")).unwrap();
+    type Make = fn(&std::path::Path, &str);
+    let cases: [(&str, Make, &str); 4] = [
+        (
+            "dangling.toml",
+            |d, n| std::os::unix::fs::symlink("gone.toml", d.join(n)).unwrap(),
+            "No such file",
+        ),
+        (
+            "loop.toml",
+            |d, n| std::os::unix::fs::symlink(n, d.join(n)).unwrap(),
+            "symbolic links",
+        ),
+        ("fifo.toml", |d, n| mkfifo(&d.join(n)), "not a regular file"),
+        (
+            "sub.toml",
+            |d, n| std::fs::create_dir(d.join(n)).unwrap(),
+            "a folder",
+        ),
+    ];
+    for (name, make, why) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("a.toml"), &spec).unwrap();
+        make(dir.path(), name);
+        let o = run(&["check", dir.path().to_str().unwrap()]);
+        let (out, err) = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {out}{err}");
+        assert!(err.contains(name) && err.contains(why), "{name}: {err}");
+    }
+    // Entries of other names are not specs and are still ignored.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("a.toml"), &spec).unwrap();
+    std::os::unix::fs::symlink("gone", dir.path().join("notes.txt")).unwrap();
+    assert_eq!(
+        run(&["check", dir.path().to_str().unwrap()]).status.code(),
+        Some(0)
+    );
+}
+
 #[test]
 fn json_document_has_the_documented_fields() {
     let o = run(&["design", "specs/example1.toml", "--json"]);
