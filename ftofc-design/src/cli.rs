@@ -115,7 +115,7 @@ enum Command {
         /// Write one CSV row per run to FILE (atomically).
         #[arg(long, value_name = "FILE")]
         csv: Option<PathBuf>,
-        /// Worker threads (default: rayon's, the number of cores).
+        /// Worker threads, 1..=1024 (default: rayon's, the number of cores).
         #[arg(long, value_name = "T", value_parser = clap::value_parser!(u64).range(1..))]
         threads: Option<u64>,
         /// Run gains that fail a design check.

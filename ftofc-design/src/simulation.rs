@@ -11,6 +11,10 @@ use ftofc_sim::sweep::{run_sweep, summary, to_csv, varied, SweepOptions};
 use std::io::{self, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 
+/// The largest `sweep --threads` accepted: more threads than this only cost memory and start-up
+/// (each run is CPU-bound), and a typo such as `--threads 100000` would spawn that many.
+pub(crate) const MAX_THREADS: usize = 1024;
+
 /// Refuses a bad CSV destination before any work, then loads the spec and requires its
 /// `[plant]` table; `Err` is the exit code (the error is printed).
 fn load_with_plant(spec_path: &Path, csv: Option<&Path>) -> Result<ftofc_design_core::Spec, u8> {
@@ -92,6 +96,12 @@ pub(crate) fn cmd_sweep(
 ) -> io::Result<u8> {
     if opts.threads == Some(0) || opts.runs == 0 {
         errln!("error: --runs and --threads must be >= 1");
+        return Ok(EXIT_BAD_INPUT);
+    }
+    if let Some(t) = opts.threads.filter(|&t| t > MAX_THREADS) {
+        errln!(
+            "error: --threads: at most {MAX_THREADS} (one per core is the useful maximum), got {t}"
+        );
         return Ok(EXIT_BAD_INPUT);
     }
     let spec = match load_with_plant(spec_path, csv) {

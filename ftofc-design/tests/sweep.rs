@@ -211,3 +211,21 @@ fn a_sweep_where_nothing_varies_says_all_runs_are_identical() {
         "{out}"
     );
 }
+
+/// `--threads` above the documented limit is refused before any work (it used to spawn them).
+#[test]
+fn sweep_refuses_more_threads_than_the_limit() {
+    for (threads, code) in [("100000", 2), ("1025", 2)] {
+        let o = common::run(&[
+            "sweep",
+            "specs/example1-sweep.toml",
+            "--runs",
+            "2",
+            "--threads",
+            threads,
+        ]);
+        let (_, err) = common::text(&o);
+        assert_eq!(o.status.code(), Some(code), "{err}");
+        assert!(err.contains("--threads") && err.contains("1024"), "{err}");
+    }
+}
