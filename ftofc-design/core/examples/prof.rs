@@ -81,23 +81,24 @@ fn main() {
         std::hint::black_box(ftofc_design_core::rational::e_over_one_plus_e());
     }
     println!("e enclosure: {:?}", t.elapsed() / 100);
-    let rows =
-        ftofc_design_core::eig::companion(&[1.0, 9.0, 36.0, 84.0, 126.0, 126.0, 84.0, 36.0, 9.0]);
+    use ftofc_design_core::eig::{companion_matrix, eigenvalues, CompanionForm};
+    let c9 = [1.0, 9.0, 36.0, 84.0, 126.0, 126.0, 84.0, 36.0, 9.0];
+    let a9 = companion_matrix(&c9, CompanionForm::LastRow);
     let t = Instant::now();
     for _ in 0..100 {
-        std::hint::black_box(ftofc_design_core::eig::eigenvalues(&rows).unwrap());
+        std::hint::black_box(eigenvalues(a9.as_ref()).unwrap());
     }
     println!("eig 9x9: {:?}", t.elapsed() / 100);
-    let m = nalgebra::DMatrix::from_fn(9, 9, |i, j| rows[i][j]);
+    let m = nalgebra::DMatrix::from_fn(9, 9, |i, j| a9[(i, j)]);
     let t = Instant::now();
     for _ in 0..100 {
         std::hint::black_box(m.clone().complex_eigenvalues());
     }
     println!("nalgebra eig 9x9: {:?}", t.elapsed() / 100);
-    let rows = ftofc_design_core::eig::companion(&[1.0, 3.0, 3.0]);
+    let a3 = companion_matrix(&[1.0, 3.0, 3.0], CompanionForm::LastRow);
     let t = Instant::now();
     for _ in 0..100 {
-        std::hint::black_box(ftofc_design_core::eig::eigenvalues(&rows).unwrap());
+        std::hint::black_box(eigenvalues(a3.as_ref()).unwrap());
     }
     println!("eig 3x3: {:?}", t.elapsed() / 100);
     use ftofc_design_core::{poly::Poly, rational::q_int};

@@ -6,8 +6,8 @@
 
 use crate::certificate::{controller_certificate, observer_certificate, theta_bound, CertOptions};
 use crate::checks::{bound_check, Bound, BoundCheck, Check};
-use crate::discretize::{check_euler, observer_matrix, Discretization};
-use crate::eig::{companion, eigenvalues, format_eigenvalues, Eigenvalue};
+use crate::discretize::{check_euler, Discretization};
+use crate::eig::{companion_matrix, eigenvalues, format_eigenvalues, CompanionForm, Eigenvalue};
 use crate::error::{Error, Result};
 use crate::gains::{dense_gains, derive, gains_from_polynomials, GainDerivation};
 use crate::place::{observer_gains, surface_gains, PlacedGains};
@@ -124,13 +124,15 @@ fn analyse(spec: &Spec) -> Result<Analysis<'_>> {
     let (t_o, t_c) = (spec.observer.t.value, spec.controller.t.value);
     let l = observer_gains(spec)?;
     let a = surface_gains(spec)?;
-    let ev_o = eigenvalues(&observer_matrix(&l.values)).map_err(|e| numeric(spec, e))?;
+    let a_o = companion_matrix(&l.values, CompanionForm::FirstColumn);
+    let ev_o = eigenvalues(a_o.as_ref()).map_err(|e| numeric(spec, e))?;
     let mult_o = l.char_poly.max_root_multiplicity();
     let beta_x = Bound::EFactor(q_int(k as i64) / &spec.observer.t.exact);
     let remark4 = bound_check(&l.char_poly, &beta_x, &ev_o, mult_o);
     let beta_p = Bound::Rational(beta_printed_q(k, &spec.observer.t.exact));
     let remark4_printed = bound_check(&l.char_poly, &beta_p, &ev_o, mult_o);
-    let ev_c = eigenvalues(&companion(&a.values)).map_err(|e| numeric(spec, e))?;
+    let c_a = companion_matrix(&a.values, CompanionForm::LastRow);
+    let ev_c = eigenvalues(c_a.as_ref()).map_err(|e| numeric(spec, e))?;
     let mult_c = a.char_poly.max_root_multiplicity();
     let corollary1 = (p > 1).then(|| {
         let rho_x = Bound::EFactor(q_int(1) / &spec.controller.t.exact);

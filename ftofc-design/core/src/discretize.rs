@@ -5,7 +5,7 @@
 //! saturation (`g = L`). Its eigenvalues are `1 + dt lambda` for the eigenvalues `lambda` of
 //! `A - g c^T`, which is how they are computed (more accurate than forming `I + dt F`).
 
-use crate::eig::{companion_matrix, to_rows, CompanionForm, EigError};
+use crate::eig::{companion_matrix, CompanionForm, EigError};
 use crate::gains::gains_from_polynomials;
 
 /// Number of uniformly spaced times in `[0, T_o]` at which the frozen matrix is checked.
@@ -29,12 +29,6 @@ impl Discretization {
     pub fn stable(&self) -> bool {
         self.max_spectral_radius < 1.0
     }
-}
-
-/// `A - g c^T` row by row: [`companion_matrix`] of `g` in [`CompanionForm::FirstColumn`] (first
-/// column `-g`, ones on the super-diagonal).
-pub fn observer_matrix(g: &[f64]) -> Vec<Vec<f64>> {
-    to_rows(companion_matrix(g, CompanionForm::FirstColumn).as_ref())
 }
 
 /// Spectral radius of `I + dt (A - g c^T)`. nalgebra's Schur (`complex_eigenvalues`) is used here
@@ -105,7 +99,8 @@ mod tests {
     #[test]
     fn nalgebra_radius_agrees_with_faer_eigenvalues() {
         let g = [16.0, 89.0, 174.0, 3.0];
-        let ev = crate::eig::eigenvalues(&observer_matrix(&g)).unwrap();
+        let a = companion_matrix(&g, CompanionForm::FirstColumn);
+        let ev = crate::eig::eigenvalues(a.as_ref()).unwrap();
         let dt = 0.01;
         let faer_r = ev
             .iter()

@@ -19,22 +19,15 @@ pub enum EigError {
     NoConvergence(usize),
 }
 
-/// Eigenvalues of a dense real matrix given row by row, sorted by decreasing real part then
-/// decreasing imaginary part (the row-by-row form of [`eigenvalues_of`]).
-pub fn eigenvalues(rows: &[Vec<f64>]) -> Result<Vec<Eigenvalue>, EigError> {
-    let n = rows.len();
-    eigenvalues_of(Mat::<f64>::from_fn(n, n, |i, j| rows[i][j]).as_ref())
-}
-
 /// Eigenvalues of a square matrix, sorted by decreasing real part then decreasing imaginary
 /// part.
 ///
 /// ```
-/// use ftofc_design_core::eig::{companion_matrix, eigenvalues_of, CompanionForm};
-/// let ev = eigenvalues_of(companion_matrix(&[2.0, 3.0], CompanionForm::LastRow).as_ref()).unwrap();
+/// use ftofc_design_core::eig::{companion_matrix, eigenvalues, CompanionForm};
+/// let ev = eigenvalues(companion_matrix(&[2.0, 3.0], CompanionForm::LastRow).as_ref()).unwrap();
 /// assert!((ev[0][0] + 1.0).abs() < 1e-12 && (ev[1][0] + 2.0).abs() < 1e-12);
 /// ```
-pub fn eigenvalues_of(m: MatRef<'_, f64>) -> Result<Vec<Eigenvalue>, EigError> {
+pub fn eigenvalues(m: MatRef<'_, f64>) -> Result<Vec<Eigenvalue>, EigError> {
     let n = m.nrows();
     if n == 0 {
         return Ok(Vec::new());
@@ -88,11 +81,6 @@ pub fn to_rows(m: MatRef<'_, f64>) -> Vec<Vec<f64>> {
     (0..m.nrows())
         .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
         .collect()
-}
-
-/// [`companion_matrix`] in [`CompanionForm::LastRow`], row by row (for [`eigenvalues`]).
-pub fn companion(c: &[f64]) -> Vec<Vec<f64>> {
-    to_rows(companion_matrix(c, CompanionForm::LastRow).as_ref())
 }
 
 /// Formats eigenvalues as `re`, or `re +imi` for complex ones, with `digits` decimals, joined by
@@ -170,7 +158,7 @@ mod tests {
     #[test]
     fn companion_of_known_polynomial() {
         // (s + 1)(s + 2)(s + 3) = s^3 + 6 s^2 + 11 s + 6
-        let ev = eigenvalues(&companion(&[6.0, 11.0, 6.0])).unwrap();
+        let ev = eigenvalues(companion_matrix(&[6.0, 11.0, 6.0], CompanionForm::LastRow).as_ref()).unwrap();
         let expect = [-1.0, -2.0, -3.0];
         for (z, e) in ev.iter().zip(expect) {
             assert!((z[0] - e).abs() < 1e-12 && z[1].abs() < 1e-12, "{ev:?}");
@@ -180,7 +168,8 @@ mod tests {
     #[test]
     fn complex_pair_and_rotation() {
         // [[0, -2], [2, 0]] has eigenvalues +-2i.
-        let ev = eigenvalues(&[vec![0.0, -2.0], vec![2.0, 0.0]]).unwrap();
+        let m = Mat::from_fn(2, 2, |i, j| [[0.0, -2.0], [2.0, 0.0]][i][j]);
+        let ev = eigenvalues(m.as_ref()).unwrap();
         assert!((ev[0][1] - 2.0).abs() < 1e-12 && ev[0][0].abs() < 1e-12);
         assert!((ev[1][1] + 2.0).abs() < 1e-12);
     }
@@ -188,7 +177,8 @@ mod tests {
     #[test]
     fn sixfold_root_error_is_within_tolerance() {
         // (s + 1)^6: binomial coefficients 1, 6, 15, 20, 15, 6.
-        let ev = eigenvalues(&companion(&[1.0, 6.0, 15.0, 20.0, 15.0, 6.0])).unwrap();
+        let c = [1.0, 6.0, 15.0, 20.0, 15.0, 6.0];
+        let ev = eigenvalues(companion_matrix(&c, CompanionForm::LastRow).as_ref()).unwrap();
         let worst = ev
             .iter()
             .map(|z| (z[0] + 1.0).hypot(z[1]))
@@ -205,6 +195,6 @@ mod tests {
 
     #[test]
     fn non_finite_is_an_error() {
-        assert!(eigenvalues(&[vec![f64::NAN]]).is_err());
+        assert!(eigenvalues(Mat::from_fn(1, 1, |_, _| f64::NAN).as_ref()).is_err());
     }
 }

@@ -149,13 +149,12 @@ macro_rules! generated {
                 Ok(simulate(plant, &mut ctl, disturbance, x0, config))
             }
             let chain = (plant as &dyn Any).downcast_ref::<Chain>();
-            let args = (design, disturbance, x0, config);
             match design.p() {
                 // The chain with its order as a constant: the loop keeps the plant state in
                 // registers (same equations, same bits).
                 $($p => match chain.and_then(|c| c.fixed::<$p>()) {
-                    Some(f) => go::<$name, _>(args.0, &f, args.1, args.2, args.3),
-                    None => go::<$name, P>(args.0, plant, args.1, args.2, args.3),
+                    Some(f) => go::<$name, _>(design, &f, disturbance, x0, config),
+                    None => go::<$name, P>(design, plant, disturbance, x0, config),
                 },)*
                 found => Err(DesignError::WrongP { expected: 8, found }),
             }
