@@ -126,15 +126,17 @@ pub fn closed_loop<C: Sampled>(
     Ok(x[0])
 }
 
-/// The whole run: the generated controller's trajectory, then the hand-written one's.
-pub fn run(out: &mut impl Write) -> fmt::Result {
+/// The whole run: the generated controller's trajectory, then the hand-written one's, each
+/// from its initial state (`gen` as [`Controller::new`], `hand` as [`HandWritten::new`] of
+/// [`Controller::DESIGN`]; the firmware keeps them in static RAM, the host on the stack).
+pub fn run(out: &mut impl Write, gen: &mut Controller, hand: &mut HandWritten) -> fmt::Result {
     let dt = Controller::DESIGN.dt() as f32;
     writeln!(
         out,
         "ftofc-m4f: specs/example1.toml, p = 2, f32, dt = {:08x}, {STEPS} samples",
         dt.to_bits()
     )?;
-    closed_loop("generated", &mut Controller::new(), dt, out)?;
-    closed_loop("hand", &mut HandWritten::new(&Controller::DESIGN), dt, out)?;
+    closed_loop("generated", gen, dt, out)?;
+    closed_loop("hand", hand, dt, out)?;
     Ok(())
 }
