@@ -107,8 +107,9 @@ counts=$(timeout 900 "${QEMU[@]}" "${ONE[@]}" -d exec,nochain -dfilter "$ranges"
     { split($4, f, "/"); pc = f[2] }
     $NF == g { cur = "g"; if (pc == ga) { close_call(cur); calls[cur]++ } }
     $NF == h { cur = "h"; if (pc == ha) { close_call(cur); calls[cur]++ } }
-    cur != "" { n[cur]++; len[cur]++ }
+    cur != "" { n[cur]++; len[cur]++; per[$NF]++ }
     END { close_call("g"); close_call("h")
+          for (s in per) printf "  %d instructions in %s\n", per[s], s > "/dev/stderr"
           printf "%d %d %d %d %d %d %d %d\n", n["g"], calls["g"], lo["g"], hi["g"], n["h"], calls["h"], lo["h"], hi["h"] }')
 read -r gen_n gen_calls gen_lo gen_hi hand_n hand_calls hand_lo hand_hi <<<"$counts"
 [ "$gen_calls" -gt 0 ] && [ "$hand_calls" -gt 0 ] || { log "no step was traced"; exit 1; }
