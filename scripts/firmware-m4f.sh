@@ -95,7 +95,8 @@ closure() {
 ranges=$(awk 'NR == FNR { want[$1] = 1; next } ($3 in want) { printf "%s0x%s+0x%s", sep, $1, $2; sep = "," }' \
   "$WORK/counted" "$WORK/syms")
 log "counting executed instructions in: $(tr '\n' ' ' <"$WORK/counted")"
-if qemu-system-arm -help | grep -q -- '-one-insn-per-tb'; then ONE=(-one-insn-per-tb); else ONE=(-singlestep); fi
+qemu_help=$(qemu-system-arm -help)
+if grep -q -- '-one-insn-per-tb' <<<"$qemu_help"; then ONE=(-one-insn-per-tb); else ONE=(-singlestep); fi
 gen_addr=$(awk -v s="$GEN" '$3 == s { print $1 }' "$WORK/syms")
 hand_addr=$(awk -v s="$HAND" '$3 == s { print $1 }' "$WORK/syms")
 # Trace lines: "Trace 0: HOSTPTR [CSBASE/PC/FLAGS/CFLAGS] SYMBOL". Callee instructions count
@@ -104,7 +105,8 @@ counts=$(timeout 900 "${QEMU[@]}" "${ONE[@]}" -d exec,nochain -dfilter "$ranges"
   -D /proc/self/fd/3 3>&1 >/dev/null 2>/dev/null |
   awk -v g="$GEN" -v h="$HAND" -v ga="$gen_addr" -v ha="$hand_addr" '
     function close_call(w) { if (len[w] > 0) { if (!(w in lo) || len[w] < lo[w]) lo[w] = len[w]; if (len[w] > hi[w]) hi[w] = len[w] }; len[w] = 0 }
-    { split($4, f, "/"); pc = f[2] }
+    BEGIN { sub(/^0+/, "", ga); sub(/^0+/, "", ha) }
+    { split($4, f, "/"); pc = f[2]; sub(/^0+/, "", pc) }
     $NF == g { cur = "g"; if (pc == ga) { close_call(cur); calls[cur]++ } }
     $NF == h { cur = "h"; if (pc == ha) { close_call(cur); calls[cur]++ } }
     cur != "" { n[cur]++; len[cur]++; per[$NF]++ }
