@@ -1,8 +1,8 @@
 //! The plant of specs/example1.toml in `f32`: the integrator chain `x_1' = x_2`,
 //! `x_2' = b u + d(t)`, `y = x_1`, advanced by plain explicit Euler with the right-hand side at
 //! sample `k` (as `ftofc-sim`'s `integrator = "euler"`), and the spec's disturbance
-//! `disturbance = "example1"`, `d(t) = (sin t + cos t) / 2`, written in `f32` with `+`, `*`,
-//! `-` and one float-to-integer cast only, so that every target that rounds IEEE single
+//! `disturbance = "example1"`, `d(t) = (sin t + cos t) / 2`, written in `f32` with `+`, `-`,
+//! `*`, `/` and one float-to-integer cast only, so that every target that rounds IEEE single
 //! precision to nearest computes the same bits.
 
 use core::f32::consts::{FRAC_PI_2, PI};
