@@ -125,14 +125,14 @@ fn analyse(spec: &Spec) -> Result<Analysis<'_>> {
     let l = observer_gains(spec)?;
     let a = surface_gains(spec)?;
     let a_o = companion_matrix(&l.values, CompanionForm::FirstColumn);
-    let ev_o = eigenvalues(a_o.as_ref()).map_err(|e| numeric(spec, e))?;
+    let ev_o = eigenvalues(a_o.as_ref()).map_err(|e| numeric(spec, format!("A_o Hurwitz: {e}")))?;
     let mult_o = l.char_poly.max_root_multiplicity();
     let beta_x = Bound::EFactor(q_int(k as i64) / &spec.observer.t.exact);
     let remark4 = bound_check(&l.char_poly, &beta_x, &ev_o, mult_o);
     let beta_p = Bound::Rational(beta_printed_q(k, &spec.observer.t.exact));
     let remark4_printed = bound_check(&l.char_poly, &beta_p, &ev_o, mult_o);
     let c_a = companion_matrix(&a.values, CompanionForm::LastRow);
-    let ev_c = eigenvalues(c_a.as_ref()).map_err(|e| numeric(spec, e))?;
+    let ev_c = eigenvalues(c_a.as_ref()).map_err(|e| numeric(spec, format!("A_t Hurwitz: {e}")))?;
     let mult_c = a.char_poly.max_root_multiplicity();
     let corollary1 = (p > 1).then(|| {
         let rho_x = Bound::EFactor(q_int(1) / &spec.controller.t.exact);
@@ -144,7 +144,9 @@ fn analyse(spec: &Spec) -> Result<Analysis<'_>> {
     });
     let derivation = derive(p, k, &spec.observer.t.exact, &l.exact);
     let coeffs = derivation.coefficients_f64();
-    let disc = check_euler(&coeffs, &l.values, t_o, spec.dt.value).map_err(|e| numeric(spec, e))?;
+    crate::discretize::schedule_in_range(spec, &coeffs)?;
+    let disc = check_euler(&coeffs, &l.values, t_o, spec.dt.value)
+        .map_err(|e| numeric(spec, format!("Euler discretization: {e}")))?;
     Ok(Analysis {
         spec,
         k,

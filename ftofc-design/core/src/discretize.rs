@@ -6,10 +6,26 @@
 //! `A - g c^T`, which is how they are computed (more accurate than forming `I + dt F`).
 
 use crate::eig::{companion_matrix, CompanionForm, EigError};
+use crate::error::{echo_num, Error};
 use crate::gains::gains_from_polynomials;
+use crate::spec::Spec;
+
+/// Largest magnitude a coefficient of the gain schedule's polynomials `g_i(x)` may have (so
+/// `|g_i(t)| <= (deg + 1) MAX_SCHEDULE` on `[0, T_o)`, where `x <= 1`). The frozen matrices of
+/// the Euler check are companion matrices of `g(t)`; above about 1e75 their entries span so many
+/// decades that the (unbalanced) Schur iteration stops converging (measured over `p = 3..8`,
+/// `m = 0, 32`, `T_o = 1e-3 .. 1e-20`), so the limit keeps fifteen decades of margin. The
+/// schedule grows like `(k / T_o)^i`: a small observer `T` at high `p` is what reaches it.
+pub const MAX_SCHEDULE: f64 = 1e60;
 
 /// Number of uniformly spaced times in `[0, T_o]` at which the frozen matrix is checked.
 pub const SAMPLES: usize = 33;
+
+/// Most implicit double-shift QR sweeps the Schur iteration of one `n x n` frozen matrix may
+/// take, per row: `QR_SWEEPS_PER_ROW * n` in all (LAPACK's `dhseqr` allows 30 per eigenvalue;
+/// a well-posed companion matrix converges in 2 to 4). Without a bound a badly scaled matrix
+/// (entries spanning 1e80) made nalgebra iterate forever; now it is [`EigError::NoConvergence`].
+pub const QR_SWEEPS_PER_ROW: usize = 30;
 
 /// Result of the discretization check.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,7 +61,10 @@ fn euler_radius(g: &[f64], dt: f64) -> Result<f64, EigError> {
     }
     let a = companion_matrix(g, CompanionForm::FirstColumn);
     let m = nalgebra::DMatrix::from_fn(n, n, |i, j| a[(i, j)]);
-    let ev = m.complex_eigenvalues();
+    // Same iteration (and bits) as `DMatrix::complex_eigenvalues`, which has no bound.
+    let ev = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, QR_SWEEPS_PER_ROW * n.max(1))
+        .ok_or(EigError::NoConvergence(n))?
+        .complex_eigenvalues();
     let r = ev
         .iter()
         .map(|z| (1.0 + dt * z.re).hypot(dt * z.im))
@@ -55,6 +74,29 @@ fn euler_radius(g: &[f64], dt: f64) -> Result<f64, EigError> {
     } else {
         Err(EigError::NoConvergence(n))
     }
+}
+
+/// Refuses (as a bad `observer.T`, exit 2) a gain schedule with a coefficient that is not
+/// finite or exceeds [`MAX_SCHEDULE`]: the f64 checks on it would mean nothing.
+pub(crate) fn schedule_in_range(spec: &Spec, coeffs: &[Vec<f64>]) -> Result<(), Error> {
+    let worst = coeffs
+        .iter()
+        .enumerate()
+        .flat_map(|(i, c)| c.iter().map(move |v| (i, v.abs())))
+        .find(|(_, v)| !(*v <= MAX_SCHEDULE));
+    let Some((i, v)) = worst else { return Ok(()) };
+    Err(Error::Invalid {
+        origin: spec.origin.clone(),
+        field: "observer.T".into(),
+        rule: format!(
+            "= {} is too small for p = {}, m = {} and these observer gains: the gain schedule g_{}(t) has a coefficient of magnitude {:.3e} (it grows like ((p + m + 1)/T)^i), above the {MAX_SCHEDULE:e} where f64 eigenvalues of its frozen matrices mean anything; use a larger observer.T (or smaller L / bandwidth, or smaller m)",
+            echo_num(spec.observer.t.value),
+            spec.p,
+            spec.m,
+            i + 1,
+            v,
+        ),
+    })
 }
 
 /// Checks the Euler-discretized observer at step `dt` for the gain polynomials `coeffs` (valid

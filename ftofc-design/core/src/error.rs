@@ -68,5 +68,48 @@ impl Error {
     }
 }
 
+/// Longest echo of an input value in a message; longer ones are shortened ([`echo_text`]).
+pub const MAX_ECHO: usize = 60;
+
+/// A number as messages echo it: the shortest round-trip decimal when that is short
+/// (`0.25`, `-3`), else scientific notation (`1e300`, not 301 digits).
+///
+/// ```
+/// use ftofc_design_core::error::echo_num;
+/// assert_eq!(echo_num(0.25), "0.25");
+/// assert_eq!(echo_num(1e300), "1e300");
+/// assert_eq!(echo_num(1e-12), "1e-12");
+/// assert_eq!(echo_num(-1.5e-310), "-1.5e-310");
+/// ```
+pub fn echo_num(v: f64) -> String {
+    let plain = v.to_string();
+    let mid = (1e-4..1e15).contains(&v.abs());
+    if v == 0.0 || !v.is_finite() || (mid && plain.len() <= 20) {
+        plain
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// Text from the input as messages echo it: at most [`MAX_ECHO`] characters, a longer text
+/// cut with the count of what was left out.
+///
+/// ```
+/// use ftofc_design_core::error::echo_text;
+/// assert_eq!(echo_text("chain"), "chain");
+/// let long = "x".repeat(10_000_000);
+/// assert!(echo_text(&long).len() < 100 && echo_text(&long).ends_with("(9999940 more bytes)"));
+/// ```
+pub fn echo_text(s: &str) -> String {
+    if s.len() <= MAX_ECHO {
+        return s.to_string();
+    }
+    let mut cut = MAX_ECHO;
+    while !s.is_char_boundary(cut) {
+        cut -= 1;
+    }
+    format!("{}... ({} more bytes)", &s[..cut], s.len() - cut)
+}
+
 /// Shorthand result type.
 pub type Result<T> = std::result::Result<T, Error>;

@@ -5,11 +5,12 @@ mod controller;
 mod gains;
 mod observer;
 mod plant;
+mod range;
 mod sweep;
 
 use super::raw::RawSpec;
 use super::types::{Num, Spec, MAX_M, MAX_TIME};
-use crate::error::{Error, Result};
+use crate::error::{echo_num, Error, Result};
 
 /// Validation context: the origin for messages.
 struct Ctx<'a> {
@@ -28,14 +29,26 @@ impl Ctx<'_> {
     fn finite(&self, field: &str, v: f64) -> Result<Num> {
         match Num::new(v) {
             Some(n) => Ok(n),
-            None => self.err(field, format!("must be a finite number, got {v}")),
+            None => self.err(
+                field,
+                format!("must be a finite number, got {}", echo_num(v)),
+            ),
         }
     }
 
     fn positive(&self, field: &str, v: f64, max: f64) -> Result<Num> {
         let n = self.finite(field, v)?;
         if v <= 0.0 {
-            return self.err(field, format!("must be > 0, got {v}"));
+            return self.err(field, format!("must be > 0, got {}", echo_num(v)));
+        }
+        if v < f64::MIN_POSITIVE {
+            return self.err(
+                field,
+                format!(
+                    "= {v:e} is subnormal, below the smallest normal f64 {:e} (its reciprocal overflows and it has lost digits); no time, weight or bandwidth is meaningful that small",
+                    f64::MIN_POSITIVE
+                ),
+            );
         }
         if v > max {
             return self.err(field, format!("must be <= {max:e}, got {v:e}"));
@@ -46,7 +59,7 @@ impl Ctx<'_> {
     fn non_negative(&self, field: &str, v: f64, max: f64) -> Result<Num> {
         let n = self.finite(field, v)?;
         if v < 0.0 {
-            return self.err(field, format!("must be >= 0, got {v}"));
+            return self.err(field, format!("must be >= 0, got {}", echo_num(v)));
         }
         if v > max {
             return self.err(field, format!("must be <= {max:e}, got {v:e}"));
@@ -96,8 +109,9 @@ pub(super) fn spec(raw: RawSpec, origin: &str) -> Result<Spec> {
     let dt = cx.positive("dt", raw.dt, MAX_TIME)?;
     let shortest = observer.t.value.min(controller.t.value);
     if dt.value > shortest {
-        return cx.err("dt", format!("must be <= min(observer.T, controller.T) = {shortest} so the gain schedule is sampled, got {}", dt.value));
+        return cx.err("dt", format!("must be <= min(observer.T, controller.T) = {} so the gain schedule is sampled, got {}", echo_num(shortest), echo_num(dt.value)));
     }
+    range::schedule_samples(&cx, dt.value, &observer, &controller)?;
     let plant = raw
         .plant
         .map(|pl| plant::validate(&cx, pl, p, dt.value))
