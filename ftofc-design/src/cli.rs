@@ -106,7 +106,8 @@ enum Command {
     Sweep {
         /// The spec file (TOML) with [plant] and optionally [sweep].
         spec: PathBuf,
-        /// Number of runs.
+        /// Number of runs, 1..=10000000. Ctrl-C stops early: the summary and CSV of the runs
+        /// completed so far are written and the exit code is 130.
         #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
         runs: u64,
         /// Master seed; run i draws from a stream derived from (S, i).

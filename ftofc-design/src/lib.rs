@@ -8,6 +8,7 @@
 pub mod cli;
 mod exit;
 pub mod output;
+mod progress;
 mod simulation;
 
 pub use cli::run;

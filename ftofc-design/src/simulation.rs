@@ -3,17 +3,23 @@
 
 use crate::exit::{fail, gate_invalid};
 use crate::output::{check_destination, check_output_dir, errln, write_atomic};
+use crate::progress::{interrupt_flag, Progress, EXIT_INTERRUPTED};
 use ftofc_design_core::error::{EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
 use ftofc_design_core::Error;
 use ftofc_sim::reproduce::OUTPUTS;
 use ftofc_sim::scenario::{plant_table, render_metrics, Overrides, Scenario};
-use ftofc_sim::sweep::{run_sweep, summary, to_csv, varied, SweepOptions};
-use std::io::{self, IsTerminal, Write};
+use ftofc_sim::sweep::{run_sweep_until, summary, to_csv, varied, SweepOptions};
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The largest `sweep --threads` accepted: more threads than this only cost memory and start-up
 /// (each run is CPU-bound), and a typo such as `--threads 100000` would spawn that many.
 pub(crate) const MAX_THREADS: usize = 1024;
+
+/// The largest `sweep --runs` accepted: each run's result (about 200 bytes) is kept for the
+/// percentiles and the CSV, so 10^7 runs need about 2 GB.
+pub(crate) const MAX_RUNS: usize = 10_000_000;
 
 /// Refuses a bad CSV destination before any work, then loads the spec and requires its
 /// `[plant]` table; `Err` is the exit code (the error is printed).
@@ -87,7 +93,8 @@ pub(crate) fn cmd_simulate(
 
 /// The `sweep` subcommand, printing to `w`; returns the exit code: 0 when every run stayed
 /// finite, 1 ([`EXIT_CHECK_FAILED`]) when any run diverged (the summary and the CSV are still
-/// written: they are the result), 2 for bad input. `Err` only when writing to `w` failed.
+/// written: they are the result), 2 for bad input, [`EXIT_INTERRUPTED`] (130) when Ctrl-C
+/// stopped it (the summary and CSV of the completed runs are written first). `Err` only when writing to `w` failed.
 pub(crate) fn cmd_sweep(
     w: &mut dyn Write,
     spec_path: &Path,
@@ -96,6 +103,13 @@ pub(crate) fn cmd_sweep(
 ) -> io::Result<u8> {
     if opts.threads == Some(0) || opts.runs == 0 {
         errln!("error: --runs and --threads must be >= 1");
+        return Ok(EXIT_BAD_INPUT);
+    }
+    if opts.runs > MAX_RUNS {
+        errln!(
+            "error: --runs: at most {MAX_RUNS} (every run's result is kept for the percentiles and the CSV), got {}",
+            opts.runs
+        );
         return Ok(EXIT_BAD_INPUT);
     }
     if let Some(t) = opts.threads.filter(|&t| t > MAX_THREADS) {
@@ -129,25 +143,18 @@ pub(crate) fn cmd_sweep(
             "nothing varies (no [sweep] range and no [plant] noise): all runs are identical".into()
         }
     };
-    let bar = if std::io::stderr().is_terminal() {
-        let b = indicatif::ProgressBar::new(opts.runs as u64);
-        if let Ok(style) = indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} runs {elapsed_precise} eta {eta}",
-        ) {
-            b.set_style(style);
-        }
-        b
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
-    let results = match run_sweep(&spec, opts, &|| bar.inc(1)) {
+    let never = AtomicBool::new(false);
+    let flag = interrupt_flag();
+    let cancel = flag.as_deref().unwrap_or(&never);
+    cancel.store(false, Ordering::SeqCst);
+    let progress = Progress::new(opts.runs);
+    let results = run_sweep_until(&spec, opts, &|| progress.inc(), cancel);
+    progress.finish();
+    let results = match results {
         Ok(r) => r,
-        Err(e) => {
-            bar.abandon();
-            return Ok(fail(&e));
-        }
+        Err(e) => return Ok(fail(&e)),
     };
-    bar.finish_and_clear();
+    let interrupted = results.len() < opts.runs;
     // The CSV is the result: it is written before anything is printed, so a closed stdout
     // cannot lose it.
     if let Some(path) = csv {
@@ -160,9 +167,26 @@ pub(crate) fn cmd_sweep(
         "sweep of {} ({}): seed {}, {randomised}",
         spec.name, spec.origin, opts.seed
     )?;
+    if interrupted {
+        writeln!(
+            w,
+            "interrupted (Ctrl-C): {} of {} runs completed; the summary covers those",
+            results.len(),
+            opts.runs
+        )?;
+    }
     write!(w, "{}", summary(&results))?;
     if let Some(path) = csv {
         writeln!(w, "wrote {}", path.display())?;
+    }
+    if interrupted {
+        errln!(
+            "error: {}: sweep interrupted after {} of {} runs (exit {EXIT_INTERRUPTED})",
+            spec.origin,
+            results.len(),
+            opts.runs
+        );
+        return Ok(EXIT_INTERRUPTED);
     }
     let diverged = results.iter().filter(|r| r.metrics.is_none()).count();
     if diverged > 0 {

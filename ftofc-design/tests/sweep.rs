@@ -229,3 +229,87 @@ fn sweep_refuses_more_threads_than_the_limit() {
         assert!(err.contains("--threads") && err.contains("1024"), "{err}");
     }
 }
+
+#[test]
+fn runs_above_the_limit_are_refused_naming_the_flag() {
+    let o = run(&["sweep", "specs/example1-sweep.toml", "--runs", "10000001"]);
+    let (out, err) = common::text(&o);
+    assert_eq!(o.status.code(), Some(2), "{out}{err}");
+    assert!(err.contains("--runs: at most 10000000"), "{err}");
+    assert!(out.is_empty(), "{out}");
+}
+
+/// Ctrl-C (SIGINT) stops a long sweep whose stderr is not a terminal: it has printed progress
+/// lines, then prints the summary of the completed runs, writes their CSV and exits 130.
+#[cfg(unix)]
+#[test]
+fn sigint_stops_a_long_sweep_with_a_partial_summary_and_csv() {
+    use std::io::{BufRead, BufReader};
+    use std::process::{Command, Stdio};
+    use std::sync::mpsc;
+    use std::time::Duration;
+    let dir = tempfile::tempdir().unwrap();
+    let s = spec(dir.path(), "[sweep]\nx0_spread = [0.5, 0.5]\n");
+    let csv = dir.path().join("part.csv");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ftofc-design"))
+        .args([
+            "sweep",
+            s.to_str().unwrap(),
+            "--runs",
+            "10000000",
+            "--threads",
+            "2",
+        ])
+        .arg("--csv")
+        .arg(&csv)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let pid = child.id().to_string();
+    let stderr = child.stderr.take().unwrap();
+    let (tx, rx) = mpsc::channel();
+    let reader = std::thread::spawn(move || {
+        let mut all = String::new();
+        for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+            if line.starts_with("sweep: ") {
+                let _ = tx.send(());
+            }
+            all.push_str(&line);
+            all.push('\n');
+        }
+        all
+    });
+    // Generous watchdog (not a speed assertion): the first progress line comes after ~5 s.
+    let started = rx.recv_timeout(Duration::from_secs(300));
+    if started.is_err() {
+        let _ = child.kill();
+        panic!("no progress line on a non-terminal stderr within 300 s");
+    }
+    let kill = Command::new("kill").args(["-INT", &pid]).status().unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    let err = reader.join().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(130), "{stdout}{err}");
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with("interrupted (Ctrl-C): "))
+        .unwrap_or_else(|| panic!("no partial-summary line in\n{stdout}"));
+    let done: usize = line["interrupted (Ctrl-C): ".len()..]
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(line.contains("of 10000000 runs completed"), "{line}");
+    assert!(done > 0 && done < 10_000_000, "{line}");
+    assert!(
+        stdout.contains(&format!("{done} runs, 0 diverged")),
+        "{stdout}"
+    );
+    assert!(stdout.contains("J_x"), "{stdout}");
+    assert!(err.contains("sweep interrupted after"), "{err}");
+    let (_, rows) = rows(&csv);
+    assert_eq!(rows.len(), done);
+}

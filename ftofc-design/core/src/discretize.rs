@@ -83,7 +83,7 @@ pub(crate) fn schedule_in_range(spec: &Spec, coeffs: &[Vec<f64>]) -> Result<(), 
         .iter()
         .enumerate()
         .flat_map(|(i, c)| c.iter().map(move |v| (i, v.abs())))
-        .find(|(_, v)| !(*v <= MAX_SCHEDULE));
+        .find(|(_, v)| !v.is_finite() || *v > MAX_SCHEDULE);
     let Some((i, v)) = worst else { return Ok(()) };
     Err(Error::Invalid {
         origin: spec.origin.clone(),

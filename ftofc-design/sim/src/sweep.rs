@@ -11,6 +11,7 @@ use crate::Metrics;
 use ftofc_design_core::{Error, Spec};
 use rayon::prelude::*;
 use std::fmt::Write as _;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Options of one sweep.
 #[derive(Clone, Debug)]
@@ -77,32 +78,34 @@ pub fn run_sweep(
     opts: &SweepOptions,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<RunResult>, Error> {
+    run_sweep_until(spec, opts, progress, &AtomicBool::new(false))
+}
+
+/// [`run_sweep`] that stops early once `cancel` is set (checked before each run, so a run in
+/// progress finishes): the result then holds the runs that completed, in run order (fewer than
+/// `opts.runs`; not a prefix, the workers split the index range).
+pub fn run_sweep_until(
+    spec: &Spec,
+    opts: &SweepOptions,
+    progress: &(dyn Fn() + Sync),
+    cancel: &AtomicBool,
+) -> Result<Vec<RunResult>, Error> {
     let base = Scenario::new(spec, &Overrides::default())?;
     let mut base = base;
     base.config.record_every = usize::MAX;
     let work = || -> Result<Vec<RunResult>, Error> {
-        (0..opts.runs)
+        let done: Vec<Option<RunResult>> = (0..opts.runs)
             .into_par_iter()
             .map(|i| {
-                let ov = draw(spec, opts.seed, i)?;
-                let sc = Scenario::with_report(spec, base.report.clone(), &ov)?;
-                let mut sc = sc;
-                sc.config.record_every = usize::MAX;
-                let metrics = match sc.run(&spec.origin) {
-                    Ok(r) => Some(r.metrics),
-                    Err(Error::Numeric { .. }) => None,
-                    Err(e) => return Err(e),
-                };
+                if cancel.load(Ordering::Relaxed) {
+                    return Ok(None);
+                }
+                let r = one_run(spec, &base, opts.seed, i)?;
                 progress();
-                Ok(RunResult {
-                    index: i,
-                    x0: sc.x0.clone(),
-                    uncertainty: ov.uncertainty,
-                    noise_seed: ov.noise_seed,
-                    metrics,
-                })
+                Ok(Some(r))
             })
-            .collect()
+            .collect::<Result<_, Error>>()?;
+        Ok(done.into_iter().flatten().collect())
     };
     match opts.threads {
         None => work(),
@@ -117,6 +120,25 @@ pub fn run_sweep(
             pool.install(work)
         }
     }
+}
+
+/// Run `i` of a sweep around `base` (its design report reused).
+fn one_run(spec: &Spec, base: &Scenario, seed: u64, i: usize) -> Result<RunResult, Error> {
+    let ov = draw(spec, seed, i)?;
+    let mut sc = Scenario::with_report(spec, base.report.clone(), &ov)?;
+    sc.config.record_every = usize::MAX;
+    let metrics = match sc.run(&spec.origin) {
+        Ok(r) => Some(r.metrics),
+        Err(Error::Numeric { .. }) => None,
+        Err(e) => return Err(e),
+    };
+    Ok(RunResult {
+        index: i,
+        x0: sc.x0.clone(),
+        uncertainty: ov.uncertainty,
+        noise_seed: ov.noise_seed,
+        metrics,
+    })
 }
 
 /// Nearest-rank percentile `q` in [0, 1] of sorted `v` (non-empty).
