@@ -54,7 +54,7 @@ fn every_invalid_spec_fails_with_its_stated_reason() {
         files.len()
     );
     for f in files {
-        let src = std::fs::read_to_string(&f).unwrap();
+        let src = String::from_utf8_lossy(&std::fs::read(&f).unwrap()).into_owned();
         let first = src.lines().next().unwrap();
         let rest = first
             .strip_prefix("# expect: exit ")

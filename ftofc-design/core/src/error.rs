@@ -101,10 +101,76 @@ pub fn echo_num(v: f64) -> String {
 /// assert!(echo_text(&long).len() < 100 && echo_text(&long).ends_with("(9999940 more bytes)"));
 /// ```
 pub fn echo_text(s: &str) -> String {
-    if s.len() <= MAX_ECHO {
+    echo_text_max(s, MAX_ECHO)
+}
+
+/// `text` with every echo in it shortened: a run of digits longer than 24 characters (a
+/// `1e300` printed in full) becomes its scientific form, a `backquoted` or "quoted" segment
+/// longer than [`MAX_ECHO`] is cut ([`echo_text`]), and so is every line longer than
+/// `16 * MAX_ECHO` (a 10 MB line of the input). Applied to every message that echoes input.
+///
+/// ```
+/// use ftofc_design_core::error::shorten_echoes;
+/// let long = format!("got {}", 1e300);
+/// assert_eq!(shorten_echoes(&long), "got 1e300");
+/// let name = format!("unknown model `{}`; known: chain", "m".repeat(1000));
+/// assert!(shorten_echoes(&name).len() < 120 && shorten_echoes(&name).ends_with("known: chain"));
+/// ```
+pub fn shorten_echoes(text: &str) -> String {
+    text.split('\n')
+        .map(shorten_line)
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// [`shorten_echoes`] for one line.
+fn shorten_line(line: &str) -> String {
+    let mut out = String::with_capacity(line.len().min(8 * MAX_ECHO));
+    let mut rest = line;
+    while let Some(c) = rest.chars().next() {
+        let len = match c {
+            '`' | '"' => rest[1..].find(c).map(|e| e + 2),
+            '0'..='9' | '-' | '.' => Some(
+                rest.find(|ch: char| !(ch.is_ascii_digit() || ch == '.' || ch == '-'))
+                    .unwrap_or(rest.len()),
+            ),
+            _ => None,
+        };
+        let Some(len) = len.filter(|&l| l > 1) else {
+            out.push(c);
+            rest = &rest[c.len_utf8()..];
+            continue;
+        };
+        let (seg, tail) = rest.split_at(len);
+        if c == '`' || c == '"' {
+            if seg.len() > MAX_ECHO + 2 {
+                out.push(c);
+                out.push_str(&echo_text(&seg[1..seg.len() - 1]));
+                out.push(c);
+            } else {
+                out.push_str(seg);
+            }
+        } else {
+            match seg.parse::<f64>() {
+                Ok(v) if seg.len() > 24 => out.push_str(&format!("{v:e}")),
+                _ => out.push_str(seg),
+            }
+        }
+        rest = tail;
+    }
+    if out.len() > 16 * MAX_ECHO {
+        echo_text_max(&out, 16 * MAX_ECHO)
+    } else {
+        out
+    }
+}
+
+/// [`echo_text`] with the limit `max`.
+fn echo_text_max(s: &str, max: usize) -> String {
+    if s.len() <= max {
         return s.to_string();
     }
-    let mut cut = MAX_ECHO;
+    let mut cut = max;
     while !s.is_char_boundary(cut) {
         cut -= 1;
     }

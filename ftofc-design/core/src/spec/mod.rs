@@ -10,6 +10,7 @@
 //! `validate` (one module per table, and the placed gains' range through
 //! `crate::place`).
 
+mod keys;
 mod parse;
 mod raw;
 pub(crate) mod types;
@@ -53,9 +54,11 @@ pub fn parse_spec(text: &str, origin: &str) -> Result<Spec> {
 /// # Ok::<(), ftofc_design_core::Error>(())
 /// ```
 pub fn load_spec(path: &Path) -> Result<Spec> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+    let bytes = std::fs::read(path).map_err(|source| Error::Read {
         path: path.to_path_buf(),
         source,
     })?;
-    parse_spec(&text, &path.display().to_string())
+    let origin = path.display().to_string();
+    let text = String::from_utf8(bytes).map_err(|e| parse::utf8_error(&origin, &e))?;
+    parse_spec(&text, &origin)
 }

@@ -10,7 +10,7 @@ mod sweep;
 
 use super::raw::RawSpec;
 use super::types::{Num, Spec, MAX_M, MAX_TIME};
-use crate::error::{echo_num, Error, Result};
+use crate::error::{echo_num, shorten_echoes, Error, Result};
 
 /// Validation context: the origin for messages.
 struct Ctx<'a> {
@@ -22,7 +22,7 @@ impl Ctx<'_> {
         Err(Error::Invalid {
             origin: self.origin.to_string(),
             field: field.into(),
-            rule: rule.into(),
+            rule: shorten_echoes(&rule.into()),
         })
     }
 
