@@ -68,5 +68,114 @@ impl Error {
     }
 }
 
+/// Longest echo of an input value in a message; longer ones are shortened ([`echo_text`]).
+pub const MAX_ECHO: usize = 60;
+
+/// A number as messages echo it: the shortest round-trip decimal when that is short
+/// (`0.25`, `-3`), else scientific notation (`1e300`, not 301 digits).
+///
+/// ```
+/// use ftofc_design_core::error::echo_num;
+/// assert_eq!(echo_num(0.25), "0.25");
+/// assert_eq!(echo_num(1e300), "1e300");
+/// assert_eq!(echo_num(1e-12), "1e-12");
+/// assert_eq!(echo_num(-1.5e-310), "-1.5e-310");
+/// ```
+pub fn echo_num(v: f64) -> String {
+    let plain = v.to_string();
+    let mid = (1e-4..1e15).contains(&v.abs());
+    if v == 0.0 || !v.is_finite() || (mid && plain.len() <= 20) {
+        plain
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// Text from the input as messages echo it: at most [`MAX_ECHO`] characters, a longer text
+/// cut with the count of what was left out.
+///
+/// ```
+/// use ftofc_design_core::error::echo_text;
+/// assert_eq!(echo_text("chain"), "chain");
+/// let long = "x".repeat(10_000_000);
+/// assert!(echo_text(&long).len() < 100 && echo_text(&long).ends_with("(9999940 more bytes)"));
+/// ```
+pub fn echo_text(s: &str) -> String {
+    echo_text_max(s, MAX_ECHO)
+}
+
+/// `text` with every echo in it shortened: a run of digits longer than 24 characters (a
+/// `1e300` printed in full) becomes its scientific form, a `backquoted` or "quoted" segment
+/// longer than [`MAX_ECHO`] is cut ([`echo_text`]), and so is every line longer than
+/// `16 * MAX_ECHO` (a 10 MB line of the input). Applied to every message that echoes input.
+///
+/// ```
+/// use ftofc_design_core::error::shorten_echoes;
+/// let long = format!("got {}", 1e300);
+/// assert_eq!(shorten_echoes(&long), "got 1e300");
+/// let name = format!("unknown model `{}`; known: chain", "m".repeat(1000));
+/// assert!(shorten_echoes(&name).len() < 120 && shorten_echoes(&name).ends_with("known: chain"));
+/// ```
+pub fn shorten_echoes(text: &str) -> String {
+    text.split('\n')
+        .map(shorten_line)
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// [`shorten_echoes`] for one line.
+fn shorten_line(line: &str) -> String {
+    let mut out = String::with_capacity(line.len().min(8 * MAX_ECHO));
+    let mut rest = line;
+    while let Some(c) = rest.chars().next() {
+        let len = match c {
+            '`' | '"' => rest[1..].find(c).map(|e| e + 2),
+            '0'..='9' | '-' | '.' => Some(
+                rest.find(|ch: char| !(ch.is_ascii_digit() || ch == '.' || ch == '-'))
+                    .unwrap_or(rest.len()),
+            ),
+            _ => None,
+        };
+        let Some(len) = len.filter(|&l| l > 1) else {
+            out.push(c);
+            rest = &rest[c.len_utf8()..];
+            continue;
+        };
+        let (seg, tail) = rest.split_at(len);
+        if c == '`' || c == '"' {
+            if seg.len() > MAX_ECHO + 2 {
+                out.push(c);
+                out.push_str(&echo_text(&seg[1..seg.len() - 1]));
+                out.push(c);
+            } else {
+                out.push_str(seg);
+            }
+        } else {
+            match seg.parse::<f64>() {
+                Ok(v) if seg.len() > 24 => out.push_str(&format!("{v:e}")),
+                _ => out.push_str(seg),
+            }
+        }
+        rest = tail;
+    }
+    if out.len() > 16 * MAX_ECHO {
+        echo_text_max(&out, 16 * MAX_ECHO)
+    } else {
+        out
+    }
+}
+
+/// [`echo_text`] with the limit `max`.
+fn echo_text_max(s: &str, max: usize) -> String {
+    if s.len() <= max {
+        return s.to_string();
+    }
+    let mut cut = max;
+    while !s.is_char_boundary(cut) {
+        cut -= 1;
+    }
+    format!("{}... ({} more bytes)", &s[..cut], s.len() - cut)
+}
+
 /// Shorthand result type.
 pub type Result<T> = std::result::Result<T, Error>;
