@@ -59,12 +59,17 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Search::Lyapunov)]
         search: Search,
     },
-    /// Check specs (files, or folders of *.toml): one line each.
+    /// Check specs and design documents (files, or folders of *.toml / *.json): one line each.
+    ///
+    /// A `*.json` file is a design document (`design --out`): it is re-derived from its own
+    /// inputs, its certificates re-verified exactly and every derived field and its digest
+    /// compared; the first that disagrees is named (exit 1).
     #[command(after_help = EXAMPLES)]
     Check {
-        /// Spec files or folders. A folder contributes every entry whose name ends in `.toml`,
-        /// sorted (subfolders are not searched); an entry that is not a readable regular file
-        /// (a dangling or looping link, a folder, a FIFO) is an error naming it (exit 2).
+        /// Spec files, design documents (`*.json`) or folders. A folder contributes every entry
+        /// whose name ends in `.toml` or `.json`, sorted (subfolders are not searched); an entry
+        /// that is not a readable regular file (a dangling or looping link, a folder, a FIFO)
+        /// is an error naming it (exit 2).
         #[arg(required = true)]
         paths: Vec<PathBuf>,
         /// How the Lyapunov certificates are searched (each is re-verified exactly either way).
@@ -281,8 +286,8 @@ fn cmd_design(
     Ok(exit_for(&report))
 }
 
-/// Expands folders into their `*.toml` entries (sorted, not recursive). Every entry whose name
-/// ends in `.toml` counts: one that is not a readable regular file once links are followed (a
+/// Expands folders into their `*.toml` and `*.json` entries (sorted, not recursive). Every entry
+/// whose name ends in `.toml` or `.json` counts: one that is not a readable regular file once links are followed (a
 /// dangling or looping link, a folder, a FIFO) is an error naming it, so that no spec of a
 /// folder is skipped silently (and a FIFO is never opened, which could block).
 fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
@@ -299,7 +304,7 @@ fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
         let mut found = Vec::new();
         for entry in std::fs::read_dir(p).map_err(|e| unreadable(p, e))? {
             let f = entry.map_err(|e| unreadable(p, e))?.path();
-            if f.extension().is_none_or(|x| x != "toml") {
+            if f.extension().is_none_or(|x| x != "toml" && x != "json") {
                 continue;
             }
             let meta = std::fs::metadata(&f).map_err(|e| unreadable(&f, e))?;
@@ -325,11 +330,15 @@ fn cmd_check(w: &mut dyn Write, paths: &[PathBuf], search: Search) -> io::Result
         Err(e) => return Ok(fail(&e)),
     };
     if files.is_empty() {
-        errln!("error: no *.toml specs found in the given paths");
+        errln!("error: no *.toml specs or *.json documents found in the given paths");
         return Ok(EXIT_BAD_INPUT);
     }
     let mut code = 0;
     for f in &files {
+        if crate::document::is_document(f) {
+            code = code.max(crate::document::check_document(w, f)?);
+            continue;
+        }
         match design_path(f, search) {
             Ok(r) if r.valid => writeln!(
                 w,

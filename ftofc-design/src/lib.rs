@@ -6,6 +6,7 @@
 //! 2 = a spec (or an argument) could not be read, parsed or validated.
 
 pub mod cli;
+mod document;
 mod exit;
 pub mod output;
 mod simulation;

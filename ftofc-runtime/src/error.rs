@@ -63,6 +63,28 @@ pub enum DesignError {
         /// Field name.
         field: &'static str,
     },
+    /// The document's `digest` does not match its content (feature `std`): it was changed
+    /// after it was written (`docs/DESIGN-JSON.md`, "digest").
+    Digest,
+    /// A matrix of the document is not Hurwitz by the `f64` Routh test (feature `std`).
+    NotHurwitz {
+        /// The field it is built from: `observer.L` (`A_o`) or `controller.a` (`C_a`).
+        field: &'static str,
+        /// The matrix, `A_o` or `C_a`.
+        matrix: &'static str,
+        /// The 1-based row of the Routh array whose first entry is not `> 0`.
+        row: usize,
+    },
+    /// The gain polynomials do not match `observer.L` (feature `std`): the identity
+    /// `N(x) g(x) = W(x) + L` of docs/MATH.md section 4 fails in `f64`.
+    Inconsistent {
+        /// Field name (`observer.gain_polynomials`).
+        field: &'static str,
+        /// The row `i` (`g_{i+1}`) whose identity fails first.
+        index: usize,
+        /// The point `x = 1/mu_1` where it fails.
+        x: f64,
+    },
     /// A field has the wrong JSON type (feature `std`).
     Type {
         /// Field name.
@@ -121,6 +143,18 @@ impl fmt::Display for DesignError {
                 )
             }
             DesignError::Missing { field } => write!(f, "{field}: required field is missing"),
+            DesignError::Digest => f.write_str(
+                "digest: does not match the document's content (SHA-256 of its canonical form, \
+                 docs/DESIGN-JSON.md): it was changed after it was written; design it again",
+            ),
+            DesignError::NotHurwitz { field, matrix, row } => write!(
+                f,
+                "{field}: {matrix} is not Hurwitz (f64 Routh test: row {row} of the Routh array has a first entry <= 0)"
+            ),
+            DesignError::Inconsistent { field, index, x } => write!(
+                f,
+                "{field}[{index}]: does not match observer.L (N(x) g(x) = W(x) + L, docs/MATH.md section 4, fails at x = {x:.5})"
+            ),
             DesignError::Type {
                 field,
                 index,

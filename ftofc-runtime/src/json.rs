@@ -4,8 +4,9 @@
 //!
 //! Unknown keys are ignored so later versions of the design tool can add fields.
 
-use crate::{Design, DesignError, DesignParts};
-use ftofc_document::{field, DesignReport, Kind};
+use crate::{consistency, Design, DesignError, DesignParts};
+use ftofc_document::{digest, field, DesignReport, Kind, DIGEST_KEY};
+use serde_json::Value;
 use serde_path_to_error::{Path, Segment};
 
 /// Where the document as a whole is meant (it is not a JSON object).
@@ -64,45 +65,77 @@ fn field_error(path: &Path, error: &serde_json::Error) -> DesignError {
     }
 }
 
-fn read(json: &str) -> Result<DesignReport, DesignError> {
-    let de = &mut serde_json::Deserializer::from_str(json);
-    let doc: DesignReport = serde_path_to_error::deserialize(de).map_err(|e| {
-        let inner = e.inner();
-        if inner.is_data() {
-            field_error(e.path(), inner)
-        } else {
-            DesignError::Syntax {
-                line: inner.line(),
-                column: inner.column(),
-            }
-        }
+/// Parses the text (syntax errors), then reads the typed document from the value (field
+/// errors); the value is kept for the digest, which covers every key, known or not.
+fn read(json: &str) -> Result<(DesignReport, Value), DesignError> {
+    let value: Value = serde_json::from_str(json).map_err(|e| DesignError::Syntax {
+        line: e.line(),
+        column: e.column(),
     })?;
-    Ok(doc)
+    let doc: DesignReport =
+        serde_path_to_error::deserialize(&value).map_err(|e| field_error(e.path(), e.inner()))?;
+    Ok((doc, value))
+}
+
+/// The document's `digest` against the one computed from its content.
+fn check_digest(doc: &DesignReport, value: &Value) -> Result<(), DesignError> {
+    match &doc.digest {
+        None => Err(DesignError::Missing { field: DIGEST_KEY }),
+        Some(d) if *d == digest(value) => Ok(()),
+        Some(_) => Err(DesignError::Digest),
+    }
+}
+
+/// The `f64` re-checks of [`crate::consistency`]: `A_o` and `C_a` Hurwitz, gain polynomials
+/// consistent with `L`. Lengths are checked before.
+fn check_stability(doc: &DesignReport) -> Result<(), DesignError> {
+    let (o, c) = (&doc.observer, &doc.controller);
+    consistency::routh(&o.l).map_err(|row| DesignError::NotHurwitz {
+        field: "observer.L",
+        matrix: "A_o",
+        row,
+    })?;
+    let rev: Vec<f64> = c.a.iter().rev().copied().collect();
+    consistency::routh(&rev).map_err(|row| DesignError::NotHurwitz {
+        field: "controller.a",
+        matrix: "C_a",
+        row,
+    })?;
+    let k = doc.p.saturating_add(doc.m).saturating_add(1);
+    consistency::gains_match_l(k, o.t, &o.l, &o.gain_polynomials)
 }
 
 impl Design {
-    /// Parses the JSON document written by `ftofc-design design --json` and validates it as
-    /// [`Design::from_parts`] does; refuses `"valid": false`.
+    /// Parses the JSON document written by `ftofc-design design --json`, verifies its
+    /// `digest`, validates it as [`Design::from_parts`] does, refuses `"valid": false`, and
+    /// re-checks in `f64` what is cheap without the design library: `A_o` and `C_a` Hurwitz (a
+    /// Routh test) and the gain polynomials consistent with `L` (docs/MATH.md section 4, at
+    /// `n + 1` points of `[x_sat, 1]`). What only `ftofc-design check FILE.json` proves (the
+    /// exact decisions, the certificates, the discretization): see the README.
     ///
     /// Units: seconds for `dt`, `observer.T`, `controller.T`. Optional fields: `controller.phi`
     /// (default 0, i.e. `sgn`), `controller.b0` (default 1), `controller.u_min`/`u_max`
-    /// (`null` or absent: no limit). Unknown keys are ignored.
+    /// (`null` or absent: no limit). Unknown keys are ignored by the reader (and covered by
+    /// the digest).
     ///
     /// # Errors
     /// [`DesignError::Syntax`] for malformed JSON, [`DesignError::Missing`] /
-    /// [`DesignError::Type`] for absent or mistyped fields, then every rule of
-    /// [`Design::from_parts`].
+    /// [`DesignError::Type`] for absent or mistyped fields (`digest` is required),
+    /// [`DesignError::Digest`] when the digest does not match the content (docs/DESIGN-JSON.md),
+    /// then every rule of [`Design::from_parts`], then [`DesignError::NotHurwitz`] and
+    /// [`DesignError::Inconsistent`].
     ///
     /// ```
     /// use ftofc_runtime::{Design, DesignError};
     /// let json = r#"{"p": 1, "m": 0, "dt": 0.001, "valid": true,
     ///   "observer": {"T": 1.0, "w": 1.0, "L": [3.0, 2.0],
-    ///                "gain_polynomials": [[7.0, -2.0], [2.0, 1.0, 0.5]]},
-    ///   "controller": {"T": 1.0, "w": 1.0, "a": [], "k2": 1.0, "theta": 0.5}}"#;
+    ///                "gain_polynomials": [[7.0, -2.0], [12.0, -8.0, 1.5]]},
+    ///   "controller": {"T": 1.0, "w": 1.0, "a": [], "k2": 1.0, "theta": 0.5},
+    ///   "digest": "sha256:64f0b6b303248aa7794af48a7d57344b7efdcd9ad42947a87dd15cc7440423b5"}"#;
     /// let d = Design::from_json(json)?;
     /// assert_eq!((d.p(), d.b0(), d.u_max()), (1, 1.0, None));
-    /// let bad = json.replace("0.001", "-0.001");
-    /// assert_eq!(Design::from_json(&bad).unwrap_err().to_string(), "dt: must be > 0 (got -0.001)");
+    /// let edited = json.replace("0.001", "0.002");
+    /// assert_eq!(Design::from_json(&edited), Err(DesignError::Digest));
     /// # Ok::<(), DesignError>(())
     /// ```
     pub fn from_json(json: &str) -> Result<Design, DesignError> {
@@ -110,16 +143,19 @@ impl Design {
     }
 
     /// As [`Design::from_json`] but accepts a document with `"valid": false`: the explicit
-    /// opt-in for running gains that fail the design checks.
+    /// opt-in for running gains that fail the design checks. The digest and every rule of
+    /// [`Design::from_parts_allow_invalid`] still hold; the `f64` re-checks of the design's
+    /// verdicts (Routh, gain polynomials) are skipped with them.
     ///
     /// # Errors
-    /// As [`Design::from_json`], except [`DesignError::Invalid`].
+    /// As [`Design::from_json`], except [`DesignError::Invalid`], [`DesignError::NotHurwitz`]
+    /// and [`DesignError::Inconsistent`].
     pub fn from_json_allow_invalid(json: &str) -> Result<Design, DesignError> {
         Self::parse_json(json, true)
     }
 
     fn parse_json(json: &str, allow_invalid: bool) -> Result<Design, DesignError> {
-        let doc = read(json)?;
+        let (doc, value) = read(json)?;
         if doc.p == 0 {
             return Err(DesignError::Range {
                 field: "p",
@@ -148,10 +184,13 @@ impl Design {
             u_max: c.u_max,
             valid: doc.valid,
         };
+        check_digest(&doc, &value)?;
         if allow_invalid {
             Design::from_parts_allow_invalid(parts)
         } else {
-            Design::from_parts(parts)
+            let design = Design::from_parts(parts)?;
+            check_stability(&doc)?;
+            Ok(design)
         }
     }
 }

@@ -14,6 +14,7 @@ fn example1(dt: Option<f64>) -> (Design, Value) {
     let mut doc: Value = serde_json::from_str(&report.to_json()).unwrap();
     if let Some(dt) = dt {
         doc["dt"] = dt.into();
+        doc["digest"] = ftofc_document::digest(&doc).into();
     }
     (Design::from_json(&doc.to_string()).unwrap(), doc)
 }

@@ -50,9 +50,12 @@ pub use theta::{error_functional, theta_bound, ThetaBound};
 pub use types::{ControllerCertificate, ObserverCertificate, SolverOutcome};
 
 #[cfg(not(feature = "internals"))]
-pub(crate) use controller::controller_certificate;
+pub(crate) use controller::{controller_certificate, verify_controller};
+pub(crate) use exact::upper_f64;
+#[cfg(feature = "internals")]
+pub(crate) use observer::verified_at;
 #[cfg(not(feature = "internals"))]
-pub(crate) use observer::observer_certificate;
+pub(crate) use observer::{observer_certificate, verified_at, verify_observer};
 #[cfg(not(feature = "internals"))]
 pub(crate) use theta::theta_bound;
 #[cfg(not(feature = "internals"))]

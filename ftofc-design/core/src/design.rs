@@ -379,12 +379,26 @@ fn theta_bound_check(x: &Analysis<'_>, c: &CertificatesReport) -> Check {
 /// ```
 pub fn design_with(spec: &Spec, opts: &DesignOptions) -> Result<DesignReport> {
     let x = analyse(spec)?;
-    let mut checks: Vec<Check> = CHECKS.iter().filter_map(|check| check(&x)).collect();
     let certificates = opts.certificates.then(|| certify(&x, &opts.cert));
+    Ok(checked_report(x, certificates))
+}
+
+/// [`design_with`] with `certificates` given instead of searched (their checks appended as
+/// [`design_with`] does): `crate::recheck` passes a document's own, re-verified.
+pub(crate) fn design_with_certificates(
+    spec: &Spec,
+    certificates: Option<CertificatesReport>,
+) -> Result<DesignReport> {
+    Ok(checked_report(analyse(spec)?, certificates))
+}
+
+/// The checks of [`CHECKS`] (and [`CERTIFICATE_CHECKS`] with certificates) and the document.
+fn checked_report(x: Analysis<'_>, certificates: Option<CertificatesReport>) -> DesignReport {
+    let mut checks: Vec<Check> = CHECKS.iter().filter_map(|check| check(&x)).collect();
     if let Some(c) = &certificates {
         checks.extend(CERTIFICATE_CHECKS.iter().map(|check| check(&x, c)));
     }
-    Ok(report(x, checks, certificates))
+    report(x, checks, certificates)
 }
 
 /// The document from the analysis and the checks' outcomes.
@@ -443,6 +457,7 @@ fn report(
             stable: x.disc.stable(),
         },
         certificates,
+        digest: None,
     }
 }
 

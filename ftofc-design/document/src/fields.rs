@@ -50,7 +50,7 @@ impl Kind {
 
 /// Every field: the dotted path (array indices left out, so `checks.name` is the `name` of any
 /// check) and its [`Kind`].
-pub const FIELDS: [(&str, Kind); 77] = [
+pub const FIELDS: [(&str, Kind); 78] = [
     ("name", Kind::String),
     ("p", Kind::Count),
     ("m", Kind::Count),
@@ -128,6 +128,7 @@ pub const FIELDS: [(&str, Kind); 77] = [
     ("certificates.theta.solver.status", Kind::String),
     ("certificates.theta.solver.iterations", Kind::Count),
     ("certificates.theta.detail", Kind::String),
+    ("digest", Kind::String),
 ];
 
 /// The field at a dotted path, with the path as a `&'static str`.

@@ -4,7 +4,8 @@
 //!
 //! The design core fills these types and serializes them; the readers deserialize the same
 //! types, so a renamed or retyped field is a compile error on both sides, not a silent drift.
-//! `no_std` (with `alloc`); feature `json` adds [`DesignReport::to_json`].
+//! `no_std` (with `alloc`); feature `json` adds [`DesignReport::to_json`] and the content
+//! digest ([`digest`], [`canonical`]: SHA-256 over the canonical form, `docs/DESIGN-JSON.md`).
 //!
 //! Reading is lenient where the runtime has always been: unknown keys are ignored, and only
 //! what the generated code runs on is required (`p`, `m`, `dt`, `valid`, `observer.T`,
@@ -15,7 +16,7 @@
 //! ```
 //! use ftofc_document::DesignReport;
 //! let json = r#"{"p": 1, "m": 0, "dt": 0.001, "valid": true,
-//!   "observer": {"T": 1.0, "L": [3.0, 2.0], "gain_polynomials": [[7.0, -2.0], [2.0, 1.0, 0.5]]},
+//!   "observer": {"T": 1.0, "L": [3.0, 2.0], "gain_polynomials": [[7.0, -2.0], [12.0, -8.0, 1.5]]},
 //!   "controller": {"T": 1.0, "a": [], "k2": 1.0, "theta": 0.5, "phi": null}}"#;
 //! let doc: DesignReport = serde_json::from_str(json).unwrap();
 //! assert_eq!((doc.observer.w, doc.controller.b0, doc.controller.phi), (1.0, 1.0, 0.0));
@@ -26,12 +27,16 @@
 extern crate alloc;
 
 mod certificates;
+#[cfg(feature = "json")]
+mod digest;
 mod fields;
 mod report;
 
 pub use certificates::{
     CertificatesReport, ControllerCertificate, ObserverCertificate, SolverOutcome, ThetaBound,
 };
+#[cfg(feature = "json")]
+pub use digest::{canonical, digest, DIGEST_KEY};
 pub use fields::{field, Kind, FIELDS};
 pub use report::{
     Check, ControllerReport, DesignReport, DiscretizationReport, Eigenvalue, ObserverReport,

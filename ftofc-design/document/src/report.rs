@@ -163,14 +163,34 @@ pub struct DesignReport {
     /// Certificates (absent when not requested).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub certificates: Option<CertificatesReport>,
+    /// `"sha256:<hex>"` over the document's canonical form (`crate::digest`, feature `json`).
+    /// [`DesignReport::to_json`] writes it; in memory it is `None` until then.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub digest: Option<String>,
 }
 
 impl DesignReport {
-    /// Pretty JSON (feature `json`): the document `ftofc-design design --json` prints.
+    /// Pretty JSON (feature `json`): the document `ftofc-design design --json` prints, with
+    /// its `digest` computed over the rest of it (any `digest` held in memory is replaced).
+    ///
+    /// ```
+    /// let doc: ftofc_document::DesignReport = serde_json::from_str(r#"{"p": 1, "m": 0,
+    ///   "dt": 0.001, "valid": true, "observer": {"T": 1.0, "L": [3.0, 2.0],
+    ///   "gain_polynomials": [[7.0, -2.0], [12.0, -8.0, 1.5]]},
+    ///   "controller": {"T": 1.0, "a": [], "k2": 1.0, "theta": 0.5}}"#).unwrap();
+    /// let v: serde_json::Value = serde_json::from_str(&doc.to_json()).unwrap();
+    /// assert_eq!(v["digest"].as_str(), Some(ftofc_document::digest(&v).as_str()));
+    /// ```
     #[cfg(feature = "json")]
     pub fn to_json(&self) -> String {
-        serde_json::to_string_pretty(self)
-            .unwrap_or_else(|e| alloc::format!("{{\"error\": \"{e}\"}}"))
+        let sealed = || -> Result<String, serde_json::Error> {
+            let mut doc = self.clone();
+            doc.digest = None;
+            let value = serde_json::to_value(&doc)?;
+            doc.digest = Some(crate::digest::digest(&value));
+            serde_json::to_string_pretty(&doc)
+        };
+        sealed().unwrap_or_else(|e| alloc::format!("{{\"error\": \"{e}\"}}"))
     }
 
     /// The checks that failed.

@@ -89,6 +89,7 @@ fn full() -> DesignReport {
                 detail: "d".into(),
             },
         }),
+        digest: Some("sha256:00".into()),
     }
 }
 
@@ -134,6 +135,26 @@ fn the_field_table_is_what_the_types_serialize() {
     walk("", &serde_json::to_value(full()).unwrap(), &mut seen);
     let table: BTreeMap<String, Kind> = FIELDS.iter().map(|(p, k)| (p.to_string(), *k)).collect();
     assert_eq!(seen, table);
+}
+
+#[test]
+fn to_json_writes_the_digest_of_the_rest() {
+    let text = full().to_json();
+    let v: Value = serde_json::from_str(&text).unwrap();
+    let written = v["digest"].as_str().unwrap().to_string();
+    // Independently: the canonical form of the document without `digest`, hashed by sha2.
+    let mut rest = v.clone();
+    rest.as_object_mut().unwrap().remove("digest");
+    assert_eq!(canonical(&rest), canonical(&v));
+    assert!(!canonical(&v).contains("sha256"));
+    assert_eq!(written, digest(&rest));
+    assert_ne!(written, "sha256:00");
+    // A changed number changes it; the same number spelled differently does not.
+    let mut edited = v.clone();
+    edited["observer"]["L"][0] = serde_json::json!(6.000000000000001);
+    assert_ne!(digest(&edited), written);
+    edited["observer"]["L"][0] = serde_json::json!(6);
+    assert_eq!(digest(&edited), written);
 }
 
 #[test]

@@ -99,7 +99,6 @@ fn controller_ineqs(a: &[f64], rho_max: f64) -> [Ineq; 2] {
     ]
 }
 
-#[cfg_attr(not(feature = "internals"), allow(dead_code))] // used by tests and `internals` users
 /// Re-verifies a controller certificate from its reported numbers alone: exact check that
 /// `P - I > 0` and `-(A_t(rho)^T P + P A_t(rho))` is positive definite at `rho = 0` and at a
 /// rational upper bound of `rho_max`. Returns the verified `alpha` (`>= 0`), `None` if the

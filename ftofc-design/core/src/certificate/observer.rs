@@ -58,16 +58,7 @@ pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> Obser
     }
     let a = observer_companion(l);
     let beta_up = upper_f64(beta_o).unwrap_or(beta_o);
-    let at = |beta: f64| {
-        search(
-            &[Ineq {
-                a: a.clone(),
-                s: 2.0 * beta,
-            }],
-            n,
-            opts,
-        )
-    };
+    let at = |beta: f64| search_at(&a, beta, opts);
     let found = at(beta_up);
     let k = balance::balance(&a);
     let ab = balance::apply(&a, &k);
@@ -147,7 +138,6 @@ pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> Obser
     }
 }
 
-#[cfg_attr(not(feature = "internals"), allow(dead_code))] // used by tests and `internals` users
 /// Re-verifies an observer certificate: exact check that `P - I > 0` and
 /// `-(A_o^T P + P A_o + 2 beta P)` is positive definite (`beta` rounded up). Returns the
 /// verified `eps`.
@@ -162,4 +152,27 @@ pub fn verify_observer(p: &[Vec<f64>], l: &[f64], beta: f64) -> Option<f64> {
             s: 2.0 * beta,
         }],
     )
+}
+
+/// The search of [`observer_certificate`] at one decay rate `beta`.
+fn search_at(a: &Mat<f64>, beta: f64, opts: &CertOptions) -> super::search::Found {
+    search(
+        &[Ineq {
+            a: a.clone(),
+            s: 2.0 * beta,
+        }],
+        a.nrows(),
+        opts,
+    )
+}
+
+/// Whether the search of [`observer_certificate`] finds an exactly verified certificate at
+/// decay rate `beta` for gains `l` (what its `beta_max` claims; `crate::recheck` re-runs it).
+pub(crate) fn verified_at(l: &[f64], beta: f64, opts: &CertOptions) -> bool {
+    !l.is_empty()
+        && l.iter().all(|x| x.is_finite())
+        && beta.is_finite()
+        && search_at(&observer_companion(l), beta, opts)
+            .margin
+            .is_some()
 }

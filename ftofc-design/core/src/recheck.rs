@@ -1,0 +1,332 @@
+//! Re-verification of a design document (`ftofc-design check FILE.json`): the document's
+//! inputs are turned back into a spec and designed again with the same pipeline
+//! ([`crate::design_with`]'s analysis and checks), the document's own certificates are
+//! re-verified exactly, and every derived field is compared with the document's.
+//!
+//! - Inputs: `name`, `p`, `m`, `dt`, `observer.{T, w, L, sigma_S}`,
+//!   `controller.{T, w, a, k2, theta, phi, b0, u_min, u_max}` become a spec with the
+//!   coefficients `L` and `a` given directly; it is validated like any spec (a bad input is an
+//!   error naming the field, exit 2).
+//! - Derived fields (everything else the types hold, `checks` included) are compared exactly:
+//!   the pipeline is deterministic and every number is written in shortest round-trip form,
+//!   so an untouched document agrees bit for bit. The one exception, [`REL_TOL`], covers the
+//!   numbers computed in exact arithmetic from `L` (`observer.gain_polynomials`, and the Euler
+//!   radii that use them): when the spec gave poles or a bandwidth, its exact `L` can differ
+//!   from the document's `f64` `L` by half an ulp, and so can they.
+//! - Certificates: `controller.P` and `observer.P` are re-verified exactly (the verifier the
+//!   design uses) and their margins (`alpha`, `eps`) recomputed from them; `observer.beta` is
+//!   recomputed; `beta_max` is re-searched at that rate (a certificate exactly verified
+//!   there); the `theta` ellipsoid, which the document does not hold, is recomputed (by the
+//!   Lyapunov-first or the SDP search, whichever the document's agrees with). Their `method`,
+//!   `solver` and `detail` describe how they were found and are not re-derived, nor are
+//!   certificate parts this module does not know.
+//! - `digest` is compared last (`ftofc_document::digest` of the document as read).
+
+use crate::certificate::{
+    controller_certificate, theta_bound, upper_f64, verified_at, verify_controller,
+    verify_observer, CertOptions, CertSearch,
+};
+use crate::design::design_with_certificates;
+use crate::error::{Error, Result};
+use crate::profile::{beta_exact, observer_exponent, rho_max_exact};
+use crate::spec::{parse_spec, Spec};
+use ftofc_document::{digest, CertificatesReport, DesignReport, FIELDS};
+use serde_json::Value;
+
+/// Relative tolerance for the numbers derived from the exact `L` (module docs): `1e-12`.
+pub const REL_TOL: f64 = 1e-12;
+
+/// The fields compared with [`REL_TOL`] instead of exactly (dotted paths without indices).
+const TOLERANT: [&str; 2] = [
+    "observer.gain_polynomials",
+    "discretization.max_spectral_radius",
+];
+
+/// A field whose re-derived value is not the document's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Disagreement {
+    /// Dotted path with indices, e.g. `observer.gain_polynomials[1][2]` (as in
+    /// `ftofc_document::FIELDS`).
+    pub field: String,
+    /// The document's value (JSON, shortened).
+    pub document: String,
+    /// The re-derived value (JSON, shortened).
+    pub derived: String,
+}
+
+impl std::fmt::Display for Disagreement {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}: the document has {}, re-derived {}",
+            self.field, self.document, self.derived
+        )
+    }
+}
+
+/// The outcome of [`recheck_document`].
+#[derive(Clone, Debug)]
+pub struct Recheck {
+    /// The re-derived document (its `digest` is the one computed from the document read).
+    pub derived: DesignReport,
+    /// The first field (schema order, `digest` last) that disagrees, if any.
+    pub disagreement: Option<Disagreement>,
+}
+
+impl Recheck {
+    /// True when every field agrees and every check passes.
+    pub fn passed(&self) -> bool {
+        self.disagreement.is_none() && self.derived.valid
+    }
+}
+
+/// Re-derives the design document `text` (module docs); `origin` names it in errors.
+///
+/// # Errors
+/// [`Error::Parse`] for malformed JSON or a missing or mistyped field, [`Error::Invalid`]
+/// for inputs that break a spec rule (the field named as in the document), [`Error::Numeric`]
+/// when a numerical step fails: the exit-2 errors of a spec.
+///
+/// ```
+/// use ftofc_design_core::{design_str, recheck::recheck_document, EXAMPLE1_SPEC};
+/// let json = design_str(EXAMPLE1_SPEC, "example1.toml")?.to_json();
+/// assert!(recheck_document(&json, "gains.json")?.passed());
+/// let edited = json.replacen("\"k2\": 2.0", "\"k2\": 3.0", 1);
+/// let d = recheck_document(&edited, "gains.json")?.disagreement.unwrap();
+/// assert_eq!(d.field, "checks[9].detail"); // the theta bound uses k2
+/// # Ok::<(), ftofc_design_core::Error>(())
+/// ```
+pub fn recheck_document(text: &str, origin: &str) -> Result<Recheck> {
+    let (doc, value) = read(text, origin)?;
+    let spec = parse_spec(&spec_text(&doc), origin)?;
+    let certificates = doc.certificates.as_ref().map(|c| reverify(c, &doc, &spec));
+    let mut derived = design_with_certificates(&spec, certificates)?;
+    derived.digest = Some(digest(&value));
+    let disagreement = first_difference(&to_value(&doc, origin)?, &to_value(&derived, origin)?);
+    Ok(Recheck {
+        derived,
+        disagreement,
+    })
+}
+
+/// The typed document and the JSON value it was read from (for the digest).
+fn read(text: &str, origin: &str) -> Result<(DesignReport, Value)> {
+    let parse = |message: String| Error::Parse {
+        origin: origin.to_string(),
+        message,
+    };
+    let value: Value =
+        serde_json::from_str(text).map_err(|e| parse(format!("malformed JSON: {e}")))?;
+    let doc = serde_path_to_error::deserialize(&value).map_err(|e| {
+        let path = e.path().to_string();
+        let field = if path == "." { "document".into() } else { path };
+        parse(format!("{field}: {}", e.inner()))
+    })?;
+    Ok((doc, value))
+}
+
+fn to_value(doc: &DesignReport, origin: &str) -> Result<Value> {
+    serde_json::to_value(doc).map_err(|e| Error::Numeric {
+        origin: origin.to_string(),
+        what: format!("cannot serialize the document: {e}"),
+    })
+}
+
+/// The spec of the document's inputs, as TOML text (`L` and `a` as coefficients).
+fn spec_text(doc: &DesignReport) -> String {
+    use toml::Value as T;
+    let floats = |v: &[f64]| T::Array(v.iter().map(|&x| T::Float(x)).collect());
+    let int = |n: usize| T::Integer(i64::try_from(n).unwrap_or(i64::MAX));
+    let (o, c) = (&doc.observer, &doc.controller);
+    let mut observer = toml::Table::new();
+    observer.insert("T".into(), T::Float(o.t));
+    observer.insert("w".into(), T::Float(o.w));
+    observer.insert("L".into(), floats(&o.l));
+    if let Some(s) = o.sigma_s {
+        observer.insert("sigma_S".into(), T::Float(s));
+    }
+    let mut controller = toml::Table::new();
+    for (key, v) in [
+        ("T", c.t),
+        ("w", c.w),
+        ("k2", c.k2),
+        ("theta", c.theta),
+        ("phi", c.phi),
+        ("b0", c.b0),
+    ] {
+        controller.insert(key.into(), T::Float(v));
+    }
+    controller.insert("a".into(), floats(&c.a));
+    for (key, v) in [("u_min", c.u_min), ("u_max", c.u_max)] {
+        if let Some(v) = v {
+            controller.insert(key.into(), T::Float(v));
+        }
+    }
+    let mut spec = toml::Table::new();
+    spec.insert("name".into(), T::String(doc.name.clone()));
+    spec.insert("p".into(), int(doc.p));
+    spec.insert("m".into(), int(doc.m));
+    spec.insert("dt".into(), T::Float(doc.dt));
+    spec.insert("observer".into(), T::Table(observer));
+    spec.insert("controller".into(), T::Table(controller));
+    spec.to_string()
+}
+
+/// The document's certificates re-verified (module docs); parts that are not re-derived are
+/// the document's.
+fn reverify(c: &CertificatesReport, doc: &DesignReport, spec: &Spec) -> CertificatesReport {
+    let (l, a) = (&doc.observer.l, &doc.controller.a);
+    let rho = rho_max_exact(spec.controller.t.value);
+    let beta_o = beta_exact(observer_exponent(spec.p, spec.m), spec.observer.t.value);
+    let opts = CertOptions::default();
+    let mut out = c.clone();
+    if a.is_empty() {
+        out.controller = controller_certificate(a, rho, &opts);
+    } else if c.controller.verified {
+        let alpha = c
+            .controller
+            .p
+            .as_ref()
+            .and_then(|p| verify_controller(p, a, rho));
+        out.controller.alpha = alpha;
+        out.controller.verified = alpha.is_some();
+    }
+    let o = &mut out.observer;
+    o.beta = upper_f64(beta_o).unwrap_or(beta_o);
+    if c.observer.verified {
+        let eps = c
+            .observer
+            .p
+            .as_ref()
+            .and_then(|p| verify_observer(p, l, o.beta));
+        o.eps = eps;
+        o.verified = eps.is_some();
+    }
+    // `beta_max` equal to the certified `beta` is covered by `P`; any other is searched.
+    o.beta_max = c
+        .observer
+        .beta_max
+        .filter(|&b| (b == o.beta && o.verified) || verified_at(l, b, &opts));
+    let k2 = spec.controller.k2.value;
+    let theta = |search| {
+        let opts = CertOptions {
+            search,
+            ..CertOptions::default()
+        };
+        let (sigma, th) = (doc.observer.sigma_s, spec.controller.theta.value);
+        theta_bound(l, a, k2, rho, sigma, th, &opts)
+    };
+    let first = theta(CertSearch::LyapunovFirst);
+    out.theta = if first == c.theta {
+        first
+    } else {
+        let sdp = theta(CertSearch::Sdp);
+        if sdp == c.theta {
+            sdp
+        } else {
+            first
+        }
+    };
+    out
+}
+
+/// The first field where `derived` differs from `doc`, in schema order (the order of
+/// `ftofc_document::FIELDS`; keys it does not list after, alphabetically).
+fn first_difference(doc: &Value, derived: &Value) -> Option<Disagreement> {
+    let mut path = String::new();
+    diff(doc, derived, &mut path, "")
+}
+
+/// The position of a dotted path (indices left out) in `FIELDS`.
+fn rank(schema_path: &str) -> usize {
+    FIELDS
+        .iter()
+        .position(|(p, _)| *p == schema_path)
+        .unwrap_or(FIELDS.len())
+}
+
+fn diff(a: &Value, b: &Value, path: &mut String, schema: &str) -> Option<Disagreement> {
+    let differ = |path: &str| {
+        Some(Disagreement {
+            field: path.to_string(),
+            document: shorten(a),
+            derived: shorten(b),
+        })
+    };
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
+            keys.sort_by_key(|k| (rank(&join(schema, k)), k.as_str()));
+            keys.dedup();
+            for k in keys {
+                let sub = join(schema, k);
+                let len = path.len();
+                if !path.is_empty() {
+                    path.push('.');
+                }
+                path.push_str(k);
+                let (va, vb) = (x.get(k.as_str()), y.get(k.as_str()));
+                let found = match (va, vb) {
+                    (Some(va), Some(vb)) => diff(va, vb, path, &sub),
+                    _ => Some(Disagreement {
+                        field: path.clone(),
+                        document: va.map_or("(absent)".into(), shorten),
+                        derived: vb.map_or("(absent)".into(), shorten),
+                    }),
+                };
+                path.truncate(len);
+                if found.is_some() {
+                    return found;
+                }
+            }
+            None
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            if x.len() != y.len() {
+                return differ(path);
+            }
+            for (i, (va, vb)) in x.iter().zip(y).enumerate() {
+                let len = path.len();
+                path.push_str(&format!("[{i}]"));
+                let found = diff(va, vb, path, schema);
+                path.truncate(len);
+                if found.is_some() {
+                    return found;
+                }
+            }
+            None
+        }
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64(), y.as_f64());
+            let tolerant = TOLERANT.contains(&schema);
+            match (x, y) {
+                (Some(x), Some(y)) if x == y => None,
+                (Some(x), Some(y))
+                    if tolerant && (x - y).abs() <= REL_TOL * x.abs().max(y.abs()) =>
+                {
+                    None
+                }
+                _ => differ(path),
+            }
+        }
+        _ if a == b => None,
+        _ => differ(path),
+    }
+}
+
+fn join(schema: &str, key: &str) -> String {
+    if schema.is_empty() {
+        key.to_string()
+    } else {
+        format!("{schema}.{key}")
+    }
+}
+
+/// A value as JSON, at most 80 characters (longer ones end in `...`).
+fn shorten(v: &Value) -> String {
+    let s = v.to_string();
+    match s.char_indices().nth(80) {
+        Some((i, _)) => format!("{}...", &s[..i]),
+        None => s,
+    }
+}
