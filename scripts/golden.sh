@@ -72,6 +72,13 @@ for s in specs/invalid/*.toml; do
   run "$n.check" "$BIN" check "$s"
   run "$n.json" "$BIN" design "$s" --json
 done
+# Design documents: one written by `design --out` re-checked, and the bad ones (tampered,
+# wrong digest, wrong lengths), each with its stdout and exit code.
+run "document-example1.design" "$BIN" design specs/example1.toml --out var/example1.json
+run "document-example1.check" "$BIN" check var/example1.json
+for s in specs/invalid/documents/*.json; do
+  run "invalid-document-$(basename "$s" .json).check" "$BIN" check "$s"
+done
 run "check-all" "$BIN" check specs
 run "default" "$BIN"
 rm -f "$OUT/specs"

@@ -37,9 +37,7 @@ pub(crate) fn check_document(w: &mut dyn Write, path: &Path) -> io::Result<u8> {
             "INVALID {shown}: {}: the document disagrees with its re-derivation at {dis}",
             d.name
         )?;
-        return Ok(EXIT_CHECK_FAILED);
-    }
-    if d.valid {
+    } else if d.valid {
         writeln!(
             w,
             "ok      {shown}: {} ({} checks pass; document re-derived, certificates re-verified)",
@@ -47,8 +45,9 @@ pub(crate) fn check_document(w: &mut dyn Write, path: &Path) -> io::Result<u8> {
             d.checks.len()
         )?;
         return Ok(0);
+    } else {
+        writeln!(w, "INVALID {shown}: {}: failed {}", d.name, failed_names(d))?;
     }
-    writeln!(w, "INVALID {shown}: {}: failed {}", d.name, failed_names(d))?;
     for c in d.failed() {
         writeln!(w, "          {}: {}", c.name, c.detail)?;
     }

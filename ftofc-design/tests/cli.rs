@@ -43,9 +43,11 @@ fn printed_paper_gains_fail_remark4() {
 #[test]
 fn every_invalid_spec_fails_with_its_stated_reason() {
     let dir = root().join("specs/invalid");
+    // specs/invalid/documents/ holds the bad design documents (tests/documents.rs).
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
     files.sort();
     assert!(

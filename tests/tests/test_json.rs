@@ -230,3 +230,37 @@ fn gain_polynomials_must_match_l() {
         "{e}"
     );
 }
+
+#[test]
+fn the_bad_documents_of_specs_invalid_documents_are_refused() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../specs/invalid/documents");
+    let read = |name: &str| std::fs::read_to_string(dir.join(name)).unwrap();
+    let cases = [
+        (
+            "tampered-L.json",
+            DesignError::NotHurwitz {
+                field: "observer.L",
+                matrix: "A_o",
+                row: 2,
+            },
+        ),
+        ("wrong-digest.json", DesignError::Digest),
+        (
+            "wrong-L-length.json",
+            DesignError::Length {
+                field: "observer.L",
+                index: None,
+                expected: 3,
+                found: 2,
+            },
+        ),
+    ];
+    for (name, want) in cases {
+        assert_eq!(Design::from_json(&read(name)), Err(want), "{name}");
+    }
+    let e = Design::from_json(&read("tampered-gain-polynomial.json")).unwrap_err();
+    assert!(
+        matches!(e, DesignError::Inconsistent { index: 1, .. }),
+        "{e}"
+    );
+}

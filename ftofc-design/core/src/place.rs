@@ -63,6 +63,16 @@ fn check_range(spec: &Spec, table: &str, source: &GainSource, values: &[f64]) ->
     Ok(())
 }
 
+/// The gains as `f64`: given coefficients as read (so a design document's `L` and `a`
+/// designed again are the same floats, `crate::recheck`), placed ones rounded from the exact
+/// values.
+fn float_values(source: &GainSource, exact: &[Q]) -> Vec<f64> {
+    match source {
+        GainSource::Coefficients(c) => c.iter().map(|v| v.value).collect(),
+        _ => exact.iter().map(to_f64).collect(),
+    }
+}
+
 /// Observer gains `L` (`p + 1` values).
 pub(crate) fn observer_gains(spec: &Spec) -> Result<PlacedGains> {
     let n = spec.p + 1;
@@ -79,7 +89,7 @@ pub(crate) fn observer_gains(spec: &Spec) -> Result<PlacedGains> {
             ((1..=n).map(|i| poly.coeff(n - i)).collect(), poly)
         }
     };
-    let values: Vec<f64> = exact.iter().map(to_f64).collect();
+    let values = float_values(source, &exact);
     check_range(spec, "observer", source, &values)?;
     Ok(PlacedGains {
         exact,
@@ -104,7 +114,7 @@ pub(crate) fn surface_gains(spec: &Spec) -> Result<PlacedGains> {
             ((0..order).map(|i| poly.coeff(i)).collect(), poly)
         }
     };
-    let values: Vec<f64> = exact.iter().map(to_f64).collect();
+    let values = float_values(source, &exact);
     check_range(spec, "controller", source, &values)?;
     Ok(PlacedGains {
         exact,

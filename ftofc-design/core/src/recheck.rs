@@ -9,10 +9,13 @@
 //!   error naming the field, exit 2).
 //! - Derived fields (everything else the types hold, `checks` included) are compared exactly:
 //!   the pipeline is deterministic and every number is written in shortest round-trip form,
-//!   so an untouched document agrees bit for bit. The one exception, [`REL_TOL`], covers the
-//!   numbers computed in exact arithmetic from `L` (`observer.gain_polynomials`, and the Euler
-//!   radii that use them): when the spec gave poles or a bandwidth, its exact `L` can differ
-//!   from the document's `f64` `L` by half an ulp, and so can they.
+//!   so an untouched document agrees bit for bit. Exceptions: [`TOLERANCES`] for the numbers
+//!   computed from the exact `L` (`observer.gain_polynomials`, and the Euler radius that uses
+//!   them): when the spec gave poles or a bandwidth, its exact `L` can differ from the
+//!   document's `f64` `L` by half an ulp, and so can they; and `checks.detail`, each check's
+//!   description of its numbers (compared in their own fields; the verdict is
+//!   `checks.passed`), which then also states what only the exact `L` knows (root
+//!   multiplicities). A document designed from coefficients agrees bit for bit everywhere.
 //! - Certificates: `controller.P` and `observer.P` are re-verified exactly (the verifier the
 //!   design uses) and their margins (`alpha`, `eps`) recomputed from them; `observer.beta` is
 //!   recomputed; `beta_max` is re-searched at that rate (a certificate exactly verified
@@ -33,14 +36,21 @@ use crate::spec::{parse_spec, Spec};
 use ftofc_document::{digest, CertificatesReport, DesignReport, FIELDS};
 use serde_json::Value;
 
-/// Relative tolerance for the numbers derived from the exact `L` (module docs): `1e-12`.
-pub const REL_TOL: f64 = 1e-12;
-
-/// The fields compared with [`REL_TOL`] instead of exactly (dotted paths without indices).
-const TOLERANT: [&str; 2] = [
-    "observer.gain_polynomials",
-    "discretization.max_spectral_radius",
+/// The fields compared with a relative tolerance instead of exactly (dotted paths without
+/// indices), and the tolerance (module docs): the gain polynomials are exact results rounded
+/// once, so they move by a few ulps with `L`; the Euler radius is a floating-point eigenvalue
+/// of matrices that are near-defective for repeated poles (a bandwidth), whose sensitivity to
+/// those ulps is much larger. Its verdict, `discretization.stable`, is compared exactly.
+pub const TOLERANCES: [(&str, f64); 2] = [
+    ("observer.gain_polynomials", 1e-9),
+    ("discretization.max_spectral_radius", 1e-3),
 ];
+
+/// The fields not compared: each check's one-line description of its numbers, which are
+/// compared in their own fields (its verdict is `checks.passed`). With a spec that gave poles
+/// or a bandwidth it also states what only the exact `L` knows (root multiplicities, the
+/// rounded size of a float difference).
+const DESCRIPTIVE: [&str; 1] = ["checks.detail"];
 
 /// A field whose re-derived value is not the document's.
 #[derive(Clone, Debug, PartialEq)]
@@ -172,6 +182,9 @@ fn spec_text(doc: &DesignReport) -> String {
     spec.to_string()
 }
 
+/// The detail of a certificate whose `P` fails the exact re-check.
+const REJECTED: &str = "the document's P fails the exact re-check (P >= I and the inequality)";
+
 /// The document's certificates re-verified (module docs); parts that are not re-derived are
 /// the document's.
 fn reverify(c: &CertificatesReport, doc: &DesignReport, spec: &Spec) -> CertificatesReport {
@@ -190,6 +203,9 @@ fn reverify(c: &CertificatesReport, doc: &DesignReport, spec: &Spec) -> Certific
             .and_then(|p| verify_controller(p, a, rho));
         out.controller.alpha = alpha;
         out.controller.verified = alpha.is_some();
+        if alpha.is_none() {
+            out.controller.detail = REJECTED.into();
+        }
     }
     let o = &mut out.observer;
     o.beta = upper_f64(beta_o).unwrap_or(beta_o);
@@ -201,6 +217,9 @@ fn reverify(c: &CertificatesReport, doc: &DesignReport, spec: &Spec) -> Certific
             .and_then(|p| verify_observer(p, l, o.beta));
         o.eps = eps;
         o.verified = eps.is_some();
+        if eps.is_none() {
+            o.detail = REJECTED.into();
+        }
     }
     // `beta_max` equal to the certified `beta` is covered by `P`; any other is searched.
     o.beta_max = c
@@ -247,10 +266,11 @@ fn rank(schema_path: &str) -> usize {
 
 fn diff(a: &Value, b: &Value, path: &mut String, schema: &str) -> Option<Disagreement> {
     let differ = |path: &str| {
+        let (document, derived) = shorten_pair(a, b);
         Some(Disagreement {
             field: path.to_string(),
-            document: shorten(a),
-            derived: shorten(b),
+            document,
+            derived,
         })
     };
     match (a, b) {
@@ -260,6 +280,9 @@ fn diff(a: &Value, b: &Value, path: &mut String, schema: &str) -> Option<Disagre
             keys.dedup();
             for k in keys {
                 let sub = join(schema, k);
+                if DESCRIPTIVE.contains(&sub.as_str()) {
+                    continue;
+                }
                 let len = path.len();
                 if !path.is_empty() {
                     path.push('.');
@@ -298,14 +321,12 @@ fn diff(a: &Value, b: &Value, path: &mut String, schema: &str) -> Option<Disagre
         }
         (Value::Number(x), Value::Number(y)) => {
             let (x, y) = (x.as_f64(), y.as_f64());
-            let tolerant = TOLERANT.contains(&schema);
+            let tol = TOLERANCES
+                .iter()
+                .find(|(f, _)| *f == schema)
+                .map_or(0.0, |(_, t)| *t);
             match (x, y) {
-                (Some(x), Some(y)) if x == y => None,
-                (Some(x), Some(y))
-                    if tolerant && (x - y).abs() <= REL_TOL * x.abs().max(y.abs()) =>
-                {
-                    None
-                }
+                (Some(x), Some(y)) if x == y || (x - y).abs() <= tol * x.abs().max(y.abs()) => None,
                 _ => differ(path),
             }
         }
@@ -324,9 +345,28 @@ fn join(schema: &str, key: &str) -> String {
 
 /// A value as JSON, at most 80 characters (longer ones end in `...`).
 fn shorten(v: &Value) -> String {
-    let s = v.to_string();
-    match s.char_indices().nth(80) {
-        Some((i, _)) => format!("{}...", &s[..i]),
-        None => s,
+    clip(&v.to_string(), 0)
+}
+
+/// Two values as JSON, each clipped to 80 characters from a little before where they first
+/// differ (so the difference shows).
+fn shorten_pair(a: &Value, b: &Value) -> (String, String) {
+    let (x, y) = (a.to_string(), b.to_string());
+    let same = x
+        .char_indices()
+        .zip(y.chars())
+        .find(|((_, c), d)| c != d)
+        .map_or(x.len().min(y.len()), |((i, _), _)| i);
+    let from = x[..same].char_indices().rev().nth(20).map_or(0, |(i, _)| i);
+    (clip(&x, from), clip(&y, from))
+}
+
+/// `s` from byte `from` (a char boundary of both texts' common prefix), at most 80 characters.
+fn clip(s: &str, from: usize) -> String {
+    let head = if from > 0 { "..." } else { "" };
+    let rest = &s[from..];
+    match rest.char_indices().nth(80) {
+        Some((i, _)) => format!("{head}{}...", &rest[..i]),
+        None => format!("{head}{rest}"),
     }
 }
