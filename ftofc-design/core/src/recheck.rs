@@ -103,7 +103,7 @@ impl Recheck {
 /// assert!(recheck_document(&json, "gains.json")?.passed());
 /// let edited = json.replacen("\"k2\": 2.0", "\"k2\": 3.0", 1);
 /// let d = recheck_document(&edited, "gains.json")?.disagreement.unwrap();
-/// assert_eq!(d.field, "checks[9].detail"); // the theta bound uses k2
+/// assert_eq!(d.field, "certificates.theta.bound"); // the theta bound uses k2
 /// # Ok::<(), ftofc_design_core::Error>(())
 /// ```
 pub fn recheck_document(text: &str, origin: &str) -> Result<Recheck> {
