@@ -10,12 +10,17 @@
 //!   `beta = beta_o`, and the largest `beta*` for which such a certificate is found.
 //! - `theta_bound`: an invariant-ellipsoid bound on the estimation-error terms that `theta`
 //!   must dominate (the paper's eq. 45, which it evaluates from simulation).
+//! - `sampled_certificate`: the explicit-Euler observer over the whole gain schedule, `P >= I`
+//!   and `r < 1` with `A_d^T P A_d <= r^2 P` on a polytope containing it (section 12).
 use ftofc_faer_blas as _;
 
 mod controller;
 mod dense;
 mod lyapeq;
 mod observer;
+mod sampled;
+mod sampled_exact;
+mod sampled_hull;
 pub(crate) mod sdp;
 mod search;
 mod types;
@@ -45,14 +50,18 @@ pub use controller::{controller_certificate, verify_controller};
 #[cfg(feature = "internals")]
 pub use observer::{observer_certificate, verify_observer};
 #[cfg(feature = "internals")]
+pub use sampled::{sampled_certificate, verify_sampled};
+#[cfg(feature = "internals")]
 pub use theta::{error_functional, theta_bound, ThetaBound};
 #[cfg(feature = "internals")]
-pub use types::{ControllerCertificate, ObserverCertificate, SolverOutcome};
+pub use types::{ControllerCertificate, ObserverCertificate, SampledCertificate, SolverOutcome};
 
 #[cfg(not(feature = "internals"))]
 pub(crate) use controller::controller_certificate;
 #[cfg(not(feature = "internals"))]
 pub(crate) use observer::observer_certificate;
+#[cfg(not(feature = "internals"))]
+pub(crate) use sampled::sampled_certificate;
 #[cfg(not(feature = "internals"))]
 pub(crate) use theta::theta_bound;
 #[cfg(not(feature = "internals"))]

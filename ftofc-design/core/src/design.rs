@@ -4,7 +4,9 @@
 //! of `ftofc-design design --json`, see `docs/DESIGN-JSON.md`). A new check is one function
 //! added to one of the two lists.
 
-use crate::certificate::{controller_certificate, observer_certificate, theta_bound, CertOptions};
+use crate::certificate::{
+    controller_certificate, observer_certificate, sampled_certificate, theta_bound, CertOptions,
+};
 use crate::checks::{bound_check, Bound, BoundCheck, Check};
 use crate::discretize::{check_euler, Discretization};
 use crate::eig::{companion_matrix, eigenvalues, format_eigenvalues, CompanionForm, Eigenvalue};
@@ -182,8 +184,12 @@ const CHECKS: &[CheckFn] = &[
 ];
 
 /// The certificate checks, in report order, after [`CHECKS`] (when certificates are searched).
-const CERTIFICATE_CHECKS: &[fn(&Analysis<'_>, &CertificatesReport) -> Check] =
-    &[theorem1_certificate, remark4_certificate, theta_bound_check];
+const CERTIFICATE_CHECKS: &[fn(&Analysis<'_>, &CertificatesReport) -> Check] = &[
+    theorem1_certificate,
+    remark4_certificate,
+    theta_bound_check,
+    sampled_observer_certificate,
+];
 
 /// `A_o` Hurwitz: exact Routh-Hurwitz, cross-checked by the eigenvalues.
 fn a_o_hurwitz(x: &Analysis<'_>) -> Option<Check> {
@@ -308,7 +314,7 @@ fn euler_discretization(x: &Analysis<'_>) -> Option<Check> {
         "Euler discretization",
         disc.stable(),
         format!(
-            "max spectral radius of I + dt (A - g(t) c^T) = {:.8} {where_} ({} frozen matrices, dt = {:e}); after saturation {:.8}",
+            "information (frozen-time, necessary only; the sampled observer certificate decides): max spectral radius of I + dt (A - g(t) c^T) = {:.8} {where_} ({} frozen matrices, dt = {:e}); after saturation {:.8}",
             disc.max_spectral_radius, disc.samples, x.spec.dt.value, disc.saturated_radius
         ),
     ))
@@ -334,6 +340,7 @@ fn certify(x: &Analysis<'_>, opts: &CertOptions) -> CertificatesReport {
             c.theta.value,
             opts,
         ),
+        sampled: sampled_certificate(&x.coeffs, l, x.spec.dt.value, opts),
     }
 }
 
@@ -364,6 +371,16 @@ fn theta_bound_check(x: &Analysis<'_>, c: &CertificatesReport) -> Check {
         ),
     };
     Check::new("theta bound", ok, detail)
+}
+
+/// The explicit-Euler observer over the whole gain schedule (docs/MATH.md section 12).
+fn sampled_observer_certificate(_: &Analysis<'_>, c: &CertificatesReport) -> Check {
+    let sc = &c.sampled;
+    Check::new(
+        "sampled observer certificate",
+        sc.verified,
+        sc.detail.clone(),
+    )
 }
 
 /// Designs and checks a validated spec with explicit options.

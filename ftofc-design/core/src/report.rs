@@ -113,7 +113,7 @@ pub fn render_text(r: &DesignReport, origin: &str) -> String {
     let d = &r.discretization;
     let _ = writeln!(
         s,
-        "\ndiscretization ({}, dt = {:e} s): max spectral radius {:.8} -> {}",
+        "\ndiscretization ({}, dt = {:e} s): max frozen-time spectral radius {:.8} -> {} (information; the sampled observer certificate decides)",
         d.method,
         d.dt,
         d.max_spectral_radius,
@@ -158,6 +158,16 @@ pub fn render_text(r: &DesignReport, origin: &str) -> String {
         let th = &cert.theta;
         let _ = writeln!(s, "  theta (eq. 45 bound): {}", th.detail);
         let _ = writeln!(s, "    found by: {}", search_name(&th.method, &th.solver));
+        let sc = &cert.sampled;
+        let _ = writeln!(
+            s,
+            "  sampled observer (explicit Euler, whole schedule): {} - {}",
+            status(sc.verified, false),
+            sc.detail
+        );
+        if let Some(p) = &sc.p {
+            let _ = writeln!(s, "    P = {}", matrix(p));
+        }
     }
     let _ = writeln!(s, "\nchecks:");
     for ch in &r.checks {

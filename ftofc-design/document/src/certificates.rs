@@ -101,4 +101,37 @@ pub struct CertificatesReport {
     pub observer: ObserverCertificate,
     /// Invariant-ellipsoid bound behind `theta`.
     pub theta: ThetaBound,
+    /// Sampled-data (explicit Euler) observer certificate over the whole gain schedule.
+    pub sampled: SampledCertificate,
+}
+
+/// Result of the sampled observer certificate: one `P >= I` and `r < 1` with
+/// `A_d^T P A_d <= r^2 P` for every `A_d = I + dt (A - g c^T)` whose gains `g` lie in a
+/// polytope that provably contains the whole schedule (the Bernstein hull of the gain
+/// polynomials on `[x_sat, 1]`, and `g = L`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SampledCertificate {
+    /// `P` in the observer's error coordinates (row by row), `None` when none was verified.
+    #[serde(rename = "P")]
+    pub p: Option<Vec<Vec<f64>>>,
+    /// Exactly verified contraction factor per step in the `P`-norm (`r < 1`).
+    pub r: Option<f64>,
+    /// The step the certificate is for (s).
+    pub dt: f64,
+    /// The largest step for which a certificate was found and exactly verified (bisection,
+    /// verified at its end point); `None` when none was.
+    pub dt_max: Option<f64>,
+    /// Subintervals of `[x_sat, 1]` of the Bernstein enclosure.
+    pub pieces: usize,
+    /// Polytope vertices (gain vectors) the inequality was verified on.
+    pub vertices: usize,
+    /// True when the exact re-check at `dt` passed with `r < 1`.
+    pub verified: bool,
+    /// How it was found and checked.
+    pub method: String,
+    /// Clarabel's answer for the reported `P`.
+    pub solver: SolverOutcome,
+    /// One line for the report.
+    pub detail: String,
 }

@@ -50,7 +50,7 @@ impl Kind {
 
 /// Every field: the dotted path (array indices left out, so `checks.name` is the `name` of any
 /// check) and its [`Kind`].
-pub const FIELDS: [(&str, Kind); 77] = [
+pub const FIELDS: [(&str, Kind); 90] = [
     ("name", Kind::String),
     ("p", Kind::Count),
     ("m", Kind::Count),
@@ -128,6 +128,19 @@ pub const FIELDS: [(&str, Kind); 77] = [
     ("certificates.theta.solver.status", Kind::String),
     ("certificates.theta.solver.iterations", Kind::Count),
     ("certificates.theta.detail", Kind::String),
+    ("certificates.sampled", Kind::Object),
+    ("certificates.sampled.P", Kind::Rows),
+    ("certificates.sampled.r", Kind::Number),
+    ("certificates.sampled.dt", Kind::Number),
+    ("certificates.sampled.dt_max", Kind::Number),
+    ("certificates.sampled.pieces", Kind::Count),
+    ("certificates.sampled.vertices", Kind::Count),
+    ("certificates.sampled.verified", Kind::Bool),
+    ("certificates.sampled.method", Kind::String),
+    ("certificates.sampled.solver", Kind::Object),
+    ("certificates.sampled.solver.status", Kind::String),
+    ("certificates.sampled.solver.iterations", Kind::Count),
+    ("certificates.sampled.detail", Kind::String),
 ];
 
 /// The field at a dotted path, with the path as a `&'static str`.

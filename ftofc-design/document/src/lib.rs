@@ -30,7 +30,8 @@ mod fields;
 mod report;
 
 pub use certificates::{
-    CertificatesReport, ControllerCertificate, ObserverCertificate, SolverOutcome, ThetaBound,
+    CertificatesReport, ControllerCertificate, ObserverCertificate, SampledCertificate,
+    SolverOutcome, ThetaBound,
 };
 pub use fields::{field, Kind, FIELDS};
 pub use report::{

@@ -88,6 +88,18 @@ fn full() -> DesignReport {
                 solver: solver(),
                 detail: "d".into(),
             },
+            sampled: SampledCertificate {
+                p: Some(vec![vec![2.0]]),
+                r: Some(0.99),
+                dt: 1e-4,
+                dt_max: Some(2e-3),
+                pieces: 4,
+                vertices: 17,
+                verified: true,
+                method: "m".into(),
+                solver: solver(),
+                detail: "d".into(),
+            },
         }),
     }
 }

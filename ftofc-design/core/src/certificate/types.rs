@@ -45,4 +45,6 @@ impl Default for CertOptions {
     }
 }
 
-pub use ftofc_document::{ControllerCertificate, ObserverCertificate, SolverOutcome};
+pub use ftofc_document::{
+    ControllerCertificate, ObserverCertificate, SampledCertificate, SolverOutcome,
+};

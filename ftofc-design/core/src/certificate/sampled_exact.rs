@@ -1,0 +1,166 @@
+//! Exact re-check of a sampled observer certificate (docs/MATH.md section 12): for a dyadic
+//! `P` (any `f64` matrix), a dyadic `r` and every vertex gain vector `g_v` (exact rationals),
+//! decide `P - I > 0` and `r^2 P - A_v^T P A_v > 0`, `A_v = I + dt (A - g_v c^T)`, in exact
+//! arithmetic. With `D_v` the common denominator of `g_v`, `H_v = D_v A_v` has dyadic entries
+//! (`dt` is an `f64`), and the inequality is checked as `D_v^2 r^2 P - H_v^T P H_v > 0` on
+//! integer matrices with one power-of-two factor ([`super::dyadic`]).
+
+use super::dyadic::{decode, DyadicMat};
+use super::sampled_hull::Vertex;
+use crate::rational::{q_int, Q};
+use faer::Mat;
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_traits::{One, Zero};
+
+/// `q = m 2^e` exactly when the denominator of `q` is a power of two.
+fn dyadic_parts(q: &Q) -> Option<(BigInt, i64)> {
+    let d = q.denom();
+    let tz = d.trailing_zeros().unwrap_or(0);
+    if (d >> tz as usize) != BigInt::one() {
+        return None;
+    }
+    Some((q.numer().clone(), -(tz as i64)))
+}
+
+/// `D_v A_v` as an exact dyadic matrix and `D_v` (the least common denominator of `g_v`).
+fn scaled_euler_matrix(g: &[Q], dt: &Q) -> Option<(DyadicMat, BigInt)> {
+    let n = g.len();
+    let den = g.iter().fold(BigInt::one(), |acc, x| acc.lcm(x.denom()));
+    let dq = Q::from_integer(den.clone());
+    let mut parts = Vec::with_capacity(n * n);
+    for (i, gi) in g.iter().enumerate() {
+        for j in 0..n {
+            let mut f = Q::zero();
+            if j == 0 {
+                f -= gi;
+            }
+            if j == i + 1 {
+                f += q_int(1);
+            }
+            let mut a = dt * f;
+            if i == j {
+                a += q_int(1);
+            }
+            parts.push(dyadic_parts(&(a * &dq))?);
+        }
+    }
+    Some((DyadicMat::from_parts(n, parts), den))
+}
+
+/// `P - I > 0` exactly.
+pub(crate) fn above_identity(p: &Mat<f64>) -> bool {
+    let n = p.nrows();
+    let Some(pd) = DyadicMat::from_f64(p) else {
+        return false;
+    };
+    let Some(id) = DyadicMat::diag(&vec![1.0; n]) else {
+        return false;
+    };
+    pd.add_scaled(-1.0, &id)
+        .is_some_and(|m| m.is_positive_definite())
+}
+
+/// `r^2 P - A_v^T P A_v > 0` exactly at every vertex (`r`, `dt` and `P` as given, exact).
+pub(crate) fn contracts_on(p: &Mat<f64>, r: f64, dt: f64, vertices: &[Vertex]) -> bool {
+    let (Some(pd), Some(dtq)) = (DyadicMat::from_f64(p), Q::from_float(dt)) else {
+        return false;
+    };
+    if decode(r).is_none() || r <= 0.0 {
+        return false;
+    }
+    let Some(rr) = pd.scale(r).and_then(|m| m.scale(r)) else {
+        return false;
+    };
+    vertices.iter().all(|v| {
+        if v.exact.len() != pd.n {
+            return false;
+        }
+        let Some((h, den)) = scaled_euler_matrix(&v.exact, &dtq) else {
+            return false;
+        };
+        let d2 = &den * &den;
+        let lhs = DyadicMat {
+            n: rr.n,
+            m: rr.m.iter().map(|x| x * &d2).collect(),
+            e: rr.e,
+        };
+        let hph = h.transpose().mul(&pd.mul(&h));
+        lhs.add_scaled(-1.0, &hph)
+            .is_some_and(|m| m.is_positive_definite())
+    })
+}
+
+/// The smallest power-of-two multiple of `P` (from `2^-60` up) that is exactly above `I`,
+/// starting at the estimate `lambda_min(P)`; `None` when none is found in 120 doublings.
+pub(crate) fn scale_above_identity(p: &Mat<f64>, lambda_min: f64) -> Option<Mat<f64>> {
+    let mut e = if lambda_min.is_finite() && lambda_min > 0.0 {
+        (1.5 / lambda_min).log2().ceil() as i32
+    } else {
+        0
+    };
+    e = e.clamp(-900, 900);
+    for e in e..e + 120 {
+        let f = 2f64.powi(e);
+        let q = Mat::from_fn(p.nrows(), p.ncols(), |i, j| p[(i, j)] * f);
+        // exact scaling only (no overflow, no subnormal rounding): the inequality is homogeneous
+        let exact = (0..p.nrows()).all(|i| (0..p.ncols()).all(|j| q[(i, j)] / f == p[(i, j)]));
+        if exact && q.nrows() > 0 && above_identity(&q) {
+            return Some(q);
+        }
+    }
+    None
+}
+
+/// An `f64` `r >= sqrt(1 - 2 dt beta)` (a few ulps above the rounded square root).
+pub(crate) fn r_upper(dt: f64, beta: f64) -> f64 {
+    let r2 = 1.0 - 2.0 * dt * beta;
+    if r2.is_nan() || r2 <= 0.0 {
+        return f64::NAN;
+    }
+    let r = r2.sqrt();
+    r + 4.0 * f64::EPSILON * r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn vertex(g: &[f64]) -> Vertex {
+        Vertex {
+            exact: g.iter().map(|v| Q::from_float(*v).unwrap()).collect(),
+            approx: g.to_vec(),
+        }
+    }
+
+    /// n = 1: A_d = 1 - dt g, so with P = 2 the contraction is r > |1 - dt g|, exactly.
+    #[test]
+    fn scalar_contraction_is_decided_exactly() {
+        let p = Mat::from_fn(1, 1, |_, _| 2.0);
+        let v = [vertex(&[3.0])];
+        // |1 - 0.25 * 3| = 0.25
+        assert!(contracts_on(&p, 0.25 + 1e-12, 0.25, &v));
+        assert!(!contracts_on(&p, 0.25, 0.25, &v));
+        assert!(above_identity(&p));
+        assert!(!above_identity(&Mat::from_fn(1, 1, |_, _| 1.0)));
+        // a rational vertex g = 1/3: 1 - dt/3 with dt = 0.75 is exactly 0.75
+        let third = Vertex {
+            exact: vec![Q::new(BigInt::from(1), BigInt::from(3))],
+            approx: vec![1.0 / 3.0],
+        };
+        assert!(contracts_on(
+            &p,
+            0.75 + 1e-12,
+            0.75,
+            std::slice::from_ref(&third)
+        ));
+        assert!(!contracts_on(&p, 0.75, 0.75, &[third]));
+    }
+
+    #[test]
+    fn r_upper_is_above() {
+        let r = r_upper(1e-4, 0.5);
+        assert!(r * r >= 1.0 - 1e-4 && r < 1.0);
+        assert!(r_upper(1.0, 1.0).is_nan());
+    }
+}
