@@ -53,7 +53,13 @@ pub(crate) fn cmd_simulate(
         return Ok(code);
     }
     sc.config.tol = tol;
-    sc.config.record_every = if csv.is_some() { every } else { usize::MAX };
+    // without a CSV, rows are recorded only for the sliding-band measurement (at most ~200k)
+    let steps = (sc.config.t_final / sc.config.dt).max(1.0) as usize;
+    sc.config.record_every = if csv.is_some() {
+        every
+    } else {
+        (steps / 200_000).max(1)
+    };
     let r = match sc.run(&origin) {
         Ok(r) => r,
         Err(e) => return Ok(fail(&e)),
@@ -79,10 +85,25 @@ pub(crate) fn cmd_simulate(
         spec.name, origin, spec.p, sc.config.integrator, sc.config.dt, sc.config.t_final, r.metrics.samples
     )?;
     write!(w, "{}", render_metrics(&r.metrics))?;
+    writeln!(w, "{}", band_line(&sc, &r.trajectory))?;
     if let Some(path) = csv {
         writeln!(w, "wrote {} ({} rows)", path.display(), r.trajectory.len())?;
     }
     Ok(0)
+}
+
+/// `sliding band: measured X (bound Y)`: the largest `|sigmah|` over the last 10 % of the
+/// recorded rows against the discrete sliding band of docs/MATH.md section 12.
+fn band_line(sc: &Scenario, traj: &ftofc_sim::Trajectory) -> String {
+    let c = &sc.report.controller;
+    let measured = ftofc_sim::band::measured_band(traj, &c.a)
+        .map_or("n/a".to_string(), |b| format!("{b:.3e}"));
+    let bound = match ftofc_design_core::sliding_band_bound(sc.report.dt, c.k2, c.theta, c.phi) {
+        Some(b) => format!("bound {b:.3e}"),
+        None if c.phi > 0.0 => format!("boundary layer phi = {}", c.phi),
+        None => "no bound: dt k2 >= 2".to_string(),
+    };
+    format!("sliding band: measured {measured} ({bound})")
 }
 
 /// The `sweep` subcommand, printing to `w`; returns the exit code: 0 when every run stayed

@@ -181,6 +181,7 @@ const CHECKS: &[CheckFn] = &[
     gain_identity,
     gain_polynomials,
     euler_discretization,
+    sampled_controller,
 ];
 
 /// The certificate checks, in report order, after [`CHECKS`] (when certificates are searched).
@@ -318,6 +319,11 @@ fn euler_discretization(x: &Analysis<'_>) -> Option<Check> {
             disc.max_spectral_radius, disc.samples, x.spec.dt.value, disc.saturated_radius
         ),
     ))
+}
+
+/// `dt (rho_c + k2) < 2` over the exact `rho_c` range (docs/MATH.md section 12).
+fn sampled_controller(x: &Analysis<'_>) -> Option<Check> {
+    Some(crate::sampled_controller::sampled_controller_check(x.spec))
 }
 
 fn sigma_s(spec: &Spec) -> Option<f64> {

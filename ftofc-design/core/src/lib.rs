@@ -16,6 +16,7 @@
 //! - Errors: [`Error`], [`Result`] and the CLI exit codes in [`error`].
 //! - The certificate search options [`certificate::CertOptions`], [`certificate::CertSearch`].
 //! - [`dense_gains`]: the observer gains at a time `t`, in floating point.
+//! - [`sliding_band_bound`]: the discrete sliding band of the sampled switching law.
 //!
 //! # Cargo features
 //!
@@ -55,6 +56,7 @@ mod int;
 mod place;
 mod profile;
 mod routh;
+mod sampled_controller;
 
 pub use checks::Check;
 pub use design::{
@@ -62,6 +64,7 @@ pub use design::{
 };
 pub use error::{Error, Result};
 pub use gains::dense_gains;
+pub use sampled_controller::sliding_band_bound;
 pub use spec::{load_spec, parse_spec, Spec};
 
 /// The embedded example spec (`specs/example1.toml`), designed when the CLI runs without

@@ -20,6 +20,7 @@
 //! assert!(r.metrics.j_x > 0.0);
 //! ```
 
+pub mod band;
 pub mod baseline;
 mod closed_loop;
 mod disturbance;

@@ -366,11 +366,11 @@ pub fn sampled_certificate(
         out.dt_max = dt_max(&frame, &vx, dt, false, opts);
         out.solver = s;
         let hint = match out.dt_max {
-            Some(h) => format!("a certificate exists for dt <= {h:e} with these gains"),
-            None => "no step has a certificate with these gains".into(),
+            Some(h) => format!("a certificate exists for dt <= {h:.4e} with these gains (largest step found by bisection, exactly verified)"),
+            None => "no step has a certificate with these gains: the observer's polynomial or the gain schedule needs changing".into(),
         };
         out.detail = format!(
-            "no common P with A_d^T P A_d <= r^2 P, r < 1, on {} vertices ({} Bernstein pieces of [x_sat, 1], and L) at dt = {dt:e}: solver status {}; {hint}",
+            "no common P with A_d^T P A_d <= r^2 P, r < 1, on {} vertices ({} Bernstein pieces of [x_sat, 1], and L) at dt = {dt:e}: solver status {}\nhint: {hint}",
             out.vertices, out.pieces, out.solver.status
         );
     }
