@@ -6,12 +6,14 @@
 //! the inequality on the vertices implies it on their convex hull. Writing
 //! `r^2 = 1 - 2 dt beta` and `F = A - g c^T`,
 //! `r^2 P - A_d^T P A_d = dt (-(F^T P + P F + 2 beta P) - dt F^T P F)`: linear in `P` for fixed
-//! `beta` and vertex, and well scaled as `dt -> 0`. Search: Clarabel maximizes the margin `t` of
-//! `-(F_v^T P + P F_v + 2 beta P) - dt F_v^T P F_v >= t I` over `I <= P <= kappa I` (balanced
-//! coordinates, whitened by the Lyapunov solution of `A_o`), first at `beta = 0`, then a short
-//! bisection on `beta`; the best `P` is rounded to a dyadic grid and re-verified exactly
-//! ([`super::sampled_exact`]) for `r` rounded up. `dt_max` is bisected the same way (Clarabel
-//! feasibility at `beta = 0`) and exactly verified at its end point.
+//! `beta` and vertex, and well scaled as `dt -> 0`. Search: Lyapunov-equation candidates first
+//! (`A_o`'s solution and the trace-normalized average of the vertices' solutions, no SDP); when
+//! none verifies, Clarabel maximizes the margin `t` of
+//! `-(F_v^T P + P F_v) - dt F_v^T P F_v >= t I` over `I <= P <= kappa I` (balanced coordinates,
+//! whitened by the Lyapunov solution of `A_o`). The best `P` is rounded to a dyadic grid and
+//! re-verified exactly ([`super::sampled_exact`]) for `r` just above `sqrt(1 - 2 dt beta(P))`.
+//! `dt_max`: for each candidate `P`, the largest step it still certifies (a generalized
+//! eigenvalue per vertex), shrunk by 5 % and exactly verified there.
 
 use super::balance;
 use super::dense::{cholesky, identity, lower_inverse, matmul, min_eig, transpose, Mat};
@@ -26,10 +28,6 @@ use crate::eig::to_rows;
 
 /// Subinterval counts tried for the enclosure, coarse first.
 const PIECES: [usize; 2] = [4, 16];
-/// Clarabel bisection steps on `beta` (the decay rate behind `r`).
-const BETA_STEPS: usize = 4;
-/// Clarabel bisection steps on `dt` for `dt_max`.
-const DT_STEPS: usize = 6;
 
 /// The coordinates the SDP is posed in: balanced (`D = diag(2^k)`) and whitened by the
 /// Cholesky factor `L` of the Lyapunov solution for `A_o` (`F_w = L^T F_b L^{-T}`).
@@ -151,35 +149,54 @@ fn decay_of(frame: &Frame, pb: &Mat<f64>, dt: f64) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// Largest `beta` any certificate could have: `r >= max_v spectral radius of A_v`.
-fn decay_upper(frame: &Frame, dt: f64) -> f64 {
-    let mut best = f64::INFINITY;
+/// The Lyapunov-equation candidates `P_b` (balanced): for `A_o` (the saturated gains) and
+/// the average of the vertices' solutions, each normalized by its trace (a convex combination of
+/// Lyapunov solutions is often a common one). Cheap: no SDP.
+fn lyapunov_candidates(frame: &Frame) -> Vec<Mat<f64>> {
+    let n = frame.fb.first().map_or(0, |f| f.nrows());
+    let norm = |p: Mat<f64>| {
+        let tr: f64 = (0..n).map(|i| p[(i, i)]).sum();
+        Mat::from_fn(n, n, |i, j| p[(i, j)] / tr)
+    };
+    let mut out = Vec::new();
+    let mut avg = Mat::<f64>::zeros(n, n);
+    let mut all = true;
     for f in &frame.fb {
-        let rad = match f.eigenvalues() {
-            Ok(ev) => ev
-                .iter()
-                .map(|z| (1.0 + dt * z.re).hypot(dt * z.im))
-                .fold(0.0, f64::max),
-            Err(_) => f64::NAN,
-        };
-        best = best.min((1.0 - rad * rad) / (2.0 * dt));
+        match lyap_shifted(f, 0.0) {
+            Some((p, _)) => {
+                let p = norm(p);
+                avg = Mat::from_fn(n, n, |i, j| avg[(i, j)] + p[(i, j)]);
+            }
+            None => all = false,
+        }
     }
-    best
+    // L is the last vertex
+    if let Some((p, _)) = frame.fb.last().and_then(|f| lyap_shifted(f, 0.0)) {
+        out.push(norm(p));
+    }
+    if all && cholesky(&avg).is_some() {
+        out.push(avg);
+    }
+    out
 }
 
-/// Largest step at which every vertex's Euler matrix is Schur stable:
-/// `min_v min_lambda -2 Re(lambda) / |lambda|^2` (0 when a vertex is not Hurwitz).
-fn dt_upper(frame: &Frame) -> f64 {
+/// The largest step at which a fixed balanced `P_b` still certifies (floating point):
+/// `min_v 1 / lambda_max(K_v^{-1/2} F_v^T P F_v K_v^{-1/2})`, `K_v = -(F_v^T P + P F_v)`, the
+/// largest `dt` with `K_v - dt F_v^T P F_v > 0`; 0 when some `K_v` is not positive definite.
+fn dt_limit(frame: &Frame, pb: &Mat<f64>) -> f64 {
+    let n = pb.nrows();
     let mut best = f64::INFINITY;
     for f in &frame.fb {
-        match f.eigenvalues() {
-            Ok(ev) => {
-                for z in ev.iter() {
-                    let m2 = z.re * z.re + z.im * z.im;
-                    best = best.min(if z.re < 0.0 { -2.0 * z.re / m2 } else { 0.0 });
-                }
-            }
-            Err(_) => return 0.0,
+        let k = vertex_term(f, pb, 0.0, 0.0);
+        let Some(c) = cholesky(&k) else {
+            return 0.0;
+        };
+        let ci = lower_inverse(&c);
+        let ftpf = matmul(&matmul(&transpose(f), pb), f);
+        let g = matmul(&matmul(&ci, &ftpf), &transpose(&ci));
+        let lam = super::dense::max_eig(&Mat::from_fn(n, n, |i, j| g[(i, j)]));
+        if lam > 0.0 {
+            best = best.min(1.0 / lam);
         }
     }
     best
@@ -218,40 +235,33 @@ fn finish_at(
     None
 }
 
-/// Search and exact verification at one `dt` on one enclosure; `steps` Clarabel bisection
-/// steps on `beta`.
+/// Search and exact verification at one `dt` on one enclosure: the Lyapunov candidates
+/// first (best decay rate first), Clarabel (margin at `beta = 0`) when none verifies. Returns
+/// the certificate and the balanced `P_b` it came from.
 fn certify_at(
     frame: &Frame,
     vx: &[Vertex],
     dt: f64,
-    steps: usize,
     opts: &CertOptions,
-) -> Result<Verified, SolverOutcome> {
-    let (pb0, solver0) = sdp_at(frame, dt, 0.0, opts);
-    let Some(pb0) = pb0 else {
-        return Err(solver0);
-    };
-    let mut best = (decay_of(frame, &pb0, dt), pb0, solver0);
-    let (mut lo, mut hi) = (best.0.max(0.0), decay_upper(frame, dt));
-    for _ in 0..steps {
-        if !(hi.is_finite() && hi > lo) {
-            break;
-        }
-        let mid = 0.5 * (lo + hi);
-        match sdp_at(frame, dt, mid, opts) {
-            (Some(pb), s) => {
-                let b = decay_of(frame, &pb, dt);
-                lo = mid.max(b);
-                if b > best.0 {
-                    best = (b, pb, s);
-                }
-            }
-            _ => hi = mid,
+) -> Result<(Verified, Mat<f64>), SolverOutcome> {
+    let mut cands: Vec<(f64, Mat<f64>)> = lyapunov_candidates(frame)
+        .into_iter()
+        .map(|pb| (decay_of(frame, &pb, dt), pb))
+        .filter(|(b, _)| *b > 0.0)
+        .collect();
+    cands.sort_by(|x, y| y.0.total_cmp(&x.0));
+    for (beta, pb) in &cands {
+        if let Some((p, r)) = finish_at(frame, pb, *beta, dt, vx) {
+            let solver = sdp::not_run(Some("Lyapunov-equation candidate verified"));
+            return Ok((Verified { p, r, solver }, pb.clone()));
         }
     }
-    let (beta, pb, solver) = best;
-    match finish_at(frame, &pb, beta, dt, vx) {
-        Some((p, r)) => Ok(Verified { p, r, solver }),
+    let (pb, solver) = sdp_at(frame, dt, 0.0, opts);
+    let Some(pb) = pb else {
+        return Err(solver);
+    };
+    match finish_at(frame, &pb, decay_of(frame, &pb, dt), dt, vx) {
+        Some((p, r)) => Ok((Verified { p, r, solver }, pb)),
         None => Err(SolverOutcome {
             status: format!("{} (its answer not verified)", solver.status),
             iterations: solver.iterations,
@@ -259,47 +269,30 @@ fn certify_at(
     }
 }
 
-/// The largest `dt'` with a verified certificate: Clarabel feasibility bisection between a
-/// certified step (or 0) and [`dt_upper`], exactly verified at its end point (stepping back
-/// towards the certified step when that fails).
-fn dt_max(
-    frame: &Frame,
-    vx: &[Vertex],
-    dt: f64,
-    certified: bool,
-    opts: &CertOptions,
-) -> Option<f64> {
-    let top = dt_upper(frame);
-    let (mut lo, mut hi) = if certified {
-        (dt, top)
-    } else {
-        (0.0, top.min(dt))
-    };
-    if !(hi.is_finite() && hi > lo) {
-        return certified.then_some(dt);
-    }
-    let feasible = |h: f64| {
-        sdp_at(frame, h, 0.0, opts)
-            .0
-            .is_some_and(|pb| decay_of(frame, &pb, h) > 0.0)
-    };
-    for _ in 0..DT_STEPS {
-        let mid = 0.5 * (lo + hi);
-        if feasible(mid) {
-            lo = mid;
-        } else {
-            hi = mid;
+/// The largest step with a verified certificate among the candidates' [`dt_limit`]s (the
+/// verified `P_b` and the Lyapunov candidates), shrunk by 5 % and exactly verified there
+/// (stepping back to 80 % and 50 % when that fails); at least `dt` when `dt` is certified.
+fn dt_max(frame: &Frame, vx: &[Vertex], dt: f64, certified: Option<&Mat<f64>>) -> Option<f64> {
+    let mut cands = lyapunov_candidates(frame);
+    cands.extend(certified.cloned());
+    let mut best: Option<(f64, Mat<f64>)> = None;
+    for pb in cands {
+        let h = dt_limit(frame, &pb);
+        if h.is_finite() && h > 0.0 && best.as_ref().is_none_or(|b| h > b.0) {
+            best = Some((h, pb));
         }
     }
-    let base = if certified { dt } else { 0.0 };
-    let mut cand = lo;
-    for _ in 0..3 {
-        if cand > base && certify_at(frame, vx, cand, 0, opts).is_ok() {
-            return Some(cand);
+    let base = certified.map_or(0.0, |_| dt);
+    if let Some((h, pb)) = best {
+        for f in [0.95, 0.8, 0.5] {
+            let cand = h * f;
+            if cand > base && finish_at(frame, &pb, decay_of(frame, &pb, cand), cand, vx).is_some()
+            {
+                return Some(cand);
+            }
         }
-        cand = base + 0.5 * (cand - base);
     }
-    certified.then_some(dt)
+    certified.map(|_| dt)
 }
 
 /// Searches and exactly verifies the sampled observer certificate for the gain polynomials
@@ -344,9 +337,9 @@ pub fn sampled_certificate(
         let frame = Frame::new(l, &vx);
         out.pieces = pieces;
         out.vertices = vx.len();
-        match certify_at(&frame, &vx, dt, BETA_STEPS, opts) {
-            Ok(v) => {
-                out.dt_max = dt_max(&frame, &vx, dt, true, opts);
+        match certify_at(&frame, &vx, dt, opts) {
+            Ok((v, pb)) => {
+                out.dt_max = dt_max(&frame, &vx, dt, Some(&pb));
                 out.detail = format!(
                     "P >= I with A_d^T P A_d <= r^2 P, r = {:.10} (exact check), on {} vertices ({pieces} Bernstein pieces of [x_sat, 1], and L), dt = {dt:e}; dt_max >= {:e}",
                     v.r,
@@ -363,7 +356,7 @@ pub fn sampled_certificate(
         }
     }
     if let Some((frame, vx, s)) = last {
-        out.dt_max = dt_max(&frame, &vx, dt, false, opts);
+        out.dt_max = dt_max(&frame, &vx, dt, None);
         out.solver = s;
         let hint = match out.dt_max {
             Some(h) => format!("a certificate exists for dt <= {h:.4e} with these gains (largest step found by bisection, exactly verified)"),
@@ -409,7 +402,7 @@ pub fn verify_sampled(
 }
 
 const METHOD: &str = "Bernstein enclosure of the gain polynomials on [x_lo, 1] (x_lo a dyadic \
-rational below x_sat = 2/(1+e)) and L; Clarabel SDP (PSD cone) in balanced coordinates whitened \
-by the Lyapunov solution of A_o, maximizing the margin of -(F^T P + P F + 2 beta P) - dt F^T P F \
-at every vertex, beta by bisection; P rounded to a dyadic grid, mapped back exactly, \
+rational below x_sat = 2/(1+e)) and L; Lyapunov-equation candidates (A_o, average over the \
+vertices), else Clarabel SDP (PSD cone) in balanced coordinates whitened by the Lyapunov \
+solution of A_o, maximizing the margin of -(F^T P + P F) - dt F^T P F at every vertex; P rounded to a dyadic grid, mapped back exactly, \
 r^2 P - A_d^T P A_d > 0 and P - I > 0 re-verified by exact LDL^T (Bareiss) at every vertex";
