@@ -18,7 +18,7 @@
 use super::balance;
 use super::dense::{cholesky, identity, lower_inverse, matmul, min_eig, transpose, Mat};
 use super::observer::observer_companion;
-use super::sampled_exact::{contracts_on, r_upper, scale_above_identity};
+use super::sampled_exact::{contracts_on, r_upper, scale_above_identity, scaled_vertices};
 use super::sampled_hull::{gain_vertices, Vertex};
 use super::sdp::{self, Block, LmiProblem};
 use super::search::lyap_shifted;
@@ -221,12 +221,13 @@ fn finish_at(
     if beta.is_nan() || beta <= 0.0 {
         return None;
     }
+    let scaled = scaled_vertices(vx, dt)?;
     for bits in [26, 40, 53] {
         // the matrix verified is exactly the one reported (no exactness of the map needed)
         let q = balance::unmap(&round_grid(pb, bits), &frame.k);
         for f in [1.0 - 1e-6, 0.9, 0.5, 0.1] {
             let r = r_upper(dt, beta * f);
-            if r.is_finite() && r < 1.0 && contracts_on(&q, r, dt, vx) {
+            if r.is_finite() && r < 1.0 && contracts_on(&q, r, &scaled) {
                 let p = scale_above_identity(&q, min_eig(&q))?;
                 return Some((p, r));
             }
@@ -398,7 +399,8 @@ pub fn verify_sampled(
     let Some(vx) = gain_vertices(coeffs, l, pieces) else {
         return false;
     };
-    super::sampled_exact::above_identity(&pm) && contracts_on(&pm, r, dt, &vx)
+    super::sampled_exact::above_identity(&pm)
+        && scaled_vertices(&vx, dt).is_some_and(|s| contracts_on(&pm, r, &s))
 }
 
 const METHOD: &str = "Bernstein enclosure of the gain polynomials on [x_lo, 1] (x_lo a dyadic \

@@ -7,45 +7,58 @@
 
 use super::dyadic::{decode, DyadicMat};
 use super::sampled_hull::Vertex;
-use crate::rational::{q_int, Q};
+use crate::rational::Q;
 use faer::Mat;
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_traits::{One, Zero};
 
-/// `q = m 2^e` exactly when the denominator of `q` is a power of two.
-fn dyadic_parts(q: &Q) -> Option<(BigInt, i64)> {
-    let d = q.denom();
-    let tz = d.trailing_zeros().unwrap_or(0);
-    if (d >> tz as usize) != BigInt::one() {
-        return None;
-    }
-    Some((q.numer().clone(), -(tz as i64)))
+/// One vertex scaled for the exact check: `H_v = D_v A_v` (dyadic) and `D_v^2`.
+pub(crate) struct ScaledVertex {
+    h: DyadicMat,
+    d2: BigInt,
 }
 
-/// `D_v A_v` as an exact dyadic matrix and `D_v` (the least common denominator of `g_v`).
-fn scaled_euler_matrix(g: &[Q], dt: &Q) -> Option<(DyadicMat, BigInt)> {
+/// `D_v A_v` as an exact dyadic matrix and `D_v` (the least common denominator of `g_v`),
+/// in integer arithmetic only: with `dt = m 2^e` and `D_v g_i = N_i` (integers), the entries
+/// are `D_v` on the diagonal, `m D_v 2^e` above it and `-m N_i 2^e` in the first column.
+fn scaled_euler_matrix(g: &[Q], dt: f64) -> Option<ScaledVertex> {
     let n = g.len();
+    let (m, e) = decode(dt)?;
     let den = g.iter().fold(BigInt::one(), |acc, x| acc.lcm(x.denom()));
-    let dq = Q::from_integer(den.clone());
+    let m = BigInt::from(m);
+    // common exponent min(e, 0): an integer x is x 2^{-e0} 2^{e0}
+    let e0 = e.min(0);
+    let up = |x: &BigInt, ex: i64| -> BigInt { x << ((ex - e0) as usize) };
     let mut parts = Vec::with_capacity(n * n);
     for (i, gi) in g.iter().enumerate() {
+        let ni = gi.numer() * (&den / gi.denom());
         for j in 0..n {
-            let mut f = Q::zero();
-            if j == 0 {
-                f -= gi;
+            let mut v = BigInt::zero();
+            if i == j {
+                v += up(&den, 0);
             }
             if j == i + 1 {
-                f += q_int(1);
+                v += up(&(&m * &den), e);
             }
-            let mut a = dt * f;
-            if i == j {
-                a += q_int(1);
+            if j == 0 {
+                v -= up(&(&m * &ni), e);
             }
-            parts.push(dyadic_parts(&(a * &dq))?);
+            parts.push((v, e0));
         }
     }
-    Some((DyadicMat::from_parts(n, parts), den))
+    Some(ScaledVertex {
+        h: DyadicMat::from_parts(n, parts),
+        d2: &den * &den,
+    })
+}
+
+/// The vertices scaled for [`contracts_on`] at step `dt` (computed once per step).
+pub(crate) fn scaled_vertices(vertices: &[Vertex], dt: f64) -> Option<Vec<ScaledVertex>> {
+    vertices
+        .iter()
+        .map(|v| scaled_euler_matrix(&v.exact, dt))
+        .collect()
 }
 
 /// `P - I > 0` exactly.
@@ -61,9 +74,10 @@ pub(crate) fn above_identity(p: &Mat<f64>) -> bool {
         .is_some_and(|m| m.is_positive_definite())
 }
 
-/// `r^2 P - A_v^T P A_v > 0` exactly at every vertex (`r`, `dt` and `P` as given, exact).
-pub(crate) fn contracts_on(p: &Mat<f64>, r: f64, dt: f64, vertices: &[Vertex]) -> bool {
-    let (Some(pd), Some(dtq)) = (DyadicMat::from_f64(p), Q::from_float(dt)) else {
+/// `r^2 P - A_v^T P A_v > 0` exactly at every vertex (`r`, `dt` and `P` as given, exact;
+/// `scaled` from [`scaled_vertices`] at that `dt`).
+pub(crate) fn contracts_on(p: &Mat<f64>, r: f64, scaled: &[ScaledVertex]) -> bool {
+    let Some(pd) = DyadicMat::from_f64(p) else {
         return false;
     };
     if decode(r).is_none() || r <= 0.0 {
@@ -72,20 +86,16 @@ pub(crate) fn contracts_on(p: &Mat<f64>, r: f64, dt: f64, vertices: &[Vertex]) -
     let Some(rr) = pd.scale(r).and_then(|m| m.scale(r)) else {
         return false;
     };
-    vertices.iter().all(|v| {
-        if v.exact.len() != pd.n {
+    scaled.iter().all(|v| {
+        if v.h.n != pd.n {
             return false;
         }
-        let Some((h, den)) = scaled_euler_matrix(&v.exact, &dtq) else {
-            return false;
-        };
-        let d2 = &den * &den;
         let lhs = DyadicMat {
             n: rr.n,
-            m: rr.m.iter().map(|x| x * &d2).collect(),
+            m: rr.m.iter().map(|x| x * &v.d2).collect(),
             e: rr.e,
         };
-        let hph = h.transpose().mul(&pd.mul(&h));
+        let hph = v.h.transpose().mul(&pd.mul(&v.h));
         lhs.add_scaled(-1.0, &hph)
             .is_some_and(|m| m.is_positive_definite())
     })
@@ -137,10 +147,10 @@ mod tests {
     #[test]
     fn scalar_contraction_is_decided_exactly() {
         let p = Mat::from_fn(1, 1, |_, _| 2.0);
-        let v = [vertex(&[3.0])];
+        let v = scaled_vertices(&[vertex(&[3.0])], 0.25).unwrap();
         // |1 - 0.25 * 3| = 0.25
-        assert!(contracts_on(&p, 0.25 + 1e-12, 0.25, &v));
-        assert!(!contracts_on(&p, 0.25, 0.25, &v));
+        assert!(contracts_on(&p, 0.25 + 1e-12, &v));
+        assert!(!contracts_on(&p, 0.25, &v));
         assert!(above_identity(&p));
         assert!(!above_identity(&Mat::from_fn(1, 1, |_, _| 1.0)));
         // a rational vertex g = 1/3: 1 - dt/3 with dt = 0.75 is exactly 0.75
@@ -148,13 +158,9 @@ mod tests {
             exact: vec![Q::new(BigInt::from(1), BigInt::from(3))],
             approx: vec![1.0 / 3.0],
         };
-        assert!(contracts_on(
-            &p,
-            0.75 + 1e-12,
-            0.75,
-            std::slice::from_ref(&third)
-        ));
-        assert!(!contracts_on(&p, 0.75, 0.75, &[third]));
+        let third = scaled_vertices(&[third], 0.75).unwrap();
+        assert!(contracts_on(&p, 0.75 + 1e-12, &third));
+        assert!(!contracts_on(&p, 0.75, &third));
     }
 
     #[test]
