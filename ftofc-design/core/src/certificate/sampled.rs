@@ -149,33 +149,40 @@ fn decay_of(frame: &Frame, pb: &Mat<f64>, dt: f64) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// The Lyapunov-equation candidates `P_b` (balanced): for `A_o` (the saturated gains) and
-/// the average of the vertices' solutions, each normalized by its trace (a convex combination of
-/// Lyapunov solutions is often a common one). Cheap: no SDP.
+/// The Lyapunov-equation candidates `P_b` (balanced): for `A_o` (the saturated gains) and the
+/// average of the vertices' solutions, each normalized by its trace (a convex combination of
+/// Lyapunov solutions is often a common one), unshifted and shifted by half the decay rate of
+/// `A_o` (more robust to the gain variation). Cheap: no SDP.
 fn lyapunov_candidates(frame: &Frame) -> Vec<Mat<f64>> {
     let n = frame.fb.first().map_or(0, |f| f.nrows());
     let norm = |p: Mat<f64>| {
         let tr: f64 = (0..n).map(|i| p[(i, i)]).sum();
         Mat::from_fn(n, n, |i, j| p[(i, j)] / tr)
     };
+    let decay = frame.fb.last().map_or(0.0, |f| match f.eigenvalues() {
+        Ok(ev) => -ev.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max),
+        Err(_) => 0.0,
+    });
     let mut out = Vec::new();
-    let mut avg = Mat::<f64>::zeros(n, n);
-    let mut all = true;
-    for f in &frame.fb {
-        match lyap_shifted(f, 0.0) {
-            Some((p, _)) => {
-                let p = norm(p);
-                avg = Mat::from_fn(n, n, |i, j| avg[(i, j)] + p[(i, j)]);
-            }
-            None => all = false,
+    for h in [0.0, 0.5 * decay.max(0.0)] {
+        // L is the last vertex
+        if let Some((p, _)) = frame.fb.last().and_then(|f| lyap_shifted(f, h)) {
+            out.push(norm(p));
         }
-    }
-    // L is the last vertex
-    if let Some((p, _)) = frame.fb.last().and_then(|f| lyap_shifted(f, 0.0)) {
-        out.push(norm(p));
-    }
-    if all && cholesky(&avg).is_some() {
-        out.push(avg);
+        let mut avg = Mat::<f64>::zeros(n, n);
+        let mut all = true;
+        for f in &frame.fb {
+            match lyap_shifted(f, h) {
+                Some((p, _)) => {
+                    let p = norm(p);
+                    avg = Mat::from_fn(n, n, |i, j| avg[(i, j)] + p[(i, j)]);
+                }
+                None => all = false,
+            }
+        }
+        if all && cholesky(&avg).is_some() {
+            out.push(avg);
+        }
     }
     out
 }
