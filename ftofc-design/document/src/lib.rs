@@ -33,7 +33,8 @@ mod fields;
 mod report;
 
 pub use certificates::{
-    CertificatesReport, ControllerCertificate, ObserverCertificate, SolverOutcome, ThetaBound,
+    CertificatesReport, ControllerCertificate, ObserverCertificate, SampledCertificate,
+    SolverOutcome, ThetaBound,
 };
 #[cfg(feature = "json")]
 pub use digest::{canonical, digest, DIGEST_KEY};

@@ -1,0 +1,417 @@
+//! The sampled observer certificate (docs/MATH.md section 12): one `P >= I` and `r < 1` with
+//! `A_d^T P A_d <= r^2 P` for every `A_d = I + dt (A - g c^T)`, `g` in a polytope that provably
+//! contains the gain schedule ([`super::sampled_hull`]).
+//!
+//! For a fixed `P`, `g -> ||P^{1/2} A_d(g) P^{-1/2}||` is convex (a norm of an affine map), so
+//! the inequality on the vertices implies it on their convex hull. Writing
+//! `r^2 = 1 - 2 dt beta` and `F = A - g c^T`,
+//! `r^2 P - A_d^T P A_d = dt (-(F^T P + P F + 2 beta P) - dt F^T P F)`: linear in `P` for fixed
+//! `beta` and vertex, and well scaled as `dt -> 0`. Search: Lyapunov-equation candidates first
+//! (`A_o`'s solution and the trace-normalized average of the vertices' solutions, no SDP); when
+//! none verifies, Clarabel maximizes the margin `t` of
+//! `-(F_v^T P + P F_v) - dt F_v^T P F_v >= t I` over `I <= P <= kappa I` (balanced coordinates,
+//! whitened by the Lyapunov solution of `A_o`). The best `P` is rounded to a dyadic grid and
+//! re-verified exactly ([`super::sampled_exact`]) for `r` just above `sqrt(1 - 2 dt beta(P))`.
+//! `dt_max`: for each candidate `P`, the largest step it still certifies (a generalized
+//! eigenvalue per vertex), shrunk by 5 % and exactly verified there.
+
+use super::balance;
+use super::dense::{cholesky, identity, lower_inverse, matmul, min_eig, transpose, Mat};
+use super::observer::observer_companion;
+use super::sampled_exact::{contracts_on, r_upper, scale_above_identity, scaled_vertices};
+use super::sampled_hull::{gain_vertices, Vertex};
+use super::sdp::{self, Block, LmiProblem};
+use super::search::lyap_shifted;
+use super::types::{CertOptions, SampledCertificate, SolverOutcome};
+use super::verify::round_grid;
+use crate::eig::to_rows;
+
+/// Subinterval counts tried for the enclosure, coarse first.
+const PIECES: [usize; 2] = [4, 16];
+
+/// The coordinates the SDP is posed in: balanced (`D = diag(2^k)`) and whitened by the
+/// Cholesky factor `L` of the Lyapunov solution for `A_o` (`F_w = L^T F_b L^{-T}`).
+struct Frame {
+    k: Vec<i32>,
+    chol: Option<Mat<f64>>,
+    /// The balanced and whitened vertex matrices `F_w`.
+    fw: Vec<Mat<f64>>,
+    /// The balanced vertex matrices `F_b`.
+    fb: Vec<Mat<f64>>,
+}
+
+impl Frame {
+    fn new(l: &[f64], vertices: &[Vertex]) -> Self {
+        let ao = observer_companion(l);
+        let k = balance::balance(&ao);
+        let chol = lyap_shifted(&balance::apply(&ao, &k), 0.0).map(|(_, c)| c);
+        let fb: Vec<Mat<f64>> = vertices
+            .iter()
+            .map(|v| balance::apply(&observer_companion(&v.approx), &k))
+            .collect();
+        let fw = fb
+            .iter()
+            .map(|f| match &chol {
+                Some(c) => matmul(&matmul(&transpose(c), f), &transpose(&lower_inverse(c))),
+                None => f.clone(),
+            })
+            .collect();
+        Self { k, chol, fw, fb }
+    }
+
+    /// `P_b = L P_w L^T`.
+    fn balanced(&self, pw: &Mat<f64>) -> Mat<f64> {
+        match &self.chol {
+            Some(c) => matmul(&matmul(c, pw), &transpose(c)),
+            None => pw.clone(),
+        }
+    }
+}
+
+/// `-(F^T E + E F + 2 beta E) - dt F^T E F`.
+fn vertex_term(f: &Mat<f64>, e: &Mat<f64>, beta: f64, dt: f64) -> Mat<f64> {
+    let ft = transpose(f);
+    let fte = matmul(&ft, e);
+    let ef = matmul(e, f);
+    let ftef = matmul(&fte, f);
+    Mat::from_fn(f.nrows(), f.ncols(), |i, j| {
+        -(fte[(i, j)] + ef[(i, j)] + 2.0 * beta * e[(i, j)]) - dt * ftef[(i, j)]
+    })
+}
+
+/// Clarabel: maximize `t` with `I <= P_w <= kappa I` and every vertex block `>= t I`; the
+/// answer as `P_b` (balanced coordinates).
+fn sdp_at(
+    frame: &Frame,
+    dt: f64,
+    beta: f64,
+    opts: &CertOptions,
+) -> (Option<Mat<f64>>, SolverOutcome) {
+    let n = frame.fw.first().map_or(0, |f| f.nrows());
+    let ns = sdp::sym_count(n);
+    let basis: Vec<(usize, Mat<f64>)> = (0..n)
+        .flat_map(|j| (0..=j).map(move |i| (i, j)))
+        .map(|(i, j)| (sdp::sym_index(i, j), sdp::sym_basis(i, j, n)))
+        .collect();
+    let mut blocks = vec![
+        Block {
+            dim: n,
+            f0: identity(n, -1.0),
+            terms: basis.clone(),
+        },
+        Block {
+            dim: n,
+            f0: identity(n, opts.p_bound),
+            terms: basis
+                .iter()
+                .map(|(v, e)| (*v, Mat::from_fn(n, n, |i, j| -e[(i, j)])))
+                .collect(),
+        },
+    ];
+    for f in &frame.fw {
+        let mut terms: Vec<(usize, Mat<f64>)> = basis
+            .iter()
+            .map(|(v, e)| (*v, vertex_term(f, e, beta, dt)))
+            .collect();
+        terms.push((ns, identity(n, -1.0)));
+        blocks.push(Block {
+            dim: n,
+            f0: Mat::zeros(n, n),
+            terms,
+        });
+    }
+    let mut c = vec![0.0; ns + 1];
+    c[ns] = -1.0;
+    let r = sdp::solve(&LmiProblem {
+        nvar: ns + 1,
+        c,
+        blocks,
+        scalars: vec![(-opts.margin_min, vec![(ns, 1.0)])],
+    });
+    let outcome = r.outcome();
+    let pb = r.answer().map(|x| frame.balanced(&sdp::sym_value(x, n)));
+    (pb, outcome)
+}
+
+/// The decay rate `beta(P) = min_v lambda_min(P^{-1/2} M_v P^{-1/2}) / 2` of a balanced `P_b`
+/// at `dt` (`M_v` the vertex block at `beta = 0`): `r^2 = 1 - 2 dt beta` is the smallest
+/// contraction factor `P` certifies (floating point; the exact check decides).
+fn decay_of(frame: &Frame, pb: &Mat<f64>, dt: f64) -> f64 {
+    let Some(c) = cholesky(pb) else {
+        return f64::NAN;
+    };
+    let ci = lower_inverse(&c);
+    let cit = transpose(&ci);
+    frame
+        .fb
+        .iter()
+        .map(|f| 0.5 * min_eig(&matmul(&matmul(&ci, &vertex_term(f, pb, 0.0, dt)), &cit)))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The Lyapunov-equation candidates `P_b` (balanced): for `A_o` (the saturated gains) and the
+/// average of the vertices' solutions, each normalized by its trace (a convex combination of
+/// Lyapunov solutions is often a common one), unshifted and shifted by half the decay rate of
+/// `A_o` (more robust to the gain variation). Cheap: no SDP.
+fn lyapunov_candidates(frame: &Frame) -> Vec<Mat<f64>> {
+    let n = frame.fb.first().map_or(0, |f| f.nrows());
+    let norm = |p: Mat<f64>| {
+        let tr: f64 = (0..n).map(|i| p[(i, i)]).sum();
+        Mat::from_fn(n, n, |i, j| p[(i, j)] / tr)
+    };
+    let decay = frame.fb.last().map_or(0.0, |f| match f.eigenvalues() {
+        Ok(ev) => -ev.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max),
+        Err(_) => 0.0,
+    });
+    let mut out = Vec::new();
+    for h in [0.0, 0.5 * decay.max(0.0)] {
+        // L is the last vertex
+        if let Some((p, _)) = frame.fb.last().and_then(|f| lyap_shifted(f, h)) {
+            out.push(norm(p));
+        }
+        let mut avg = Mat::<f64>::zeros(n, n);
+        let mut all = true;
+        for f in &frame.fb {
+            match lyap_shifted(f, h) {
+                Some((p, _)) => {
+                    let p = norm(p);
+                    avg = Mat::from_fn(n, n, |i, j| avg[(i, j)] + p[(i, j)]);
+                }
+                None => all = false,
+            }
+        }
+        if all && cholesky(&avg).is_some() {
+            out.push(avg);
+        }
+    }
+    out
+}
+
+/// The largest step at which a fixed balanced `P_b` still certifies (floating point):
+/// `min_v 1 / lambda_max(K_v^{-1/2} F_v^T P F_v K_v^{-1/2})`, `K_v = -(F_v^T P + P F_v)`, the
+/// largest `dt` with `K_v - dt F_v^T P F_v > 0`; 0 when some `K_v` is not positive definite.
+fn dt_limit(frame: &Frame, pb: &Mat<f64>) -> f64 {
+    let n = pb.nrows();
+    let mut best = f64::INFINITY;
+    for f in &frame.fb {
+        let k = vertex_term(f, pb, 0.0, 0.0);
+        let Some(c) = cholesky(&k) else {
+            return 0.0;
+        };
+        let ci = lower_inverse(&c);
+        let ftpf = matmul(&matmul(&transpose(f), pb), f);
+        let g = matmul(&matmul(&ci, &ftpf), &transpose(&ci));
+        let lam = super::dense::max_eig(&Mat::from_fn(n, n, |i, j| g[(i, j)]));
+        if lam > 0.0 {
+            best = best.min(1.0 / lam);
+        }
+    }
+    best
+}
+
+/// A verified certificate at one `dt`.
+struct Verified {
+    p: Mat<f64>,
+    r: f64,
+    solver: SolverOutcome,
+}
+
+/// Rounds a balanced `P_b`, maps it back exactly, and tries to verify it exactly for `r`
+/// from a few rates just below `beta`.
+fn finish_at(
+    frame: &Frame,
+    pb: &Mat<f64>,
+    beta: f64,
+    dt: f64,
+    vx: &[Vertex],
+) -> Option<(Mat<f64>, f64)> {
+    if beta.is_nan() || beta <= 0.0 {
+        return None;
+    }
+    let scaled = scaled_vertices(vx, dt)?;
+    for bits in [26, 40, 53] {
+        // the matrix verified is exactly the one reported (no exactness of the map needed)
+        let q = balance::unmap(&round_grid(pb, bits), &frame.k);
+        for f in [1.0 - 1e-6, 0.9, 0.5, 0.1] {
+            let r = r_upper(dt, beta * f);
+            if r.is_finite() && r < 1.0 && contracts_on(&q, r, &scaled) {
+                let p = scale_above_identity(&q, min_eig(&q))?;
+                return Some((p, r));
+            }
+        }
+    }
+    None
+}
+
+/// Search and exact verification at one `dt` on one enclosure: the Lyapunov candidates
+/// first (best decay rate first), Clarabel (margin at `beta = 0`) when none verifies. Returns
+/// the certificate and the balanced `P_b` it came from.
+fn certify_at(
+    frame: &Frame,
+    vx: &[Vertex],
+    dt: f64,
+    opts: &CertOptions,
+) -> Result<(Verified, Mat<f64>), SolverOutcome> {
+    let mut cands: Vec<(f64, Mat<f64>)> = lyapunov_candidates(frame)
+        .into_iter()
+        .map(|pb| (decay_of(frame, &pb, dt), pb))
+        .filter(|(b, _)| *b > 0.0)
+        .collect();
+    cands.sort_by(|x, y| y.0.total_cmp(&x.0));
+    for (beta, pb) in &cands {
+        if let Some((p, r)) = finish_at(frame, pb, *beta, dt, vx) {
+            let solver = sdp::not_run(Some("Lyapunov-equation candidate verified"));
+            return Ok((Verified { p, r, solver }, pb.clone()));
+        }
+    }
+    let (pb, solver) = sdp_at(frame, dt, 0.0, opts);
+    let Some(pb) = pb else {
+        return Err(solver);
+    };
+    match finish_at(frame, &pb, decay_of(frame, &pb, dt), dt, vx) {
+        Some((p, r)) => Ok((Verified { p, r, solver }, pb)),
+        None => Err(SolverOutcome {
+            status: format!("{} (its answer not verified)", solver.status),
+            iterations: solver.iterations,
+        }),
+    }
+}
+
+/// The largest step with a verified certificate among the candidates' [`dt_limit`]s (the
+/// verified `P_b` and the Lyapunov candidates), shrunk by 5 % and exactly verified there
+/// (stepping back to 80 % and 50 % when that fails); at least `dt` when `dt` is certified.
+fn dt_max(frame: &Frame, vx: &[Vertex], dt: f64, certified: Option<&Mat<f64>>) -> Option<f64> {
+    let mut cands = lyapunov_candidates(frame);
+    cands.extend(certified.cloned());
+    let mut best: Option<(f64, Mat<f64>)> = None;
+    for pb in cands {
+        let h = dt_limit(frame, &pb);
+        if h.is_finite() && h > 0.0 && best.as_ref().is_none_or(|b| h > b.0) {
+            best = Some((h, pb));
+        }
+    }
+    let base = certified.map_or(0.0, |_| dt);
+    if let Some((h, pb)) = best {
+        for f in [0.95, 0.8, 0.5] {
+            let cand = h * f;
+            if cand > base && finish_at(frame, &pb, decay_of(frame, &pb, cand), cand, vx).is_some()
+            {
+                return Some(cand);
+            }
+        }
+    }
+    certified.map(|_| dt)
+}
+
+/// Searches and exactly verifies the sampled observer certificate for the gain polynomials
+/// `coeffs` (ascending in `x = 1/mu_1`, as in the document), the saturated gains `L` and the
+/// step `dt`, and bisects for `dt_max`. A function of `dt`, so callers can run it at several
+/// steps.
+///
+/// ```
+/// use ftofc_design_core::certificate::{sampled_certificate, CertOptions};
+/// // Example 1 (p = 2, T_o = 5, L = (9, 26, 24)) at dt = 1e-3
+/// let coeffs = vec![
+///     vec![10.8, -0.9],
+///     vec![37.88, -6.66, 0.36],
+///     vec![43.056, -12.024, 1.368, -0.06],
+/// ];
+/// let c = sampled_certificate(&coeffs, &[9.0, 26.0, 24.0], 1e-3, &CertOptions::default());
+/// assert!(c.verified && c.r.unwrap() < 1.0);
+/// assert!(c.dt_max.unwrap() >= 1e-3);
+/// ```
+pub fn sampled_certificate(
+    coeffs: &[Vec<f64>],
+    l: &[f64],
+    dt: f64,
+    opts: &CertOptions,
+) -> SampledCertificate {
+    let mut out = SampledCertificate {
+        dt,
+        method: METHOD.into(),
+        solver: sdp::not_run(None),
+        ..SampledCertificate::default()
+    };
+    if !(dt.is_finite() && dt > 0.0) || l.is_empty() {
+        out.detail = "dt must be finite and > 0, observer.L non-empty".into();
+        return out;
+    }
+    let mut last = None;
+    for pieces in PIECES {
+        let Some(vx) = gain_vertices(coeffs, l, pieces) else {
+            out.detail = "gain polynomials or L not finite".into();
+            return out;
+        };
+        let frame = Frame::new(l, &vx);
+        out.pieces = pieces;
+        out.vertices = vx.len();
+        match certify_at(&frame, &vx, dt, opts) {
+            Ok((v, pb)) => {
+                out.dt_max = dt_max(&frame, &vx, dt, Some(&pb));
+                out.detail = format!(
+                    "P >= I with A_d^T P A_d <= r^2 P, r = {:.10} (exact check), on {} vertices ({pieces} Bernstein pieces of [x_sat, 1], and L), dt = {dt:e}; dt_max >= {:e}",
+                    v.r,
+                    vx.len(),
+                    out.dt_max.unwrap_or(dt)
+                );
+                out.p = Some(to_rows(v.p.as_ref()));
+                out.r = Some(v.r);
+                out.verified = true;
+                out.solver = v.solver;
+                return out;
+            }
+            Err(s) => last = Some((frame, vx, s)),
+        }
+    }
+    if let Some((frame, vx, s)) = last {
+        out.dt_max = dt_max(&frame, &vx, dt, None);
+        out.solver = s;
+        let hint = match out.dt_max {
+            Some(h) => format!("a certificate exists for dt <= {h:.4e} with these gains (largest step found by bisection, exactly verified)"),
+            None => "no step has a certificate with these gains: the observer's polynomial or the gain schedule needs changing".into(),
+        };
+        out.detail = format!(
+            "no common P with A_d^T P A_d <= r^2 P, r < 1, on {} vertices ({} Bernstein pieces of [x_sat, 1], and L) at dt = {dt:e}: solver status {}\nhint: {hint}",
+            out.vertices, out.pieces, out.solver.status
+        );
+    }
+    out
+}
+
+#[cfg_attr(not(feature = "internals"), allow(dead_code))] // used by tests and `internals` users
+/// Re-verifies a reported sampled certificate exactly: `P - I > 0` and
+/// `r^2 P - A_v^T P A_v > 0` on every vertex of the enclosure with `pieces` subintervals, `r < 1`.
+///
+/// ```
+/// use ftofc_design_core::certificate::{sampled_certificate, verify_sampled, CertOptions};
+/// let coeffs = vec![vec![4.0, 0.5], vec![4.0, 0.2, 0.1]];
+/// let c = sampled_certificate(&coeffs, &[4.0, 4.0], 1e-2, &CertOptions::default());
+/// let p = c.p.clone().unwrap();
+/// assert!(verify_sampled(&p, c.r.unwrap(), &coeffs, &[4.0, 4.0], 1e-2, c.pieces));
+/// assert!(!verify_sampled(&p, 0.5, &coeffs, &[4.0, 4.0], 1e-2, c.pieces));
+/// ```
+pub fn verify_sampled(
+    p: &[Vec<f64>],
+    r: f64,
+    coeffs: &[Vec<f64>],
+    l: &[f64],
+    dt: f64,
+    pieces: usize,
+) -> bool {
+    let n = l.len();
+    if p.len() != n || p.iter().any(|row| row.len() != n) || r.is_nan() || r >= 1.0 {
+        return false;
+    }
+    let pm = Mat::from_fn(n, n, |i, j| p[i][j]);
+    let Some(vx) = gain_vertices(coeffs, l, pieces) else {
+        return false;
+    };
+    super::sampled_exact::above_identity(&pm)
+        && scaled_vertices(&vx, dt).is_some_and(|s| contracts_on(&pm, r, &s))
+}
+
+const METHOD: &str = "Bernstein enclosure of the gain polynomials on [x_lo, 1] (x_lo a dyadic \
+rational below x_sat = 2/(1+e)) and L; Lyapunov-equation candidates (A_o, average over the \
+vertices), else Clarabel SDP (PSD cone) in balanced coordinates whitened by the Lyapunov \
+solution of A_o, maximizing the margin of -(F^T P + P F) - dt F^T P F at every vertex; P rounded to a dyadic grid, mapped back exactly, \
+r^2 P - A_d^T P A_d > 0 and P - I > 0 re-verified by exact LDL^T (Bareiss) at every vertex";
