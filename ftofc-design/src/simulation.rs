@@ -79,6 +79,7 @@ pub(crate) fn cmd_simulate(
         spec.name, origin, spec.p, sc.config.integrator, sc.config.dt, sc.config.t_final, r.metrics.samples
     )?;
     write!(w, "{}", render_metrics(&r.metrics))?;
+    write!(w, "{}", ftofc_sim::render_summary(&r.summary))?;
     if let Some(path) = csv {
         writeln!(w, "wrote {} ({} rows)", path.display(), r.trajectory.len())?;
     }

@@ -114,9 +114,15 @@ fn zero_state_without_disturbance_is_the_analytic_zero_run() {
         assert_eq!(printed(&out, j), 0.0, "{out}");
     }
     assert!(
-        out.contains("observer convergence time (|e_i| <= 0.05): 0.0000 s"),
+        out.contains(
+            "observer convergence time (|e_i| <= 0.05, held over the last 10 % of the run): 0.0000 s"
+        ),
         "{out}"
     );
+    // y(0) = 0: no step to settle from; nothing moves, so nothing saturates.
+    assert!(out.contains("settling time (2 %): not applicable"), "{out}");
+    assert!(out.contains("peak |u_plant|: 0.000000e0"), "{out}");
+    assert!(out.contains("saturated: 0.00 %"), "{out}");
     assert!(out.contains("100 samples"), "{out}");
 }
 

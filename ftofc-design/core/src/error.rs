@@ -44,6 +44,15 @@ pub enum Error {
         /// What failed.
         what: String,
     },
+    /// A simulation diverged: a value became non-finite or the plant state left the divergence
+    /// bound (exit [`EXIT_CHECK_FAILED`], like a failed check).
+    #[error("{origin}: {what}")]
+    Diverged {
+        /// File name or `<string>`.
+        origin: String,
+        /// What diverged, where and when.
+        what: String,
+    },
     /// Writing an output failed.
     #[error("{path}: cannot write: {source}")]
     Write {
@@ -55,7 +64,8 @@ pub enum Error {
 }
 
 impl Error {
-    /// The exit code the CLI uses for this error (always [`EXIT_BAD_INPUT`]).
+    /// The exit code the CLI uses for this error: [`EXIT_CHECK_FAILED`] for a diverged run,
+    /// [`EXIT_BAD_INPUT`] for everything else.
     ///
     /// ```
     /// use ftofc_design_core::{error::EXIT_BAD_INPUT, parse_spec};
@@ -64,7 +74,10 @@ impl Error {
     /// assert_eq!(err.exit_code(), EXIT_BAD_INPUT);
     /// ```
     pub fn exit_code(&self) -> u8 {
-        EXIT_BAD_INPUT
+        match self {
+            Error::Diverged { .. } => EXIT_CHECK_FAILED,
+            _ => EXIT_BAD_INPUT,
+        }
     }
 }
 

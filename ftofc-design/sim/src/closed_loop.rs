@@ -19,6 +19,7 @@ use super::integrate::Integrate;
 use super::metrics::{sum_sq, Metrics, MetricsAccumulator, DEFAULT_TOL};
 use super::noise::{BandLimitedWhite, NoiseSampler};
 use super::plants::{Plant, MAX_ORDER, MAX_STATES};
+use super::summary::{Summary, SummaryAccumulator};
 use ftofc_design_core::spec::{DisturbanceSpec, Integrator};
 
 /// An observer-based output-feedback controller stepped once per sample.
@@ -67,6 +68,9 @@ pub struct SimConfig {
     pub noise: Option<BandLimitedWhite>,
     /// Tolerance of the observer convergence time (default 0.05).
     pub tol: f64,
+    /// Input limits `(u_min, u_max)` of `u_plant`, for the [`Summary`]'s saturated fraction
+    /// (default infinite: none; the harness does not clamp, the controller does).
+    pub limits: (f64, f64),
 }
 
 /// Largest accepted number of steps (guards against `t_final / dt` typos).
@@ -87,6 +91,7 @@ impl SimConfig {
             integrator: Integrator::Euler,
             noise: None,
             tol: DEFAULT_TOL,
+            limits: (f64::NEG_INFINITY, f64::INFINITY),
         }
     }
 
@@ -215,6 +220,8 @@ pub struct SimResult {
     pub trajectory: Trajectory,
     /// Indices over all samples.
     pub metrics: Metrics,
+    /// The response in plant units.
+    pub summary: Summary,
 }
 
 /// Runs `plant` in closed loop with `controller` from `x0` (calls `controller.reset()` first).
@@ -363,7 +370,10 @@ where
     }
     let mut traj = Trajectory::new(nx, n, rows);
     let mut acc = MetricsAccumulator::new(dt, config.tol);
+    let mut summ = SummaryAccumulator::new(dt, steps, config.limits);
     let mut until_record = 0usize;
+    let bound = divergence_bound(x0);
+    let bound_sq = bound * bound;
     // x_k^T x_k, computed where x_k is produced (x0 here, then after each integration step).
     let mut xx = sum_sq(&x[..nx]);
     for k in 0..steps {
@@ -407,6 +417,7 @@ where
             });
         }
         acc.push_sums(t, xx, u, ee, within);
+        summ.push(t, y_clean, u_plant);
         // A countdown instead of `k % every`: a 64-bit division per step is measurable.
         if until_record == 0 {
             until_record = every;
@@ -419,24 +430,72 @@ where
         config
             .integrator
             .step(plant, t, dt, u_plant, d_of, &mut x[..nx]);
-        // One pass over x_{k+1}: finiteness and x^T x for the next sample's metrics.
-        let (mut sq, mut nan) = (0.0, 0.0);
-        for v in &x[..nx] {
-            sq += v * v;
-            nan += v * 0.0;
-        }
-        if nan != 0.0 {
-            return Err(SimError::NonFinite {
-                what: "plant state",
-                t: t + dt,
-            });
+        // x^T x for the next sample's metrics; one comparison decides divergence (a NaN or
+        // infinite entry makes `sq` NaN or infinite, and the comparison false).
+        let sq = sum_sq(&x[..nx]);
+        if !(sq <= bound_sq) {
+            return Err(diverged_state(&x[..nx], bound, t + dt));
         }
         xx = sq;
     }
+    let metrics = acc.finish();
+    finite_indices(&metrics, steps as f64 * dt)?;
     Ok(SimResult {
         trajectory: traj,
-        metrics: acc.finish(),
+        metrics,
+        summary: summ.finish(),
     })
+}
+
+/// The divergence bound of a run from `x0`: a run whose plant state reaches
+/// `|x| > 1e6 (1 + |x0|)` (Euclidean norms) has diverged. Loops that settle stay orders of
+/// magnitude below it; the check costs one comparison per step.
+///
+/// ```
+/// assert_eq!(ftofc_sim::divergence_bound(&[3.0, 4.0]), 6e6);
+/// ```
+pub fn divergence_bound(x0: &[f64]) -> f64 {
+    DIVERGENCE_FACTOR * (1.0 + sum_sq(x0).sqrt())
+}
+
+/// The factor of [`divergence_bound`].
+const DIVERGENCE_FACTOR: f64 = 1e6;
+
+/// The error for a state `x` at time `t` that left the bound: names the largest (or first
+/// non-finite) entry.
+fn diverged_state(x: &[f64], bound: f64, t: f64) -> SimError {
+    let (mut i, mut worst) = (0, 0.0f64);
+    for (j, v) in x.iter().enumerate() {
+        if !v.is_finite() {
+            return SimError::Diverged {
+                what: format!("plant state x{} = {v} is not finite", j + 1),
+                t,
+            };
+        }
+        if v.abs() > worst.abs() {
+            (i, worst) = (j, *v);
+        }
+    }
+    SimError::Diverged {
+        what: format!(
+            "plant state x{} = {worst:.3e} left the divergence bound |x| <= 1e6 (1 + |x0|) = {bound:.3e}",
+            i + 1
+        ),
+        t,
+    }
+}
+
+/// A run whose indices overflowed (every sample finite, the sums not) diverged too.
+fn finite_indices(m: &Metrics, t_end: f64) -> Result<(), SimError> {
+    for (name, v) in [("J_x", m.j_x), ("J_u", m.j_u), ("J_e", m.j_e)] {
+        if !v.is_finite() {
+            return Err(SimError::Diverged {
+                what: format!("the index {name} = {v} is not finite"),
+                t: t_end,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// `1 / b` when it is exact and `v * (1 / b) == v / b` for every `v`: `b` a power of two whose
@@ -451,6 +510,42 @@ fn exact_reciprocal(b: f64) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `u = -g y` on `x' = u`: `x_k = (1 - g dt)^k`, so with `g dt = 1e8` the first step gives
+    /// `x_1 = 1 - 1e8`, beyond the bound `1e6 (1 + |x0|) = 2e6`; with `g dt = 3` the state grows
+    /// as `(-2)^k` and leaves the bound at the first `k` with `2^k > 2e6`, `k = 21`.
+    #[test]
+    fn a_state_beyond_the_bound_is_divergence_at_the_step_it_happens() {
+        struct Gain(f64);
+        impl OutputFeedback for Gain {
+            fn step(&mut self, y: f64) -> f64 {
+                -self.0 * y
+            }
+            fn estimates(&self, out: &mut [f64]) {
+                out[..2].fill(0.0)
+            }
+            fn reset(&mut self) {}
+        }
+        let plant = crate::Chain::new(1, 1.0).unwrap();
+        let cfg = SimConfig::new(0.1, 10.0);
+        let none = DisturbanceSpec::None;
+        let err = simulate(&plant, &mut Gain(1e9), &none, &[1.0], &cfg).unwrap_err();
+        match err {
+            SimError::Diverged { what, t } => {
+                assert_eq!(t, 0.1);
+                assert!(what.contains("x1 = -1.000e8"), "{what}");
+                assert!(what.contains("2.000e6"), "{what}");
+            }
+            other => panic!("{other:?}"),
+        }
+        let err = simulate(&plant, &mut Gain(30.0), &none, &[1.0], &cfg).unwrap_err();
+        let SimError::Diverged { t, .. } = err else {
+            panic!("{err:?}")
+        };
+        assert!((t - 2.1).abs() < 1e-12, "t = {t}");
+        // A stable gain stays far inside the bound.
+        assert!(simulate(&plant, &mut Gain(5.0), &none, &[1.0], &cfg).is_ok());
+    }
 
     #[test]
     fn exact_reciprocal_only_for_powers_of_two() {

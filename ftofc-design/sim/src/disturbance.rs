@@ -9,9 +9,11 @@ use ftofc_design_core::spec::DisturbanceSpec;
 /// A disturbance `d(t)` (the spec's [`DisturbanceSpec`]) as a signal: its value, its exact
 /// time derivative and the check of its parameters.
 ///
-/// In the spec's `[plant]` table: `disturbance = "example1"` or
+/// In the spec's `[plant]` table: `disturbance = "example1"`,
 /// `{ kind = "sine", amplitude = A, frequency = W, phase = P }` (`A sin(W t + P)`, `W` in rad/s,
-/// `P` in rad).
+/// `P` in rad), `{ kind = "constant", value }`, `{ kind = "step", value, at }` (`value` from
+/// `t = at` on), `{ kind = "ramp", slope, at }` (`slope (t - at)` from `t = at` on), or a list of
+/// those meaning their sum. `d` is in the units of `y` per s^p (it enters `xi_p'`).
 ///
 /// ```
 /// use ftofc_sim::{DisturbanceSpec, Signal};
@@ -25,7 +27,8 @@ pub trait Signal {
     fn constant(c: f64) -> Self
     where
         Self: Sized;
-    /// Checks the parameters: finite amplitude and phase, `frequency >= 0`.
+    /// Checks the parameters: finite amplitude, phase, value and slope, `frequency >= 0`,
+    /// `at >= 0`.
     fn validate(&self) -> Result<(), SimError>;
     /// `d(t)`; `t` in seconds.
     fn value(&self, t: f64) -> f64;
@@ -34,11 +37,12 @@ pub trait Signal {
 }
 
 /// `d(t) = a_s sin(theta(t)) + a_c cos(theta(t))` with `theta(t) = w t + phase`, as
-/// `(w, phase, a_s, a_c)`; every kind is of this form (`None`: all zero). The products
-/// `a_s sin + a_c cos` reproduce [`Signal::value`] exactly (`a = 1/2` scales exactly,
-/// `0 * cos` adds nothing).
-fn harmonic(d: &DisturbanceSpec) -> (f64, f64, f64, f64) {
-    match *d {
+/// `(w, phase, a_s, a_c)`, for the kinds of this form (`None`: all zero; a constant `c` is
+/// `a_c = c`, `w = 0`); `None` for the others (steps, ramps, sums), which the sampler evaluates
+/// directly. The products `a_s sin + a_c cos` reproduce [`Signal::value`] exactly (`a = 1/2`
+/// scales exactly, `0 * cos` adds nothing, `0 * sin 0 + c * cos 0 = c`).
+fn harmonic(d: &DisturbanceSpec) -> Option<(f64, f64, f64, f64)> {
+    Some(match *d {
         DisturbanceSpec::None => (0.0, 0.0, 0.0, 0.0),
         DisturbanceSpec::Example1 => (1.0, 0.0, 0.5, 0.5),
         DisturbanceSpec::Example3 => (0.8 * PI, 0.0, 1.0, 0.0),
@@ -47,7 +51,11 @@ fn harmonic(d: &DisturbanceSpec) -> (f64, f64, f64, f64) {
             frequency,
             phase,
         } => (frequency, phase, amplitude, 0.0),
-    }
+        DisturbanceSpec::Constant { value } => (0.0, 0.0, 0.0, value),
+        DisturbanceSpec::Step { .. } | DisturbanceSpec::Ramp { .. } | DisturbanceSpec::Sum(_) => {
+            return None
+        }
+    })
 }
 
 impl Signal for DisturbanceSpec {
@@ -60,15 +68,33 @@ impl Signal for DisturbanceSpec {
     }
 
     fn validate(&self) -> Result<(), SimError> {
-        if let DisturbanceSpec::Sine {
-            amplitude,
-            frequency,
-            phase,
-        } = *self
-        {
-            finite("plant.disturbance.amplitude", amplitude)?;
-            non_negative("plant.disturbance.frequency", frequency)?;
-            finite("plant.disturbance.phase", phase)?;
+        match self {
+            DisturbanceSpec::Sine {
+                amplitude,
+                frequency,
+                phase,
+            } => {
+                finite("plant.disturbance.amplitude", *amplitude)?;
+                non_negative("plant.disturbance.frequency", *frequency)?;
+                finite("plant.disturbance.phase", *phase)?;
+            }
+            DisturbanceSpec::Constant { value } => {
+                finite("plant.disturbance.value", *value)?;
+            }
+            DisturbanceSpec::Step { value, at } => {
+                finite("plant.disturbance.value", *value)?;
+                non_negative("plant.disturbance.at", *at)?;
+            }
+            DisturbanceSpec::Ramp { slope, at } => {
+                finite("plant.disturbance.slope", *slope)?;
+                non_negative("plant.disturbance.at", *at)?;
+            }
+            DisturbanceSpec::Sum(parts) => {
+                for d in parts {
+                    d.validate()?;
+                }
+            }
+            DisturbanceSpec::None | DisturbanceSpec::Example1 | DisturbanceSpec::Example3 => {}
         }
         Ok(())
     }
@@ -87,6 +113,22 @@ impl Signal for DisturbanceSpec {
                 frequency,
                 phase,
             } => amplitude * (frequency * t + phase).sin(),
+            DisturbanceSpec::Constant { value } => value,
+            DisturbanceSpec::Step { value, at } => {
+                if t >= at {
+                    value
+                } else {
+                    0.0
+                }
+            }
+            DisturbanceSpec::Ramp { slope, at } => {
+                if t >= at {
+                    slope * (t - at)
+                } else {
+                    0.0
+                }
+            }
+            DisturbanceSpec::Sum(ref parts) => parts.iter().map(|d| d.value(t)).sum(),
         }
     }
 
@@ -103,6 +145,16 @@ impl Signal for DisturbanceSpec {
                 frequency,
                 phase,
             } => amplitude * frequency * (frequency * t + phase).cos(),
+            // A step's derivative is an impulse at `at`, not a number; 0 elsewhere.
+            DisturbanceSpec::Constant { .. } | DisturbanceSpec::Step { .. } => 0.0,
+            DisturbanceSpec::Ramp { slope, at } => {
+                if t >= at {
+                    slope
+                } else {
+                    0.0
+                }
+            }
+            DisturbanceSpec::Sum(ref parts) => parts.iter().map(|d| d.derivative(t)).sum(),
         }
     }
 }
@@ -143,12 +195,15 @@ pub struct DisturbanceSampler {
     cos: f64,
     k: u64,
     until_sync: u32,
+    /// A kind without a harmonic form, evaluated directly at every sample.
+    direct: Option<DisturbanceSpec>,
 }
 
 impl DisturbanceSampler {
     /// A sampler of `d` at `t_k = k dt` starting at `k = 0`.
     pub fn new(d: &DisturbanceSpec, dt: f64) -> Self {
-        let (w, phase, a_s, a_c) = harmonic(d);
+        let direct = harmonic(d).is_none().then(|| d.clone());
+        let (w, phase, a_s, a_c) = harmonic(d).unwrap_or_default();
         let half = (0.5 * w * dt).sin();
         Self {
             w,
@@ -162,12 +217,18 @@ impl DisturbanceSampler {
             cos: 1.0,
             k: 0,
             until_sync: 0,
+            direct,
         }
     }
 
     /// `d(t_k)` for the next sample `k` (the first call gives `d(0)`).
     #[inline]
     pub fn next_value(&mut self) -> f64 {
+        if let Some(d) = &self.direct {
+            let t = self.k as f64 * self.dt;
+            self.k += 1;
+            return d.value(t);
+        }
         if self.until_sync == 0 {
             let t = self.k as f64 * self.dt;
             (self.sin, self.cos) = (self.w * t + self.phase).sin_cos();
@@ -207,7 +268,7 @@ mod tests {
             DisturbanceSpec::constant(0.7),
         ];
         for d in kinds {
-            let (_, _, a_s, a_c) = harmonic(&d);
+            let (_, _, a_s, a_c) = harmonic(&d).unwrap();
             let scale = a_s.abs() + a_c.abs();
             for (dt, steps) in [(1e-4, 200_000u64), (1e-2, 100_000), (0.37, 10_000)] {
                 let mut s = DisturbanceSampler::new(&d, dt);
@@ -227,7 +288,7 @@ mod tests {
                 }
                 // 64 rotations of a few ulp each, plus the rounding of the phase `w t + P`
                 // that the direct form itself has (an ulp of the angle, large for large t).
-                let (w, phase, _, _) = harmonic(&d);
+                let (w, phase, _, _) = harmonic(&d).unwrap();
                 let angle = w.abs() * steps as f64 * dt + phase.abs();
                 let bound = scale * f64::EPSILON * (4.0 * f64::from(RESYNC_STEPS) + 8.0 * angle);
                 assert!(worst <= bound, "{d:?} dt {dt}: {worst:e} > {bound:e}");
@@ -246,11 +307,50 @@ mod tests {
                 phase: 2.0,
             },
         ] {
-            let (w, p, a_s, a_c) = harmonic(&d);
+            let (w, p, a_s, a_c) = harmonic(&d).unwrap();
             for t in [0.0, 0.1, 1.0, 7.3, 100.0] {
                 let (s, c) = (w * t + p).sin_cos();
                 assert_eq!(a_s * s + a_c * c, d.value(t), "{d:?} at {t}");
             }
         }
+    }
+
+    /// The new kinds against their definitions, sampled and direct.
+    #[test]
+    fn constant_step_ramp_and_sums() {
+        let c = DisturbanceSpec::Constant { value: -2.5 };
+        let st = DisturbanceSpec::Step {
+            value: 3.0,
+            at: 0.25,
+        };
+        let r = DisturbanceSpec::Ramp {
+            slope: 4.0,
+            at: 0.5,
+        };
+        let sum = DisturbanceSpec::Sum(vec![c.clone(), st.clone(), r.clone()]);
+        let dt = 0.125;
+        let mut s = DisturbanceSampler::new(&sum, dt);
+        let mut sc = DisturbanceSampler::new(&c, dt);
+        for k in 0..16 {
+            let t = k as f64 * dt;
+            let want = -2.5
+                + if t >= 0.25 { 3.0 } else { 0.0 }
+                + if t >= 0.5 { 4.0 * (t - 0.5) } else { 0.0 };
+            assert_eq!(sum.value(t), want, "t = {t}");
+            assert_eq!(s.next_value(), want, "t = {t}");
+            assert_eq!(sc.next_value(), -2.5);
+            assert_eq!(sum.derivative(t), if t >= 0.5 { 4.0 } else { 0.0 });
+        }
+        assert!(DisturbanceSpec::Step {
+            value: 1.0,
+            at: -1.0
+        }
+        .validate()
+        .is_err());
+        assert!(
+            DisturbanceSpec::Sum(vec![DisturbanceSpec::Constant { value: f64::NAN }])
+                .validate()
+                .is_err()
+        );
     }
 }

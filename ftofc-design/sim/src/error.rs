@@ -56,6 +56,15 @@ pub enum SimError {
         /// Simulation time in seconds.
         t: f64,
     },
+    /// The run diverged at time `t`: the plant state left the divergence bound
+    /// [`divergence_bound`](super::divergence_bound) (or became non-finite), or an index of the
+    /// run is not finite.
+    Diverged {
+        /// What diverged, e.g. `"plant state x2 = 4.1e6 left |x| <= 2e6"`.
+        what: String,
+        /// Simulation time in seconds.
+        t: f64,
+    },
 }
 
 impl fmt::Display for SimError {
@@ -84,6 +93,10 @@ impl fmt::Display for SimError {
             SimError::NonFinite { what, t } => write!(
                 f,
                 "{what} became non-finite at t = {t} s (the loop diverged; reduce dt or gains)"
+            ),
+            SimError::Diverged { what, t } => write!(
+                f,
+                "{what} at t = {t} s (the loop diverged; reduce dt or gains)"
             ),
         }
     }

@@ -33,11 +33,12 @@ mod plants;
 pub mod reproduce;
 pub mod rng;
 pub mod scenario;
+pub mod summary;
 pub mod sweep;
 
 pub use closed_loop::{
-    simulate, simulate_observer, OutputFeedback, SimConfig, SimResult, StateObserver, Trajectory,
-    MAX_RECORDED_VALUES, MAX_STEPS,
+    divergence_bound, simulate, simulate_observer, OutputFeedback, SimConfig, SimResult,
+    StateObserver, Trajectory, MAX_RECORDED_VALUES, MAX_STEPS,
 };
 pub use disturbance::{DisturbanceSampler, Signal, RESYNC_STEPS};
 pub use error::SimError;
@@ -50,3 +51,4 @@ pub use plants::{
     Chain, Example3, FixedChain, Manipulator, ManipulatorParams, Plant, PlantContext, MAX_ORDER,
     MAX_STATES,
 };
+pub use summary::{render_summary, Summary, SummaryAccumulator};

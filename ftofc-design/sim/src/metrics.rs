@@ -20,8 +20,10 @@ pub struct Metrics {
     pub sum_e: f64,
     /// `max_k |u_k|`.
     pub peak_u: f64,
-    /// First sample time after which `|e_i| <= tol` for all `i` and all later samples;
-    /// `None` if the last sample still violates it.
+    /// First sample time after which `|e_i| <= tol` for all `i` and all later samples, provided
+    /// that held over at least the last 10 % of the run
+    /// ([`FINAL_WINDOW`](crate::summary::FINAL_WINDOW)); `None` ("not reached") otherwise, so
+    /// a noisy error that is inside the tolerance only at the last samples does not count.
     pub convergence_time: Option<f64>,
     /// Tolerance used for `convergence_time`.
     pub tol: f64,
@@ -122,7 +124,10 @@ impl MetricsAccumulator {
             sum_u: self.sum_u,
             sum_e: self.sum_e,
             peak_u: self.peak_u,
-            convergence_time: self.settled_since,
+            convergence_time: crate::summary::settled(
+                self.settled_since,
+                self.samples as f64 * self.dt,
+            ),
             tol: self.tol,
             samples: self.samples,
         }

@@ -41,9 +41,13 @@ pub struct Scenario {
 
 fn sim_err(origin: &str, e: SimError) -> Error {
     match e {
-        SimError::NonFinite { what, t } => Error::Numeric {
+        SimError::NonFinite { what, t } => Error::Diverged {
             origin: origin.to_string(),
             what: format!("the closed loop diverged: {what} became non-finite at t = {t} s"),
+        },
+        SimError::Diverged { what, t } => Error::Diverged {
+            origin: origin.to_string(),
+            what: format!("the closed loop diverged: {what} at t = {t} s"),
         },
         other => Error::Invalid {
             origin: origin.to_string(),
@@ -60,6 +64,7 @@ fn field_of(e: &SimError) -> String {
         | SimError::Length { field, .. } => field.to_string(),
         SimError::TooManyRows { .. } => "every".to_string(),
         SimError::NonFinite { what, .. } => what.to_string(),
+        SimError::Diverged { .. } => "plant.x0".to_string(),
     }
 }
 
@@ -108,9 +113,14 @@ impl Scenario {
                     .map_err(|e| sim_err(origin, e))?,
             ),
         };
+        let c = &report.controller;
         let config = SimConfig {
             integrator: pl.integrator,
             noise,
+            limits: (
+                c.u_min.unwrap_or(f64::NEG_INFINITY),
+                c.u_max.unwrap_or(f64::INFINITY),
+            ),
             ..SimConfig::new(spec.dt.value, pl.t_final)
         };
         Ok(Self {
@@ -173,9 +183,9 @@ pub fn render_metrics(m: &Metrics) -> String {
         "J_x = {:.6e}   (sum over samples {:.6e})\n\
          J_u = {:.6e}   (sum over samples {:.6e})\n\
          J_e = {:.6e}   (sum over samples {:.6e})\n\
-         observer convergence time (|e_i| <= {}): {}\n\
+         observer convergence time (|e_i| <= {}, held over the last 10 % of the run): {}\n\
          peak |u| = {:.6e}\n\
-         (u is the normalised control b0 * u_plant, the input of xi_p' = u + Delta; the CSV's u too)\n",
+         (normalised indices: u is the normalised control b0 * u_plant, the input of xi_p' = u + Delta; the CSV's u too)\n",
         m.j_x,
         m.sum_x,
         m.j_u,

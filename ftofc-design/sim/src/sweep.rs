@@ -90,7 +90,7 @@ pub fn run_sweep(
                 sc.config.record_every = usize::MAX;
                 let metrics = match sc.run(&spec.origin) {
                     Ok(r) => Some(r.metrics),
-                    Err(Error::Numeric { .. }) => None,
+                    Err(Error::Diverged { .. } | Error::Numeric { .. }) => None,
                     Err(e) => return Err(e),
                 };
                 progress();

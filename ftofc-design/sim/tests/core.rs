@@ -410,7 +410,11 @@ fn divergence_is_reported_not_propagated_as_nan() {
         &SimConfig::new(0.1, 100.0),
     )
     .unwrap_err();
-    assert!(matches!(err, SimError::NonFinite { .. }), "{err}");
+    // x_1 = 1 + 0.1e6 = 100001 is inside the bound 1e6 (1 + 1); x_2 = 100001^2 is not.
+    assert!(
+        matches!(err, SimError::Diverged { t, .. } if t == 0.2),
+        "{err}"
+    );
 }
 
 /// A chain spec (p = 2) whose `[plant]` table is `plant` plus `x0` and `t_final`.

@@ -170,7 +170,8 @@ impl PlantModel {
     }
 }
 
-/// External disturbance `d(t)`.
+/// External disturbance `d(t)`, entering the plant's last integrator (`xi_p' = ... + d`), so in
+/// the units of `y` per s^p (for a position loop, rad/s^2); see docs/TUNING.md.
 #[derive(Clone, Debug, PartialEq)]
 pub enum DisturbanceSpec {
     /// `d = 0`.
@@ -188,6 +189,27 @@ pub enum DisturbanceSpec {
         /// Phase (rad).
         phase: f64,
     },
+    /// `d = value` (a constant load).
+    Constant {
+        /// Value (units of `d`: those of `y` per s^p).
+        value: f64,
+    },
+    /// `d = value` for `t >= at`, 0 before.
+    Step {
+        /// Height (units of `d`).
+        value: f64,
+        /// Switching time (s, `>= 0`).
+        at: f64,
+    },
+    /// `d = slope (t - at)` for `t >= at`, 0 before.
+    Ramp {
+        /// Slope (units of `d` per s).
+        slope: f64,
+        /// Start time (s, `>= 0`).
+        at: f64,
+    },
+    /// The sum of the listed disturbances (a TOML array).
+    Sum(Vec<DisturbanceSpec>),
 }
 
 /// Measurement noise on `y`.

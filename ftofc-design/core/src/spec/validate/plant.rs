@@ -105,34 +105,101 @@ fn model(cx: &Ctx, name: &str, p: usize) -> Result<PlantModel> {
     Ok(model)
 }
 
-/// `plant.disturbance`: a name, or a `{ kind = "sine", .. }` table.
+/// `plant.disturbance`: a name, a `{ kind = .. }` table, or an array of those (their sum).
 fn disturbance(cx: &Ctx, d: &Option<toml::Value>) -> Result<DisturbanceSpec> {
-    Ok(match d {
-        None => DisturbanceSpec::None,
-        Some(toml::Value::String(s)) => match s.as_str() {
-            "none" => DisturbanceSpec::None,
-            "example1" => DisturbanceSpec::Example1,
-            "example3" => DisturbanceSpec::Example3,
-            other => {
-                return cx.err("plant.disturbance", format!(
-                    "unknown disturbance `{other}`; known: none, example1, example3, or {{ kind = \"sine\", amplitude, frequency, phase }}"
-                ))
+    match d {
+        None => Ok(DisturbanceSpec::None),
+        Some(toml::Value::Array(items)) => {
+            let mut parts = Vec::with_capacity(items.len());
+            for (i, item) in items.iter().enumerate() {
+                let field = format!("plant.disturbance[{i}]");
+                if let toml::Value::Array(_) = item {
+                    return cx.err(field, "must be a name or a table, not a nested array");
+                }
+                parts.push(disturbance_term(cx, item, &field)?);
             }
-        },
-        Some(toml::Value::Table(t)) => {
-            const DIST: &str = "plant.disturbance";
-            let kind = table_kind(cx, t, DIST, "is required in a table disturbance; known kinds: sine ({ kind = \"sine\", amplitude, frequency, phase })", "sine")?;
-            if kind != "sine" {
-                return cx.err("plant.disturbance.kind", format!("unknown kind `{kind}`; a table disturbance is {{ kind = \"sine\", amplitude, frequency, phase }}"));
-            }
-            only_keys(cx, t, DIST, kind, &["kind", "amplitude", "frequency", "phase"])?;
-            let get = |k: &str, default: Option<f64>| table_number(cx, t, DIST, kind, k, default);
-            let amplitude = cx.bounded("plant.disturbance.amplitude", get("amplitude", None)?, MAX_GAIN)?.value;
-            let frequency = cx.non_negative("plant.disturbance.frequency", get("frequency", None)?, MAX_POLE)?.value;
-            let phase = cx.bounded("plant.disturbance.phase", get("phase", Some(0.0))?, 1e6)?.value;
-            DisturbanceSpec::Sine { amplitude, frequency, phase }
+            Ok(DisturbanceSpec::Sum(parts))
         }
-        Some(other) => return cx.err("plant.disturbance", format!("must be a name or a table, got {}", other.type_str())),
+        Some(v) => disturbance_term(cx, v, "plant.disturbance"),
+    }
+}
+
+/// What a table disturbance may be, for messages.
+const DISTURBANCE_KINDS: &str = "{ kind = \"sine\", amplitude, frequency, phase }, { kind = \"constant\", value }, { kind = \"step\", value, at }, { kind = \"ramp\", slope, at }";
+
+/// One disturbance at `field`: a name or a `{ kind = .. }` table.
+fn disturbance_term(cx: &Ctx, d: &toml::Value, field: &str) -> Result<DisturbanceSpec> {
+    let t = match d {
+        toml::Value::String(s) => {
+            return Ok(match s.as_str() {
+                "none" => DisturbanceSpec::None,
+                "example1" => DisturbanceSpec::Example1,
+                "example3" => DisturbanceSpec::Example3,
+                other => {
+                    return cx.err(field, format!(
+                        "unknown disturbance `{other}`; known: none, example1, example3, or {{ kind = \"sine\", amplitude, frequency, phase }} (or constant, step, ramp; a list is their sum)"
+                    ))
+                }
+            })
+        }
+        toml::Value::Table(t) => t,
+        other => return cx.err(field, format!("must be a name or a table, got {}", other.type_str())),
+    };
+    let kind = table_kind(cx, t, field, &format!("is required in a table disturbance; known kinds: sine ({{ kind = \"sine\", amplitude, frequency, phase }}), constant, step, ramp"), "sine, constant, step, ramp")?;
+    let keys: &[&str] = match kind {
+        "sine" => &["kind", "amplitude", "frequency", "phase"],
+        "constant" => &["kind", "value"],
+        "step" => &["kind", "value", "at"],
+        "ramp" => &["kind", "slope", "at"],
+        _ => {
+            return cx.err(
+                format!("{field}.kind"),
+                format!("unknown kind `{kind}`; a table disturbance is one of {DISTURBANCE_KINDS}"),
+            )
+        }
+    };
+    only_keys(cx, t, field, kind, keys)?;
+    let get = |k: &str, default: Option<f64>| table_number(cx, t, field, kind, k, default);
+    let gain = |k: &str| -> Result<f64> {
+        Ok(cx
+            .bounded(&format!("{field}.{k}"), get(k, None)?, MAX_GAIN)?
+            .value)
+    };
+    let at = || -> Result<f64> {
+        Ok(cx
+            .non_negative(&format!("{field}.at"), get("at", None)?, MAX_TIME)?
+            .value)
+    };
+    Ok(match kind {
+        "sine" => {
+            let amplitude = gain("amplitude")?;
+            let frequency = cx
+                .non_negative(
+                    &format!("{field}.frequency"),
+                    get("frequency", None)?,
+                    MAX_POLE,
+                )?
+                .value;
+            let phase = cx
+                .bounded(&format!("{field}.phase"), get("phase", Some(0.0))?, 1e6)?
+                .value;
+            DisturbanceSpec::Sine {
+                amplitude,
+                frequency,
+                phase,
+            }
+        }
+        "constant" => DisturbanceSpec::Constant {
+            value: gain("value")?,
+        },
+        "step" => DisturbanceSpec::Step {
+            value: gain("value")?,
+            at: at()?,
+        },
+        _ => DisturbanceSpec::Ramp {
+            slope: gain("slope")?,
+            at: at()?,
+        },
     })
 }
 
