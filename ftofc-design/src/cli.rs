@@ -331,13 +331,18 @@ fn cmd_check(w: &mut dyn Write, paths: &[PathBuf], search: Search) -> io::Result
     let mut code = 0;
     for f in &files {
         match design_path(f, search) {
-            Ok(r) if r.valid => writeln!(
-                w,
-                "ok      {}: {} ({} checks pass)",
-                f.display(),
-                r.name,
-                r.checks.len()
-            )?,
+            Ok(r) if r.valid => {
+                writeln!(
+                    w,
+                    "ok      {}: {} ({} checks pass)",
+                    f.display(),
+                    r.name,
+                    r.checks.len()
+                )?;
+                if let Some(warning) = ftofc_design_core::hint::noise_warning(&r) {
+                    writeln!(w, "          warning: {warning}")?;
+                }
+            }
             Ok(r) => {
                 writeln!(
                     w,
@@ -348,6 +353,9 @@ fn cmd_check(w: &mut dyn Write, paths: &[PathBuf], search: Search) -> io::Result
                 )?;
                 for c in r.failed() {
                     writeln!(w, "          {}: {}", c.name, c.detail)?;
+                    if let Some(h) = &c.hint {
+                        writeln!(w, "          hint: {h}")?;
+                    }
                 }
                 code = code.max(EXIT_CHECK_FAILED);
             }

@@ -5,11 +5,12 @@
 //! added to one of the two lists.
 
 use crate::certificate::{controller_certificate, observer_certificate, theta_bound, CertOptions};
-use crate::checks::{bound_check, Bound, BoundCheck, Check};
+use crate::checks::{bound_check, Bound, BoundCheck, Check, Decision};
 use crate::discretize::{check_euler, Discretization};
 use crate::eig::{companion_matrix, eigenvalues, format_eigenvalues, CompanionForm, Eigenvalue};
 use crate::error::{Error, Result};
 use crate::gains::{dense_gains, derive, gains_from_polynomials, GainDerivation};
+use crate::hint::{theta_hint, Target};
 use crate::place::{observer_gains, surface_gains, PlacedGains};
 use crate::profile::{
     beta_exact, beta_printed, beta_printed_q, observer_exponent, rho_max_exact, rho_max_printed,
@@ -218,7 +219,23 @@ fn remark4(x: &Analysis<'_>) -> Option<Check> {
             if r.passed() { "is" } else { "is not" },
             verdict(&x.remark4_printed)
         )),
-    ))
+    ).with_hint(failed_hint(r, || Target {
+        poly: &x.l.char_poly,
+        factor: k,
+        t: x.spec.observer.t.value,
+        t_exact: &x.spec.observer.t.exact,
+        max_real: r.max_real,
+        gains: &x.spec.observer.gains,
+        table: "observer",
+    })))
+}
+
+/// The [`Target::hint`] of a bound check that failed by its exact decision (none for a pass
+/// or for an undecided or contradicted decision, which no parameter change is known to fix).
+fn failed_hint<'a>(bc: &BoundCheck, target: impl FnOnce() -> Target<'a>) -> Option<String> {
+    (bc.decision == Decision::NotLeft && bc.agrees)
+        .then(|| target().hint())
+        .flatten()
 }
 
 /// `A_t(0) = C_a` Hurwitz (not applicable for `p = 1`).
@@ -260,7 +277,15 @@ fn corollary1(x: &Analysis<'_>) -> Option<Check> {
             if cor.passed() { "is" } else { "is not" },
             verdict(cor_p)
         )),
-    ))
+    ).with_hint(failed_hint(cor, || Target {
+        poly: &x.a.char_poly,
+        factor: 1,
+        t: x.spec.controller.t.value,
+        t_exact: &x.spec.controller.t.exact,
+        max_real: cor.max_real,
+        gains: &x.spec.controller.gains,
+        table: "controller",
+    })))
 }
 
 /// The time-varying gains' symbolic identity, verified exactly.
@@ -350,6 +375,10 @@ fn remark4_certificate(_: &Analysis<'_>, c: &CertificatesReport) -> Check {
 /// `theta` above the certified bound (passes, unchecked, without `observer.sigma_S`).
 fn theta_bound_check(x: &Analysis<'_>, c: &CertificatesReport) -> Check {
     let theta = &c.theta;
+    let hint = match (theta.verified, theta.passes, theta.bound) {
+        (true, Some(false), Some(b)) => theta_hint(b),
+        _ => None,
+    };
     let (ok, detail) = match sigma_s(x.spec) {
         Some(_) => (
             theta.verified && theta.passes == Some(true),
@@ -363,7 +392,7 @@ fn theta_bound_check(x: &Analysis<'_>, c: &CertificatesReport) -> Check {
             ),
         ),
     };
-    Check::new("theta bound", ok, detail)
+    Check::new("theta bound", ok, detail).with_hint(hint.filter(|_| !ok))
 }
 
 /// Designs and checks a validated spec with explicit options.

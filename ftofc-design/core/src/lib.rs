@@ -39,6 +39,7 @@ macro_rules! internal_mods {
 pub mod certificate;
 mod design;
 pub mod error;
+pub mod hint;
 pub mod report;
 pub mod spec;
 

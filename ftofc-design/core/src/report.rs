@@ -168,10 +168,16 @@ pub fn render_text(r: &DesignReport, origin: &str) -> String {
             ch.name,
             ch.detail
         );
+        if let Some(h) = &ch.hint {
+            let _ = writeln!(s, "         hint: {h}");
+        }
     }
     let failed = r.failed();
     if failed.is_empty() {
         let _ = writeln!(s, "\nverdict: VALID - all {} checks pass", r.checks.len());
+        if let Some(w) = crate::hint::noise_warning(r) {
+            let _ = writeln!(s, "warning: {w}");
+        }
     } else {
         let names: Vec<&str> = failed.iter().map(|c| c.name.as_str()).collect();
         let _ = writeln!(

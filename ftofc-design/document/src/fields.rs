@@ -50,7 +50,7 @@ impl Kind {
 
 /// Every field: the dotted path (array indices left out, so `checks.name` is the `name` of any
 /// check) and its [`Kind`].
-pub const FIELDS: [(&str, Kind); 77] = [
+pub const FIELDS: [(&str, Kind); 78] = [
     ("name", Kind::String),
     ("p", Kind::Count),
     ("m", Kind::Count),
@@ -60,6 +60,7 @@ pub const FIELDS: [(&str, Kind); 77] = [
     ("checks.name", Kind::String),
     ("checks.passed", Kind::Bool),
     ("checks.detail", Kind::String),
+    ("checks.hint", Kind::String),
     ("observer", Kind::Object),
     ("observer.T", Kind::Number),
     ("observer.w", Kind::Number),

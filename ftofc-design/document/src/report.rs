@@ -19,6 +19,10 @@ pub struct Check {
     pub passed: bool,
     /// One line: the numbers behind the outcome.
     pub detail: String,
+    /// For a failing check: the nearest change that passes, computed and verified (absent when
+    /// there is none to give, and for passing checks).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hint: Option<String>,
 }
 
 impl Check {
@@ -33,7 +37,14 @@ impl Check {
             name: name.to_string(),
             passed,
             detail: detail.into(),
+            hint: None,
         }
+    }
+
+    /// The check with `hint` attached (see [`Check::hint`]).
+    pub fn with_hint(mut self, hint: Option<String>) -> Check {
+        self.hint = hint;
+        self
     }
 }
 

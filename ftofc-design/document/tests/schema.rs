@@ -19,7 +19,7 @@ fn full() -> DesignReport {
         m: 0,
         dt: 1e-4,
         valid: true,
-        checks: vec![Check::new("A_o Hurwitz", true, "d")],
+        checks: vec![Check::new("A_o Hurwitz", true, "d").with_hint(Some("h".into()))],
         observer: ObserverReport {
             t: 5.0,
             w: 1.0,
