@@ -27,7 +27,7 @@ Examples:
   ftofc-design reproduce --out docs/reproduction
   ftofc-design sweep specs/example1-sweep.toml --runs 1000 --seed 1 --csv sweep.csv
 
-Exit codes: 0 all valid, 1 a check failed (sweep: a run diverged), 2 a spec or argument could not
+Exit codes: 0 all valid, 1 a check failed (simulate, sweep: a run diverged), 2 a spec or argument could not
 be read/parsed/validated or an output could not be written. A closed stdout (`| head`) stops
 quietly with exit 0.";
 
@@ -72,6 +72,8 @@ enum Command {
         search: Search,
     },
     /// Simulate the spec's [plant] in closed loop with the macro-generated observer/controller.
+    ///
+    /// Exits 1 when the run diverged (state beyond |x| <= 1e6 (1 + |x0|), or not finite).
     #[command(after_help = EXAMPLES)]
     Simulate {
         /// The spec file (TOML) with a [plant] table.
@@ -82,7 +84,8 @@ enum Command {
         /// Write one CSV row every N steps.
         #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
         every: u64,
-        /// Tolerance of the observer convergence time (|e_i| <= X for all later samples).
+        /// Tolerance of the observer convergence time (|e_i| <= X for all later samples, held
+        /// over at least the last 10 % of the run).
         #[arg(long, value_name = "X", default_value_t = ftofc_sim::DEFAULT_TOL)]
         tol: f64,
         /// Run gains that fail a design check (they are reported, and the run goes ahead).

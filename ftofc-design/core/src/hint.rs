@@ -83,7 +83,7 @@ impl Target<'_> {
     /// that clear it, each verified exactly.
     pub(crate) fn hint(&self) -> Option<String> {
         let one = q_int(1);
-        if !(self.max_real < 0.0) {
+        if self.max_real >= 0.0 || self.max_real.is_nan() {
             return Some(format!(
                 "the {} polynomial has a root with Re >= 0: no scale or {}.T clears the bound; place every pole left of the imaginary axis first",
                 self.table, self.table
@@ -177,11 +177,10 @@ pub fn noise_warning(r: &DesignReport) -> Option<String> {
     let (g, n) = noise_gain(r);
     (n > NOISE_GAIN_LIMIT).then(|| {
         format!(
-            "noise gain: a step of {y} in y moves u_plant by {:.3e} {y} one sample later (v: {g:.3e}; L_{} = {:.3e}); N = G dt^p / p! = {n:.3} > {NOISE_GAIN_LIMIT}: measurement noise reaches the input almost unfiltered; lower observer.bandwidth (or raise dt's rate) until N < {NOISE_GAIN_LIMIT}, see docs/TUNING.md",
+            "noise gain: a unit step of y moves u_plant by {:.3e} one sample later (normalised v: {g:.3e}; L_{} = {:.3e}); N = G dt^p / p! = {n:.3} > {NOISE_GAIN_LIMIT}: measurement noise reaches the input almost unfiltered; lower observer.bandwidth or sample faster until N < {NOISE_GAIN_LIMIT} (docs/TUNING.md)",
             g / r.controller.b0.abs(),
             r.p + 1,
             r.observer.l[r.p],
-            y = 1
         )
     })
 }
@@ -274,6 +273,18 @@ mod tests {
         assert!(noise_warning(&r).unwrap().contains("L_3 = 1.000e9"));
         let r = design(&parse_spec(&spec("bandwidth = 100.0", "bandwidth = 5.0"), "h").unwrap())
             .unwrap();
+        assert!(noise_warning(&r).is_none());
+    }
+
+    /// docs/TUNING.md's worked example: K = 20 + 2/0.05 = 60, a_1 = 10, L = (300, 3e4, 1e6),
+    /// dt = 1e-3: G = 600 + 70 * 30 + 1000 = 3700, N = 3700e-6 / 2 = 1.85e-3 (no warning).
+    #[test]
+    fn noise_figure_of_the_dc_motor_example() {
+        let text = include_str!("../../../specs/examples/dc-motor.toml");
+        let r = design(&parse_spec(text, "dc-motor.toml").unwrap()).unwrap();
+        let (g, n) = noise_gain(&r);
+        assert!((g - 3700.0).abs() < 1e-6, "{g}");
+        assert!((n - 1.85e-3).abs() < 1e-12, "{n}");
         assert!(noise_warning(&r).is_none());
     }
 

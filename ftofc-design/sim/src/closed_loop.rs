@@ -430,10 +430,10 @@ where
         config
             .integrator
             .step(plant, t, dt, u_plant, d_of, &mut x[..nx]);
-        // x^T x for the next sample's metrics; one comparison decides divergence (a NaN or
-        // infinite entry makes `sq` NaN or infinite, and the comparison false).
+        // x^T x for the next sample's metrics; it decides divergence too (a NaN or infinite
+        // entry makes `sq` NaN or infinite).
         let sq = sum_sq(&x[..nx]);
-        if !(sq <= bound_sq) {
+        if sq > bound_sq || sq.is_nan() {
             return Err(diverged_state(&x[..nx], bound, t + dt));
         }
         xx = sq;

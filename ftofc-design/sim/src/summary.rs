@@ -106,7 +106,7 @@ impl SummaryAccumulator {
             self.y0 = y;
             self.band = SETTLING_BAND * y.abs();
         }
-        let out = !(y.abs() <= self.band);
+        let out = y.abs() > self.band || y.is_nan();
         if out {
             self.settled_since = None;
         } else if self.outside {
