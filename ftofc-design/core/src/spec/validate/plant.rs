@@ -145,7 +145,7 @@ fn disturbance_term(cx: &Ctx, d: &toml::Value, field: &str) -> Result<Disturbanc
         toml::Value::Table(t) => t,
         other => return cx.err(field, format!("must be a name or a table, got {}", other.type_str())),
     };
-    let kind = table_kind(cx, t, field, &format!("is required in a table disturbance; known kinds: sine ({{ kind = \"sine\", amplitude, frequency, phase }}), constant, step, ramp"), "sine, constant, step, ramp")?;
+    let kind = table_kind(cx, t, field, "is required in a table disturbance; known kinds: sine ({ kind = \"sine\", amplitude, frequency, phase }), constant, step, ramp", "sine, constant, step, ramp")?;
     let keys: &[&str] = match kind {
         "sine" => &["kind", "amplitude", "frequency", "phase"],
         "constant" => &["kind", "value"],
