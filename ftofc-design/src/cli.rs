@@ -27,7 +27,7 @@ Examples:
   ftofc-design reproduce --out docs/reproduction
   ftofc-design sweep specs/example1-sweep.toml --runs 1000 --seed 1 --csv sweep.csv
 
-Exit codes: 0 all valid, 1 a check failed (sweep: a run diverged), 2 a spec or argument could not
+Exit codes: 0 all valid, 1 a check failed (simulate, sweep: a run diverged), 2 a spec or argument could not
 be read/parsed/validated or an output could not be written. A closed stdout (`| head`) stops
 quietly with exit 0.";
 
@@ -77,6 +77,8 @@ enum Command {
         search: Search,
     },
     /// Simulate the spec's [plant] in closed loop with the macro-generated observer/controller.
+    ///
+    /// Exits 1 when the run diverged (state beyond |x| <= 1e6 (1 + |x0|), or not finite).
     #[command(after_help = EXAMPLES)]
     Simulate {
         /// The spec file (TOML) with a [plant] table.
@@ -87,7 +89,8 @@ enum Command {
         /// Write one CSV row every N steps.
         #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
         every: u64,
-        /// Tolerance of the observer convergence time (|e_i| <= X for all later samples).
+        /// Tolerance of the observer convergence time (|e_i| <= X for all later samples, held
+        /// over at least the last 10 % of the run).
         #[arg(long, value_name = "X", default_value_t = ftofc_sim::DEFAULT_TOL)]
         tol: f64,
         /// Run gains that fail a design check (they are reported, and the run goes ahead).
@@ -341,13 +344,18 @@ fn cmd_check(w: &mut dyn Write, paths: &[PathBuf], search: Search) -> io::Result
             continue;
         }
         match design_path(f, search) {
-            Ok(r) if r.valid => writeln!(
-                w,
-                "ok      {}: {} ({} checks pass)",
-                f.display(),
-                r.name,
-                r.checks.len()
-            )?,
+            Ok(r) if r.valid => {
+                writeln!(
+                    w,
+                    "ok      {}: {} ({} checks pass)",
+                    f.display(),
+                    r.name,
+                    r.checks.len()
+                )?;
+                if let Some(warning) = ftofc_design_core::hint::noise_warning(&r) {
+                    writeln!(w, "          warning: {warning}")?;
+                }
+            }
             Ok(r) => {
                 writeln!(
                     w,
@@ -358,6 +366,9 @@ fn cmd_check(w: &mut dyn Write, paths: &[PathBuf], search: Search) -> io::Result
                 )?;
                 for c in r.failed() {
                     writeln!(w, "          {}: {}", c.name, c.detail)?;
+                    if let Some(h) = &c.hint {
+                        writeln!(w, "          hint: {h}")?;
+                    }
                 }
                 code = code.max(EXIT_CHECK_FAILED);
             }

@@ -92,6 +92,7 @@ pub(crate) fn cmd_simulate(
     )?;
     write!(w, "{}", render_metrics(&r.metrics))?;
     writeln!(w, "{}", band_line(&sc, &r.trajectory))?;
+    write!(w, "{}", ftofc_sim::render_summary(&r.summary))?;
     if let Some(path) = csv {
         writeln!(w, "wrote {} ({} rows)", path.display(), r.trajectory.len())?;
     }

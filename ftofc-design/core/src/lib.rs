@@ -41,6 +41,7 @@ pub mod certificate;
 mod design;
 pub mod error;
 pub mod recheck;
+pub mod hint;
 pub mod report;
 pub mod spec;
 

@@ -129,7 +129,7 @@ fn one_run(spec: &Spec, base: &Scenario, seed: u64, i: usize) -> Result<RunResul
     sc.config.record_every = usize::MAX;
     let metrics = match sc.run(&spec.origin) {
         Ok(r) => Some(r.metrics),
-        Err(Error::Numeric { .. }) => None,
+        Err(Error::Diverged { .. } | Error::Numeric { .. }) => None,
         Err(e) => return Err(e),
     };
     Ok(RunResult {
