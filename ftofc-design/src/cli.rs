@@ -26,6 +26,8 @@ Examples:
   ftofc-design simulate specs/example1.toml --csv run.csv --every 100
   ftofc-design reproduce --out docs/reproduction
   ftofc-design sweep specs/example1-sweep.toml --runs 1000 --seed 1 --csv sweep.csv
+  ftofc-design sweep specs/example1-sweep.toml --runs 1000 --seed 1 --shard 2/4 --csv part2.csv
+  ftofc-design merge part1.csv part2.csv part3.csv part4.csv --out sweep.csv
 
 Exit codes: 0 all valid, 1 a check failed (sweep: a run diverged), 2 a spec or argument could not
 be read/parsed/validated or an output could not be written. A closed stdout (`| head`) stops
@@ -121,6 +123,24 @@ enum Command {
         /// Run gains that fail a design check.
         #[arg(long)]
         allow_invalid: bool,
+        /// Run shard K of M only (1 <= K <= M): runs (K-1)N/M .. KN/M of the N, the same rows
+        /// as the unsharded sweep; join the shards' CSV files with `merge`.
+        #[arg(long, value_name = "K/M", value_parser = ftofc_sim::shard::parse_shard)]
+        shard: Option<(usize, usize)>,
+    },
+    /// Merge the CSV files of a sharded sweep (`sweep --shard K/M --csv`) into the unsharded
+    /// sweep's CSV (byte-identical) and print its summary.
+    ///
+    /// Exit 2 when a file is unreadable, comes from another sweep (header), or a run is missing
+    /// or twice; 1 when a merged run diverged.
+    #[command(after_help = EXAMPLES)]
+    Merge {
+        /// The shards' CSV files, in any order.
+        #[arg(required = true)]
+        parts: Vec<PathBuf>,
+        /// Write the merged CSV to FILE (atomically).
+        #[arg(long, value_name = "FILE")]
+        out: PathBuf,
     },
 }
 
@@ -202,6 +222,7 @@ fn dispatch(command: Option<Command>, out: &mut dyn Write) -> io::Result<u8> {
             csv,
             threads,
             allow_invalid,
+            shard,
         }) => {
             let opts = SweepOptions {
                 runs: usize::try_from(runs).unwrap_or(usize::MAX),
@@ -209,8 +230,9 @@ fn dispatch(command: Option<Command>, out: &mut dyn Write) -> io::Result<u8> {
                 threads: threads.map(|t| usize::try_from(t).unwrap_or(usize::MAX)),
                 allow_invalid,
             };
-            cmd_sweep(out, &spec, &opts, csv.as_deref())
+            cmd_sweep(out, &spec, &opts, shard, csv.as_deref())
         }
+        Some(Command::Merge { parts, out: file }) => crate::merge::cmd_merge(out, &parts, &file),
     }
 }
 

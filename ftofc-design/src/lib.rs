@@ -7,6 +7,7 @@
 
 pub mod cli;
 mod exit;
+mod merge;
 pub mod output;
 mod simulation;
 

@@ -7,7 +7,8 @@ use ftofc_design_core::error::{EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
 use ftofc_design_core::Error;
 use ftofc_sim::reproduce::OUTPUTS;
 use ftofc_sim::scenario::{plant_table, render_metrics, Overrides, Scenario};
-use ftofc_sim::sweep::{run_sweep, summary, to_csv, varied, SweepOptions};
+use ftofc_sim::shard::shard_range;
+use ftofc_sim::sweep::{run_sweep_range, summary, to_csv, varied, SweepOptions};
 use std::io::{self, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 
@@ -88,10 +89,12 @@ pub(crate) fn cmd_simulate(
 /// The `sweep` subcommand, printing to `w`; returns the exit code: 0 when every run stayed
 /// finite, 1 ([`EXIT_CHECK_FAILED`]) when any run diverged (the summary and the CSV are still
 /// written: they are the result), 2 for bad input. `Err` only when writing to `w` failed.
+/// `shard = Some((k, m))` runs shard `k` of `m` only ([`shard_range`]).
 pub(crate) fn cmd_sweep(
     w: &mut dyn Write,
     spec_path: &Path,
     opts: &SweepOptions,
+    shard: Option<(usize, usize)>,
     csv: Option<&Path>,
 ) -> io::Result<u8> {
     if opts.threads == Some(0) || opts.runs == 0 {
@@ -129,8 +132,10 @@ pub(crate) fn cmd_sweep(
             "nothing varies (no [sweep] range and no [plant] noise): all runs are identical".into()
         }
     };
+    let (k, m) = shard.unwrap_or((1, 1));
+    let range = shard_range(opts.runs, k, m);
     let bar = if std::io::stderr().is_terminal() {
-        let b = indicatif::ProgressBar::new(opts.runs as u64);
+        let b = indicatif::ProgressBar::new(range.len() as u64);
         if let Ok(style) = indicatif::ProgressStyle::with_template(
             "{bar:40} {pos}/{len} runs {elapsed_precise} eta {eta}",
         ) {
@@ -140,7 +145,14 @@ pub(crate) fn cmd_sweep(
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let results = match run_sweep(&spec, opts, &|| bar.inc(1)) {
+    let shown = match shard {
+        Some(_) => format!(
+            ", shard {k}/{m}: runs {}..{} of {}",
+            range.start, range.end, opts.runs
+        ),
+        None => String::new(),
+    };
+    let results = match run_sweep_range(&spec, opts, range, &|| bar.inc(1)) {
         Ok(r) => r,
         Err(e) => {
             bar.abandon();
@@ -157,7 +169,7 @@ pub(crate) fn cmd_sweep(
     }
     writeln!(
         w,
-        "sweep of {} ({}): seed {}, {randomised}",
+        "sweep of {} ({}): seed {}{shown}, {randomised}",
         spec.name, spec.origin, opts.seed
     )?;
     write!(w, "{}", summary(&results))?;

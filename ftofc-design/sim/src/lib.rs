@@ -33,6 +33,7 @@ mod plants;
 pub mod reproduce;
 pub mod rng;
 pub mod scenario;
+pub mod shard;
 pub mod sweep;
 
 pub use closed_loop::{

@@ -77,11 +77,24 @@ pub fn run_sweep(
     opts: &SweepOptions,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<RunResult>, Error> {
+    run_sweep_range(spec, opts, 0..opts.runs, progress)
+}
+
+/// As [`run_sweep`], for the runs `range` of the sweep only (a shard, see
+/// [`crate::shard::shard_range`]): each run is the one the full sweep computes, since its draws
+/// depend on the master seed and its index alone.
+pub fn run_sweep_range(
+    spec: &Spec,
+    opts: &SweepOptions,
+    range: std::ops::Range<usize>,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<RunResult>, Error> {
     let base = Scenario::new(spec, &Overrides::default())?;
     let mut base = base;
     base.config.record_every = usize::MAX;
     let work = || -> Result<Vec<RunResult>, Error> {
-        (0..opts.runs)
+        range
+            .clone()
             .into_par_iter()
             .map(|i| {
                 let ov = draw(spec, opts.seed, i)?;
