@@ -28,6 +28,7 @@ Examples:
   ftofc-design sweep specs/example1-sweep.toml --runs 1000 --seed 1 --csv sweep.csv
   ftofc-design sweep specs/example1-sweep.toml --runs 1000 --seed 1 --shard 2/4 --csv part2.csv
   ftofc-design merge part1.csv part2.csv part3.csv part4.csv --out sweep.csv
+  ftofc-design tune specs/example1-tune.toml --budget 300 --out best.toml --pareto pareto.svg
 
 Exit codes: 0 all valid, 1 a check failed (sweep: a run diverged), 2 a spec or argument could not
 be read/parsed/validated or an output could not be written. A closed stdout (`| head`) stops
@@ -142,6 +143,37 @@ enum Command {
         #[arg(long, value_name = "FILE")]
         out: PathBuf,
     },
+    /// Search the values the spec's [tune] table varies for the lowest objective among gain
+    /// sets that pass every check (separable CMA-ES, log-scaled ranges).
+    ///
+    /// Each candidate is designed with every check (certificates included) and simulated as
+    /// `simulate` runs it; BEST.toml is the input with the winning values written in, so
+    /// `check` and `simulate` of it reproduce the printed objective. Deterministic for a seed.
+    /// Exit 2 for a spec without [tune], 1 when no candidate passes.
+    #[command(after_help = EXAMPLES)]
+    Tune {
+        /// The spec file (TOML) with [plant] and [tune].
+        spec: PathBuf,
+        /// Candidate evaluations in all (the spec's own values included).
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+        budget: u64,
+        /// Write the winning spec to FILE (atomically).
+        #[arg(long, value_name = "FILE")]
+        out: PathBuf,
+        /// Seed of the search (and of the [sweep] draws when tune.runs > 1).
+        #[arg(long, value_name = "S", default_value_t = 0)]
+        seed: u64,
+        /// Worker threads, 1..=1024 (default: the number of cores); results do not depend on it.
+        #[arg(long, value_name = "T", value_parser = clap::value_parser!(u64).range(1..))]
+        threads: Option<u64>,
+        /// Write every candidate (values, indices, rejection reasons) as CSV to FILE.
+        #[arg(long, value_name = "FILE")]
+        csv: Option<PathBuf>,
+        /// Draw the Pareto front of J_x vs J_u as SVG to FILE, and write it as CSV beside it
+        /// (FILE with extension .csv).
+        #[arg(long, value_name = "FILE")]
+        pareto: Option<PathBuf>,
+    },
 }
 
 /// Parses `args` (including the program name) and runs; returns the process exit code.
@@ -233,6 +265,23 @@ fn dispatch(command: Option<Command>, out: &mut dyn Write) -> io::Result<u8> {
             cmd_sweep(out, &spec, &opts, shard, csv.as_deref())
         }
         Some(Command::Merge { parts, out: file }) => crate::merge::cmd_merge(out, &parts, &file),
+        Some(Command::Tune {
+            spec,
+            budget,
+            out: best,
+            seed,
+            threads,
+            csv,
+            pareto,
+        }) => {
+            let opts = ftofc_sim::tune::TuneOptions {
+                budget: usize::try_from(budget).unwrap_or(usize::MAX),
+                seed,
+                threads: threads.map(|t| usize::try_from(t).unwrap_or(usize::MAX)),
+            };
+            let outs = crate::tune::TuneOutputs { best, csv, pareto };
+            crate::tune::cmd_tune(out, &spec, &opts, &outs)
+        }
     }
 }
 

@@ -10,5 +10,6 @@ mod exit;
 mod merge;
 pub mod output;
 mod simulation;
+mod tune;
 
 pub use cli::run;

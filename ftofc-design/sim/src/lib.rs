@@ -35,6 +35,7 @@ pub mod rng;
 pub mod scenario;
 pub mod shard;
 pub mod sweep;
+pub mod tune;
 
 pub use closed_loop::{
     simulate, simulate_observer, OutputFeedback, SimConfig, SimResult, StateObserver, Trajectory,

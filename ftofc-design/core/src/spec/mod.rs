@@ -12,6 +12,7 @@
 
 mod parse;
 mod raw;
+pub mod tune;
 pub(crate) mod types;
 mod validate;
 

@@ -16,6 +16,7 @@ pub(super) struct RawSpec {
     pub(super) controller: RawController,
     pub(super) plant: Option<RawPlant>,
     pub(super) sweep: Option<RawSweep>,
+    pub(super) tune: Option<super::tune::RawTune>,
 }
 
 /// `[sweep]`.

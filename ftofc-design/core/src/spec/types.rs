@@ -252,6 +252,8 @@ pub struct Spec {
     pub plant: Option<PlantSpec>,
     /// Optional Monte Carlo ranges for `ftofc-design sweep` (requires `[plant]`).
     pub sweep: Option<SweepSpec>,
+    /// Optional `[tune]` table for `ftofc-design tune` (requires `[plant]`).
+    pub tune: Option<super::tune::TuneSpec>,
 }
 
 /// `[sweep]`: what `ftofc-design sweep` randomises around the `[plant]` table, each run drawn

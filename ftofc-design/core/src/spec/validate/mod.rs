@@ -12,12 +12,12 @@ use super::types::{Num, Spec, MAX_M, MAX_TIME};
 use crate::error::{Error, Result};
 
 /// Validation context: the origin for messages.
-struct Ctx<'a> {
+pub(super) struct Ctx<'a> {
     origin: &'a str,
 }
 
 impl Ctx<'_> {
-    fn err<T>(&self, field: impl Into<String>, rule: impl Into<String>) -> Result<T> {
+    pub(super) fn err<T>(&self, field: impl Into<String>, rule: impl Into<String>) -> Result<T> {
         Err(Error::Invalid {
             origin: self.origin.to_string(),
             field: field.into(),
@@ -43,7 +43,7 @@ impl Ctx<'_> {
         Ok(n)
     }
 
-    fn non_negative(&self, field: &str, v: f64, max: f64) -> Result<Num> {
+    pub(super) fn non_negative(&self, field: &str, v: f64, max: f64) -> Result<Num> {
         let n = self.finite(field, v)?;
         if v < 0.0 {
             return self.err(field, format!("must be >= 0, got {v}"));
@@ -109,6 +109,10 @@ pub(super) fn spec(raw: RawSpec, origin: &str) -> Result<Spec> {
             Some(pl) => Some(sweep::validate(&cx, sw, pl)?),
         },
     };
+    let tune = raw
+        .tune
+        .map(|t| super::tune::validate(&cx, t, plant.is_some()))
+        .transpose()?;
     let spec = Spec {
         origin: origin.to_string(),
         name: raw.name,
@@ -119,6 +123,7 @@ pub(super) fn spec(raw: RawSpec, origin: &str) -> Result<Spec> {
         controller,
         plant,
         sweep,
+        tune,
     };
     // Placed gains must stay in range: absurd poles overflow the coefficients.
     crate::place::observer_gains(&spec)?;

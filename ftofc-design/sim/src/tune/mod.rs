@@ -1,0 +1,285 @@
+//! The `ftofc-design tune` engine: a derivative-free global search ([`cmaes`], separable
+//! CMA-ES on log-scaled variables) over the values the spec's `[tune]` table varies, each
+//! candidate being the input file with the values written in ([`edit`]), designed with every
+//! check (certificates included, exactly re-verified) and, if valid, simulated as `simulate`
+//! runs it (macro-generated code, the spec's plant, disturbance and noise).
+//!
+//! Objective: `sum_j weight_j * index_j` over `J_x`, `J_u`, `J_e`. With `tune.runs = 1` the
+//! indices are the nominal run's (what `simulate BEST.toml` prints); with `runs = R > 1` they
+//! are the mean over the sweep runs `0..R` of `--seed S` (what `sweep BEST.toml --runs R --seed S`
+//! computes). Candidates are drawn in order from one seeded stream and evaluated in parallel
+//! (rayon) but combined in order, so the result depends on the seed alone (not the threads).
+
+mod cmaes;
+mod edit;
+mod pareto;
+
+pub use pareto::{candidates_csv, front, pareto_csv, pareto_svg};
+
+use crate::scenario::{Overrides, Scenario};
+use crate::sweep::draw;
+use ftofc_design_core::spec::tune::{TuneSpec, TuneVar};
+use ftofc_design_core::{parse_spec, Error, Spec};
+use rayon::prelude::*;
+
+/// Options of one tuning run.
+#[derive(Clone, Debug)]
+pub struct TuneOptions {
+    /// Candidate evaluations in all (the start included), >= 1.
+    pub budget: usize,
+    /// Seed of the search (and of the sweep draws when `tune.runs > 1`).
+    pub seed: u64,
+    /// Worker threads (`None`: rayon's default).
+    pub threads: Option<usize>,
+}
+
+/// The indices and objective of an accepted candidate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Score {
+    /// `J_x`, `J_u`, `J_e` (means over the runs).
+    pub indices: [f64; 3],
+    /// `sum weight * index`.
+    pub objective: f64,
+}
+
+/// One evaluated candidate.
+#[derive(Clone, Debug)]
+pub struct Candidate {
+    /// Evaluation number (0: the spec's own values, clamped into the ranges).
+    pub index: usize,
+    /// Values of the varied variables, in `[tune].vary` order.
+    pub values: Vec<f64>,
+    /// `Ok`: every check passed and no run diverged; `Err`: why it was rejected (the failed
+    /// check names, `diverged`, or `spec: FIELD` for a value the spec rules refuse).
+    pub outcome: Result<Score, Vec<String>>,
+    /// The candidate spec's text.
+    pub text: String,
+}
+
+/// The result: every candidate in evaluation order, the start and the best.
+#[derive(Clone, Debug)]
+pub struct TuneResult {
+    /// The varied variables.
+    pub vars: Vec<TuneVar>,
+    /// Every candidate, in evaluation order.
+    pub candidates: Vec<Candidate>,
+    /// Index of the best accepted candidate, if any.
+    pub best: Option<usize>,
+}
+
+impl TuneResult {
+    /// `(reason, count)` of the rejections, most frequent first (ties by name).
+    pub fn rejections(&self) -> Vec<(String, usize)> {
+        let mut m = std::collections::BTreeMap::<String, usize>::new();
+        for c in &self.candidates {
+            if let Err(reasons) = &c.outcome {
+                for r in reasons {
+                    *m.entry(r.clone()).or_default() += 1;
+                }
+            }
+        }
+        let mut v: Vec<_> = m.into_iter().collect();
+        v.sort_by(|a, b| b.1.cmp(&a.1).then_with(|| a.0.cmp(&b.0)));
+        v
+    }
+}
+
+/// The tuning problem: the input text and its `[tune]` table.
+struct Problem<'a> {
+    template: edit::Template,
+    origin: &'a str,
+    tune: &'a TuneSpec,
+    seed: u64,
+}
+
+impl Problem<'_> {
+    /// Values of the unit-box point `z` (log scale), rounded to 6 significant digits.
+    fn values(&self, z: &[f64]) -> Vec<f64> {
+        self.tune
+            .vary
+            .iter()
+            .zip(z)
+            .map(|(v, &z)| edit::round6(v.lo * (v.hi / v.lo).powf(z)).clamp(v.lo, v.hi))
+            .collect()
+    }
+
+    fn evaluate(&self, index: usize, values: Vec<f64>) -> Result<Candidate, Error> {
+        let text = self.template.with(&self.tune.vary, &values);
+        let outcome = match parse_spec(&text, self.origin) {
+            Ok(spec) => self.score(&spec)?,
+            Err(Error::Invalid { field, .. }) => Err(vec![format!("spec: {field}")]),
+            Err(e) => return Err(e),
+        };
+        Ok(Candidate {
+            index,
+            values,
+            outcome,
+            text,
+        })
+    }
+
+    /// Designs `spec` (every check) and simulates it; `Ok(Err(reasons))` for a rejection.
+    fn score(&self, spec: &Spec) -> Result<Result<Score, Vec<String>>, Error> {
+        let report = match ftofc_design_core::design(spec) {
+            Ok(r) => r,
+            Err(Error::Invalid { field, .. }) => return Ok(Err(vec![format!("spec: {field}")])),
+            Err(Error::Numeric { .. }) => return Ok(Err(vec!["design: numeric failure".into()])),
+            Err(e) => return Err(e),
+        };
+        if !report.valid {
+            return Ok(Err(report
+                .failed()
+                .iter()
+                .map(|c| c.name.clone())
+                .collect()));
+        }
+        let runs = self.tune.runs;
+        let mut sum = [0.0; 3];
+        for i in 0..runs {
+            let ov = if runs == 1 {
+                Overrides::default()
+            } else {
+                draw(spec, self.seed, i)?
+            };
+            let mut sc = Scenario::with_report(spec, report.clone(), &ov)?;
+            sc.config.record_every = usize::MAX;
+            match sc.run(&spec.origin) {
+                Ok(r) => {
+                    for (s, v) in sum
+                        .iter_mut()
+                        .zip([r.metrics.j_x, r.metrics.j_u, r.metrics.j_e])
+                    {
+                        *s += v;
+                    }
+                }
+                Err(Error::Numeric { .. }) => return Ok(Err(vec!["diverged".into()])),
+                Err(e) => return Err(e),
+            }
+        }
+        let indices = sum.map(|s| s / runs as f64);
+        let objective = indices
+            .iter()
+            .zip(self.tune.weights)
+            .map(|(j, w)| j * w)
+            .sum();
+        Ok(Ok(Score { indices, objective }))
+    }
+
+    /// The spec's own values as a unit-box point (clamped into the ranges).
+    fn start(&self, spec: &Spec) -> Vec<f64> {
+        use ftofc_design_core::spec::tune::TuneParam as P;
+        use ftofc_design_core::spec::GainSource;
+        let bw = |g: &GainSource| match g {
+            GainSource::Bandwidth(b) => Some(b.value),
+            _ => None,
+        };
+        self.tune
+            .vary
+            .iter()
+            .map(|v| {
+                let c = &spec.controller;
+                let x = match v.param {
+                    P::ObserverBandwidth => bw(&spec.observer.gains),
+                    P::ControllerBandwidth => bw(&c.gains),
+                    P::ObserverT => Some(spec.observer.t.value),
+                    P::ControllerT => Some(c.t.value),
+                    P::Theta => Some(c.theta.value),
+                    P::K2 => Some(c.k2.value),
+                    P::Phi => Some(c.phi.value),
+                };
+                // A value given otherwise (poles, coefficients) starts mid-range (log scale).
+                // A single-point range (lo = hi) has no log scale: 0.
+                let z = x.map_or(0.5, |x| (x / v.lo).ln() / (v.hi / v.lo).ln());
+                if z.is_nan() {
+                    0.0
+                } else {
+                    z.clamp(0.0, 1.0)
+                }
+            })
+            .collect()
+    }
+}
+
+/// Tunes the spec `text` (from `origin`), which must have a `[tune]` table; `progress` is
+/// called once per evaluated candidate, from the worker threads.
+pub fn tune(
+    text: &str,
+    origin: &str,
+    opts: &TuneOptions,
+    progress: &(dyn Fn() + Sync),
+) -> Result<TuneResult, Error> {
+    let spec = parse_spec(text, origin)?;
+    let Some(tune) = &spec.tune else {
+        return Err(Error::Invalid {
+            origin: origin.to_string(),
+            field: "tune".into(),
+            rule: "tuning needs a [tune] table (vary = { NAME = [lo, hi], ... }, weights, runs)"
+                .into(),
+        });
+    };
+    let problem = Problem {
+        template: edit::Template::new(text, origin)?,
+        origin,
+        tune,
+        seed: opts.seed,
+    };
+    let work = || search(&problem, &spec, opts.budget.max(1), opts.seed, progress);
+    let candidates = match opts.threads {
+        None => work(),
+        Some(t) => rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .map_err(|e| Error::Numeric {
+                origin: origin.to_string(),
+                what: format!("cannot start {t} worker threads: {e}"),
+            })?
+            .install(work),
+    }?;
+    let best = candidates
+        .iter()
+        .filter_map(|c| c.outcome.as_ref().ok().map(|s| (c.index, s.objective)))
+        .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+        .map(|(i, _)| i);
+    Ok(TuneResult {
+        vars: tune.vary.clone(),
+        candidates,
+        best,
+    })
+}
+
+/// The search loop: the start, then CMA-ES generations until the budget is spent.
+fn search(
+    problem: &Problem,
+    spec: &Spec,
+    budget: usize,
+    seed: u64,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<Candidate>, Error> {
+    let z0 = problem.start(spec);
+    let start = problem.evaluate(0, problem.values(&z0))?;
+    progress();
+    let mut all = vec![start];
+    let lambda = cmaes::SepCmaEs::default_lambda(z0.len()).max(6);
+    let mut es = cmaes::SepCmaEs::new(z0, 0.3, lambda, seed);
+    while all.len() < budget {
+        let count = lambda.min(budget - all.len());
+        let zs = es.ask(count);
+        let first = all.len();
+        let batch: Vec<Candidate> = zs
+            .par_iter()
+            .enumerate()
+            .map(|(k, z)| {
+                let c = problem.evaluate(first + k, problem.values(z));
+                progress();
+                c
+            })
+            .collect::<Result<_, _>>()?;
+        let f: Vec<Option<f64>> = batch
+            .iter()
+            .map(|c| c.outcome.as_ref().ok().map(|s| s.objective))
+            .collect();
+        es.tell(&zs, &f);
+        all.extend(batch);
+    }
+    Ok(all)
+}

@@ -1,0 +1,192 @@
+//! The `tune` subcommand: argument checks, output files and the printed summary around
+//! [`ftofc_sim::tune`].
+
+use crate::exit::fail;
+use crate::output::{check_destination, errln, write_atomic};
+use crate::simulation::MAX_THREADS;
+use ftofc_design_core::error::{EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
+use ftofc_design_core::Error;
+use ftofc_sim::tune::{candidates_csv, front, pareto_csv, pareto_svg, Candidate, TuneOptions};
+use std::io::{self, IsTerminal, Write};
+use std::path::{Path, PathBuf};
+
+/// Where `tune` writes.
+pub(crate) struct TuneOutputs {
+    /// The winning spec.
+    pub(crate) best: PathBuf,
+    /// Every candidate as CSV.
+    pub(crate) csv: Option<PathBuf>,
+    /// The Pareto front's SVG (its CSV goes beside it, extension `.csv`).
+    pub(crate) pareto: Option<PathBuf>,
+}
+
+impl TuneOutputs {
+    fn pareto_csv(&self) -> Option<PathBuf> {
+        self.pareto.as_ref().map(|p| p.with_extension("csv"))
+    }
+
+    /// Every destination, for the checks before any work.
+    fn all(&self) -> Vec<PathBuf> {
+        let mut v = vec![self.best.clone()];
+        v.extend(self.csv.clone());
+        v.extend(self.pareto.clone());
+        v.extend(self.pareto_csv());
+        v
+    }
+}
+
+fn bar(len: usize) -> indicatif::ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let b = indicatif::ProgressBar::new(len as u64);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{bar:40} {pos}/{len} candidates {elapsed_precise} eta {eta}",
+    ) {
+        b.set_style(style);
+    }
+    b
+}
+
+/// `objective ... (J_x = .., J_u = .., J_e = ..)` or the rejection reasons, with the values.
+fn describe(c: &Candidate, names: &[&str]) -> String {
+    let vals: Vec<String> = names
+        .iter()
+        .zip(&c.values)
+        .map(|(n, v)| format!("{n} = {v}"))
+        .collect();
+    match &c.outcome {
+        Ok(s) => format!(
+            "objective {:.6e}\n  J_x = {:.6e}\n  J_u = {:.6e}\n  J_e = {:.6e}\n  {}",
+            s.objective,
+            s.indices[0],
+            s.indices[1],
+            s.indices[2],
+            vals.join(", ")
+        ),
+        Err(why) => format!("rejected ({})\n  {}", why.join(", "), vals.join(", ")),
+    }
+}
+
+/// The `tune` subcommand; returns the exit code: 0, 1 when no candidate passed every check, 2
+/// for bad input (a spec without `[tune]` included). `Err` only when writing to `w` failed.
+pub(crate) fn cmd_tune(
+    w: &mut dyn Write,
+    spec_path: &Path,
+    opts: &TuneOptions,
+    outs: &TuneOutputs,
+) -> io::Result<u8> {
+    if let Some(t) = opts.threads.filter(|&t| t == 0 || t > MAX_THREADS) {
+        errln!("error: --threads: must be in 1..={MAX_THREADS}, got {t}");
+        return Ok(EXIT_BAD_INPUT);
+    }
+    for p in outs.all() {
+        if let Err(e) = check_destination(&p, None) {
+            return Ok(fail(&e));
+        }
+    }
+    let text = match std::fs::read_to_string(spec_path) {
+        Ok(t) => t,
+        Err(source) => {
+            return Ok(fail(&Error::Read {
+                path: spec_path.to_path_buf(),
+                source,
+            }))
+        }
+    };
+    let origin = spec_path.display().to_string();
+    let b = bar(opts.budget);
+    let r = match ftofc_sim::tune::tune(&text, &origin, opts, &|| b.inc(1)) {
+        Ok(r) => r,
+        Err(e) => {
+            b.abandon();
+            return Ok(fail(&e));
+        }
+    };
+    b.finish_and_clear();
+    let names: Vec<&str> = r.vars.iter().map(|v| v.param.name()).collect();
+    let write = |path: &Path, s: &str| write_atomic(path, s.as_bytes());
+    let mut written = Vec::new();
+    if let Some(p) = &outs.csv {
+        if let Err(e) = write(p, &candidates_csv(&r)) {
+            return Ok(fail(&e));
+        }
+        written.push(p.clone());
+    }
+    if let (Some(svg), Some(csv)) = (&outs.pareto, outs.pareto_csv()) {
+        let plot = match pareto_svg(&r, &format!("{origin}: J_x vs J_u")) {
+            Ok(s) => s,
+            Err(e) => return Ok(fail(&e)),
+        };
+        for (p, s) in [(svg, plot), (&csv, pareto_csv(&r))] {
+            if let Err(e) = write(p, &s) {
+                return Ok(fail(&e));
+            }
+            written.push(p.clone());
+        }
+    }
+    let accepted = r.candidates.iter().filter(|c| c.outcome.is_ok()).count();
+    writeln!(
+        w,
+        "tune of {origin}: seed {}, {} candidates, {accepted} passed every check and stayed finite",
+        opts.seed,
+        r.candidates.len()
+    )?;
+    writeln!(
+        w,
+        "start (the spec's values, clamped into the ranges): {}",
+        describe(&r.candidates[0], &names)
+    )?;
+    let Some(best) = r.best.map(|i| &r.candidates[i]) else {
+        report_rejections(w, &r.rejections())?;
+        errln!(
+            "error: {origin}: no candidate passed every check; {} not written",
+            outs.best.display()
+        );
+        return Ok(EXIT_CHECK_FAILED);
+    };
+    writeln!(
+        w,
+        "best (candidate {}): {}",
+        best.index,
+        describe(best, &names)
+    )?;
+    report_rejections(w, &r.rejections())?;
+    let fr = front(&r);
+    writeln!(
+        w,
+        "Pareto front J_x vs J_u: {} of {accepted} accepted candidates",
+        fr.len()
+    )?;
+    for c in fr {
+        if let Ok(s) = &c.outcome {
+            writeln!(
+                w,
+                "  candidate {:>5}: J_x = {:.6e}, J_u = {:.6e}",
+                c.index, s.indices[0], s.indices[1]
+            )?;
+        }
+    }
+    if let Err(e) = write(&outs.best, &best.text) {
+        return Ok(fail(&e));
+    }
+    written.insert(0, outs.best.clone());
+    for p in written {
+        writeln!(w, "wrote {}", p.display())?;
+    }
+    Ok(0)
+}
+
+fn report_rejections(w: &mut dyn Write, rej: &[(String, usize)]) -> io::Result<()> {
+    if rej.is_empty() {
+        return writeln!(w, "rejected: none");
+    }
+    writeln!(
+        w,
+        "rejected candidates by reason (a candidate may fail several checks):"
+    )?;
+    for (why, n) in rej {
+        writeln!(w, "  {n:>5}  {why}")?;
+    }
+    Ok(())
+}
