@@ -155,8 +155,12 @@ enum Command {
         /// The spec file (TOML) with [plant] and [tune].
         spec: PathBuf,
         /// Candidate evaluations in all (the spec's own values included).
-        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
-        budget: u64,
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1_000_000), required_unless_present = "grid")]
+        budget: Option<u64>,
+        /// Instead of the optimiser, evaluate the full grid of K log-spaced values per varied
+        /// variable (K^n candidates; the baseline for benchmarks).
+        #[arg(long, value_name = "K", value_parser = clap::value_parser!(u64).range(2..=1000), conflicts_with = "budget")]
+        grid: Option<u64>,
         /// Write the winning spec to FILE (atomically).
         #[arg(long, value_name = "FILE")]
         out: PathBuf,
@@ -268,6 +272,7 @@ fn dispatch(command: Option<Command>, out: &mut dyn Write) -> io::Result<u8> {
         Some(Command::Tune {
             spec,
             budget,
+            grid,
             out: best,
             seed,
             threads,
@@ -275,7 +280,8 @@ fn dispatch(command: Option<Command>, out: &mut dyn Write) -> io::Result<u8> {
             pareto,
         }) => {
             let opts = ftofc_sim::tune::TuneOptions {
-                budget: usize::try_from(budget).unwrap_or(usize::MAX),
+                budget: budget.map_or(0, |b| usize::try_from(b).unwrap_or(usize::MAX)),
+                grid: grid.map(|k| usize::try_from(k).unwrap_or(usize::MAX)),
                 seed,
                 threads: threads.map(|t| usize::try_from(t).unwrap_or(usize::MAX)),
             };

@@ -95,7 +95,11 @@ pub(crate) fn cmd_tune(
         }
     };
     let origin = spec_path.display().to_string();
-    let b = bar(opts.budget);
+    let n = ftofc_design_core::parse_spec(&text, &origin)
+        .ok()
+        .and_then(|s| s.tune.map(|t| t.vary.len()))
+        .unwrap_or(1);
+    let b = bar(opts.evaluations(n));
     let r = match ftofc_sim::tune::tune(&text, &origin, opts, &|| b.inc(1)) {
         Ok(r) => r,
         Err(e) => {

@@ -84,6 +84,11 @@ impl SepCmaEs {
         4 + (3.0 * (n.max(1) as f64).ln()).floor() as usize
     }
 
+    /// The current step size.
+    pub(super) fn sigma(&self) -> f64 {
+        self.sigma
+    }
+
     /// `count` new candidates in the unit box.
     pub(super) fn ask(&mut self, count: usize) -> Vec<Vec<f64>> {
         (0..count)

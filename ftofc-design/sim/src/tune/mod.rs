@@ -1,5 +1,5 @@
-//! The `ftofc-design tune` engine: a derivative-free global search ([`cmaes`], separable
-//! CMA-ES on log-scaled variables) over the values the spec's `[tune]` table varies, each
+//! The `ftofc-design tune` engine: a derivative-free global search (a Latin hypercube, then
+//! [`cmaes`], separable CMA-ES with restarts, on log-scaled variables) over the values the spec's `[tune]` table varies, each
 //! candidate being the input file with the values written in ([`edit`]), designed with every
 //! check (certificates included, exactly re-verified) and, if valid, simulated as `simulate`
 //! runs it (macro-generated code, the spec's plant, disturbance and noise).
@@ -16,11 +16,15 @@ mod pareto;
 
 pub use pareto::{candidates_csv, front, pareto_csv, pareto_svg};
 
+use crate::rng::{splitmix64_at, SplitMix64};
 use crate::scenario::{Overrides, Scenario};
 use crate::sweep::draw;
 use ftofc_design_core::spec::tune::{TuneSpec, TuneVar};
 use ftofc_design_core::{parse_spec, Error, Spec};
 use rayon::prelude::*;
+
+/// The largest grid `TuneOptions::grid` evaluates.
+pub const MAX_GRID: usize = 1_000_000;
 
 /// Options of one tuning run.
 #[derive(Clone, Debug)]
@@ -31,6 +35,23 @@ pub struct TuneOptions {
     pub seed: u64,
     /// Worker threads (`None`: rayon's default).
     pub threads: Option<usize>,
+    /// `Some(k)`: instead of the optimiser, evaluate the full grid of `k` log-spaced values per
+    /// variable (`k^n` candidates after the start; `budget` is ignored) — the baseline the
+    /// optimiser is measured against.
+    pub grid: Option<usize>,
+}
+
+impl TuneOptions {
+    /// The number of candidates a run with `n` varied variables evaluates.
+    pub fn evaluations(&self, n: usize) -> usize {
+        match self.grid {
+            Some(k) => k
+                .checked_pow(n as u32)
+                .and_then(|g| g.checked_add(1))
+                .unwrap_or(usize::MAX),
+            None => self.budget.max(1),
+        }
+    }
 }
 
 /// The indices and objective of an accepted candidate.
@@ -223,7 +244,10 @@ pub fn tune(
         tune,
         seed: opts.seed,
     };
-    let work = || search(&problem, &spec, opts.budget.max(1), opts.seed, progress);
+    let work = || match opts.grid {
+        Some(k) => grid(&problem, &spec, k, progress),
+        None => search(&problem, &spec, opts.budget.max(1), opts.seed, progress),
+    };
     let candidates = match opts.threads {
         None => work(),
         Some(t) => rayon::ThreadPoolBuilder::new()
@@ -247,7 +271,83 @@ pub fn tune(
     })
 }
 
-/// The search loop: the start, then CMA-ES generations until the budget is spent.
+/// Evaluates `zs` in parallel as candidates `first..`, in order.
+fn batch(
+    problem: &Problem,
+    zs: &[Vec<f64>],
+    first: usize,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<Candidate>, Error> {
+    zs.par_iter()
+        .enumerate()
+        .map(|(k, z)| {
+            let c = problem.evaluate(first + k, problem.values(z));
+            progress();
+            c
+        })
+        .collect()
+}
+
+/// The grid baseline: the start, then every point of the `k`-per-variable log grid.
+fn grid(
+    problem: &Problem,
+    spec: &Spec,
+    k: usize,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<Candidate>, Error> {
+    let n = problem.tune.vary.len();
+    let k = k.max(2);
+    let total = k.checked_pow(n as u32).unwrap_or(usize::MAX);
+    if total > MAX_GRID {
+        return Err(Error::Invalid {
+            origin: problem.origin.to_string(),
+            field: "--grid".into(),
+            rule: format!("{k}^{n} points exceed the limit of {MAX_GRID} evaluations"),
+        });
+    }
+    let zs: Vec<Vec<f64>> = (0..total)
+        .map(|mut j| {
+            (0..n)
+                .map(|_| {
+                    let z = (j % k) as f64 / (k - 1) as f64;
+                    j /= k;
+                    z
+                })
+                .collect()
+        })
+        .collect();
+    let mut all = batch(problem, &[problem.start(spec)], 0, progress)?;
+    all.extend(batch(problem, &zs, 1, progress)?);
+    Ok(all)
+}
+
+/// A Latin hypercube of `count` points in `[0, 1]^n` (each variable's range cut into `count`
+/// strata, one point in each, the strata of the variables paired at random).
+fn latin_hypercube(count: usize, n: usize, rng: &mut SplitMix64) -> Vec<Vec<f64>> {
+    let mut cols: Vec<Vec<f64>> = (0..n)
+        .map(|_| {
+            let mut perm: Vec<usize> = (0..count).collect();
+            for i in (1..count).rev() {
+                perm.swap(i, (rng.next_u64() % (i as u64 + 1)) as usize);
+            }
+            perm.into_iter()
+                .map(|j| (j as f64 + rng.uniform(0.0, 1.0)) / count as f64)
+                .collect()
+        })
+        .collect();
+    (0..count)
+        .map(|i| cols.iter_mut().map(|c| c[i]).collect())
+        .collect()
+}
+
+/// The objective of `c`, `None` when rejected.
+fn objective(c: &Candidate) -> Option<f64> {
+    c.outcome.as_ref().ok().map(|s| s.objective)
+}
+
+/// The search: the start and a Latin hypercube over the whole box (a fifth of the budget), then
+/// CMA-ES from the best point so far, restarted there with a doubled population (IPOP) when its
+/// step size has collapsed or it stopped improving, until the budget is spent.
 fn search(
     problem: &Problem,
     spec: &Spec,
@@ -255,31 +355,42 @@ fn search(
     seed: u64,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<Candidate>, Error> {
-    let z0 = problem.start(spec);
-    let start = problem.evaluate(0, problem.values(&z0))?;
-    progress();
-    let mut all = vec![start];
-    let lambda = cmaes::SepCmaEs::default_lambda(z0.len()).max(6);
-    let mut es = cmaes::SepCmaEs::new(z0, 0.3, lambda, seed);
+    let n = problem.tune.vary.len();
+    let mut rng = SplitMix64::new(seed ^ 0x5eed_1a75);
+    let mut zs = vec![problem.start(spec)];
+    zs.extend(latin_hypercube(
+        (budget / 10).saturating_sub(1),
+        n,
+        &mut rng,
+    ));
+    let mut all = batch(problem, &zs, 0, progress)?;
+    let mut lambda = cmaes::SepCmaEs::default_lambda(n).max(6);
+    let mut restart = 0u64;
     while all.len() < budget {
-        let count = lambda.min(budget - all.len());
-        let zs = es.ask(count);
-        let first = all.len();
-        let batch: Vec<Candidate> = zs
-            .par_iter()
-            .enumerate()
-            .map(|(k, z)| {
-                let c = problem.evaluate(first + k, problem.values(z));
-                progress();
-                c
-            })
-            .collect::<Result<_, _>>()?;
-        let f: Vec<Option<f64>> = batch
-            .iter()
-            .map(|c| c.outcome.as_ref().ok().map(|s| s.objective))
-            .collect();
-        es.tell(&zs, &f);
-        all.extend(batch);
+        let best = (0..all.len())
+            .filter_map(|i| objective(&all[i]).map(|f| (i, f)))
+            .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+            .map(|(i, _)| i);
+        let center = zs[best.unwrap_or(0)].clone();
+        let mut es = cmaes::SepCmaEs::new(center, 0.3, lambda, splitmix64_at(seed, restart));
+        let (mut best_f, mut stale) = (f64::INFINITY, 0);
+        while all.len() < budget && es.sigma() > 1e-3 && stale < 10 {
+            let count = lambda.min(budget - all.len());
+            let gen = es.ask(count);
+            let done = batch(problem, &gen, all.len(), progress)?;
+            let f: Vec<Option<f64>> = done.iter().map(objective).collect();
+            let gen_best = f.iter().flatten().fold(f64::INFINITY, |a, &b| a.min(b));
+            if gen_best < best_f * (1.0 - 1e-9) {
+                (best_f, stale) = (gen_best, 0);
+            } else {
+                stale += 1;
+            }
+            es.tell(&gen, &f);
+            zs.extend(gen);
+            all.extend(done);
+        }
+        lambda *= 2;
+        restart += 1;
     }
     Ok(all)
 }
