@@ -12,12 +12,13 @@ fn draw_err(name: &str, e: impl std::fmt::Debug) -> Error {
     }
 }
 
-/// One curve: a label, `(t, value)` points and a colour.
+/// One curve: a label, `(t, value)` points, a colour and whether it is dashed.
 #[derive(Clone)]
 pub(super) struct Curve {
     pub(super) label: String,
     pub(super) points: Vec<(f64, f64)>,
     pub(super) color: RGBColor,
+    pub(super) dashed: bool,
 }
 
 /// One panel of a figure.
@@ -42,6 +43,15 @@ pub(super) fn curve(label: &str, points: Vec<(f64, f64)>, i: usize) -> Curve {
         label: label.to_string(),
         points,
         color: PALETTE[i % PALETTE.len()],
+        dashed: false,
+    }
+}
+
+/// [`curve`], drawn dashed (an estimate beside its run's solid true state).
+pub(super) fn dashed(label: &str, points: Vec<(f64, f64)>, i: usize) -> Curve {
+    Curve {
+        dashed: true,
+        ..curve(label, points, i)
     }
 }
 
@@ -119,17 +129,28 @@ pub(super) fn figure(name: &str, title: &str, panels: &[Panel]) -> Result<String
                 .draw()
                 .map_err(|e| draw_err(name, e))?;
             for c in &panel.curves {
-                let color = c.color;
-                chart
-                    .draw_series(LineSeries::new(
-                        c.points.iter().copied(),
-                        color.stroke_width(2),
-                    ))
+                let style = c.color.stroke_width(2);
+                let pts = c.points.iter().copied();
+                let drawn = if c.dashed {
+                    chart.draw_series(DashedLineSeries::new(pts, 7, 5, style))
+                } else {
+                    chart.draw_series(LineSeries::new(pts, style))
+                };
+                let anno = drawn
                     .map_err(|e| draw_err(name, e))?
-                    .label(c.label.as_str())
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                    .label(c.label.as_str());
+                if c.dashed {
+                    anno.legend(move |(x, y)| {
+                        plotters::element::DashedPathElement::new(
+                            vec![(x, y), (x + 20, y)],
+                            5,
+                            3,
+                            style,
+                        )
                     });
+                } else {
+                    anno.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                }
             }
             chart
                 .configure_series_labels()
@@ -153,7 +174,8 @@ pub(super) fn panel(ylabel: &str, curves: Vec<Curve>) -> Panel {
     }
 }
 
-/// States and estimates of a run (Example 1 layout: x1, x2, Delta).
+/// States and estimates of runs (Example 1 layout: x1, x2, Delta): each run's estimate (dashed)
+/// beside its own true state (solid), in the run's colour.
 pub(super) fn states_panels(runs: &[(&str, &SimResult)]) -> Vec<Panel> {
     let names = ["x1", "x2", "Delta = x3"];
     (0..3)
@@ -168,10 +190,8 @@ pub(super) fn states_panels(runs: &[(&str, &SimResult)]) -> Vec<Panel> {
                         .map(|row| (row[0], row[xh_col(r, 2)] + row[e_col(r, 2)]))
                         .collect()
                 };
-                if k == 0 {
-                    curves.push(curve(&format!("{} (true)", names[i]), truth, 5));
-                }
-                curves.push(curve(
+                curves.push(curve(&format!("{} true, {label}", names[i]), truth, k));
+                curves.push(dashed(
                     &format!("{} estimate, {label}", names[i]),
                     col(r, xh_col(r, i)),
                     k,
@@ -203,4 +223,39 @@ pub(super) fn u_panel(runs: &[(&str, &SimResult)], ylabel: &str) -> Panel {
             .map(|(k, (label, r))| curve(label, col(r, 2), k))
             .collect(),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{baseline, simulate, Chain, DisturbanceSpec, SimConfig};
+
+    /// Two runs from different initial states: each run's estimate sits beside that run's own
+    /// true state (issue 13 item 4), not beside the first run's.
+    #[test]
+    fn every_estimate_is_drawn_beside_its_own_runs_true_state() {
+        let plant = Chain::new(2, 1.0).unwrap();
+        let cfg = SimConfig {
+            record_every: 10,
+            ..SimConfig::new(1e-3, 0.5)
+        };
+        let run = |x0: &[f64]| {
+            let mut ctl = baseline::adrc(2, 20.0, 4.0, 1e-3).unwrap();
+            simulate(&plant, &mut ctl, &DisturbanceSpec::Example1, x0, &cfg).unwrap()
+        };
+        let (a, b) = (run(&[1.0, -1.0]), run(&[-3.0, 2.0]));
+        let panels = states_panels(&[("a", &a), ("b", &b)]);
+        assert_eq!(panels.len(), 3);
+        for (i, p) in panels.iter().take(2).enumerate() {
+            assert_eq!(p.curves.len(), 4);
+            for (k, r) in [&a, &b].into_iter().enumerate() {
+                let (truth, est) = (&p.curves[2 * k], &p.curves[2 * k + 1]);
+                assert_eq!(truth.points, col(r, 3 + i));
+                assert!(!truth.dashed && est.dashed);
+                assert_eq!(est.points, col(r, xh_col(r, i)));
+                assert_eq!(truth.color, est.color);
+            }
+            assert_ne!(p.curves[0].points, p.curves[2].points);
+        }
+    }
 }
