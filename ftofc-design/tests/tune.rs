@@ -142,3 +142,59 @@ fn a_spec_without_tune_is_exit_2_naming_the_table() {
     );
     assert!(!best.exists());
 }
+
+/// With `tune.runs = R`, the indices are the means over the sweep runs `0..R` of `--seed S`:
+/// `sweep BEST.toml --runs R --seed S --csv` gives them back.
+#[test]
+fn runs_above_one_average_the_sweep_runs_of_the_seed() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = std::fs::read_to_string(root().join(SPEC))
+        .unwrap()
+        .replace("runs = 1 ", "runs = 3 ")
+        .replace(
+            "\n[tune]\n",
+            "\n[sweep]\nx0_spread = [0.5, 0.5]\n\n[tune]\n",
+        );
+    assert!(input.contains("runs = 3"));
+    let spec = dir.path().join("mc.toml");
+    std::fs::write(&spec, &input).unwrap();
+    let (o, _, csv) = tune(spec.to_str().unwrap(), dir.path(), "mc", "2");
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o).1);
+    let best_line = text(&o).0;
+    let idx: usize = best_line
+        .split("best (candidate ")
+        .nth(1)
+        .and_then(|s| s.split(')').next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    let row: Vec<&str> = csv.lines().nth(idx + 1).unwrap().split(',').collect();
+    let best = dir.path().join("best-mc.toml");
+    let sweep_csv = dir.path().join("sweep.csv");
+    let s = run(&[
+        "sweep",
+        best.to_str().unwrap(),
+        "--runs",
+        "3",
+        "--seed",
+        "4",
+        "--csv",
+        sweep_csv.to_str().unwrap(),
+    ]);
+    assert_eq!(s.status.code(), Some(0), "{}", text(&s).1);
+    let sw = std::fs::read_to_string(&sweep_csv).unwrap();
+    let header: Vec<&str> = sw.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let mean = |name: &str| {
+        let j = col(name);
+        sw.lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(j).unwrap().parse::<f64>().unwrap())
+            .sum::<f64>()
+            / 3.0
+    };
+    // candidate,4 values,accepted,J_x,J_u,J_e,...
+    assert_eq!(row[5], "true");
+    assert_eq!(row[6].parse::<f64>().unwrap(), mean("J_x"));
+    assert_eq!(row[7].parse::<f64>().unwrap(), mean("J_u"));
+}
