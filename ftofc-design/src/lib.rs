@@ -8,8 +8,10 @@
 pub mod cli;
 mod document;
 mod exit;
+mod merge;
 pub mod output;
 mod progress;
 mod simulation;
+mod tune;
 
 pub use cli::run;

@@ -8,7 +8,8 @@ use ftofc_design_core::error::{EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
 use ftofc_design_core::Error;
 use ftofc_sim::reproduce::OUTPUTS;
 use ftofc_sim::scenario::{plant_table, render_metrics, Overrides, Scenario};
-use ftofc_sim::sweep::{run_sweep_until, summary, to_csv, varied, SweepOptions};
+use ftofc_sim::shard::shard_range;
+use ftofc_sim::sweep::{run_sweep_range, summary, to_csv, varied, SweepOptions};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -116,11 +117,13 @@ fn band_line(sc: &Scenario, traj: &ftofc_sim::Trajectory) -> String {
 /// The `sweep` subcommand, printing to `w`; returns the exit code: 0 when every run stayed
 /// finite, 1 ([`EXIT_CHECK_FAILED`]) when any run diverged (the summary and the CSV are still
 /// written: they are the result), 2 for bad input, [`EXIT_INTERRUPTED`] (130) when Ctrl-C
-/// stopped it (the summary and CSV of the completed runs are written first). `Err` only when writing to `w` failed.
+/// stopped it (the summary and CSV of the completed runs are written first). `Err` only when
+/// writing to `w` failed. `shard = Some((k, m))` runs shard `k` of `m` only ([`shard_range`]).
 pub(crate) fn cmd_sweep(
     w: &mut dyn Write,
     spec_path: &Path,
     opts: &SweepOptions,
+    shard: Option<(usize, usize)>,
     csv: Option<&Path>,
 ) -> io::Result<u8> {
     if opts.threads == Some(0) || opts.runs == 0 {
@@ -165,18 +168,28 @@ pub(crate) fn cmd_sweep(
             "nothing varies (no [sweep] range and no [plant] noise): all runs are identical".into()
         }
     };
+    let (k, m) = shard.unwrap_or((1, 1));
+    let range = shard_range(opts.runs, k, m);
+    let requested = range.len();
+    let shown = match shard {
+        Some(_) => format!(
+            ", shard {k}/{m}: runs {}..{} of {}",
+            range.start, range.end, opts.runs
+        ),
+        None => String::new(),
+    };
     let never = AtomicBool::new(false);
     let flag = interrupt_flag();
     let cancel = flag.as_deref().unwrap_or(&never);
     cancel.store(false, Ordering::SeqCst);
-    let progress = Progress::new(opts.runs);
-    let results = run_sweep_until(&spec, opts, &|| progress.inc(), cancel);
+    let progress = Progress::new(requested);
+    let results = run_sweep_range(&spec, opts, range, &|| progress.inc(), cancel);
     progress.finish();
     let results = match results {
         Ok(r) => r,
         Err(e) => return Ok(fail(&e)),
     };
-    let interrupted = results.len() < opts.runs;
+    let interrupted = results.len() < requested;
     // The CSV is the result: it is written before anything is printed, so a closed stdout
     // cannot lose it.
     if let Some(path) = csv {
@@ -186,7 +199,7 @@ pub(crate) fn cmd_sweep(
     }
     writeln!(
         w,
-        "sweep of {} ({}): seed {}, {randomised}",
+        "sweep of {} ({}): seed {}{shown}, {randomised}",
         spec.name, spec.origin, opts.seed
     )?;
     if interrupted {
@@ -194,7 +207,7 @@ pub(crate) fn cmd_sweep(
             w,
             "interrupted (Ctrl-C): {} of {} runs completed; the summary covers those",
             results.len(),
-            opts.runs
+            requested
         )?;
     }
     write!(w, "{}", summary(&results))?;
@@ -206,7 +219,7 @@ pub(crate) fn cmd_sweep(
             "error: {}: sweep interrupted after {} of {} runs (exit {EXIT_INTERRUPTED})",
             spec.origin,
             results.len(),
-            opts.runs
+            requested
         );
         return Ok(EXIT_INTERRUPTED);
     }

@@ -35,7 +35,9 @@ pub mod reproduce;
 pub mod rng;
 pub mod scenario;
 pub mod summary;
+pub mod shard;
 pub mod sweep;
+pub mod tune;
 
 pub use closed_loop::{
     divergence_bound, simulate, simulate_observer, OutputFeedback, SimConfig, SimResult,

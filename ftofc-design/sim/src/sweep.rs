@@ -78,15 +78,18 @@ pub fn run_sweep(
     opts: &SweepOptions,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<RunResult>, Error> {
-    run_sweep_until(spec, opts, progress, &AtomicBool::new(false))
+    run_sweep_range(spec, opts, 0..opts.runs, progress, &AtomicBool::new(false))
 }
 
-/// [`run_sweep`] that stops early once `cancel` is set (checked before each run, so a run in
-/// progress finishes): the result then holds the runs that completed, in run order (fewer than
-/// `opts.runs`; not a prefix, the workers split the index range).
-pub fn run_sweep_until(
+/// As [`run_sweep`], for the runs `range` of the sweep only (a shard, see
+/// [`crate::shard::shard_range`]): each run is the one the full sweep computes, since its draws
+/// depend on the master seed and its index alone. Stops early once `cancel` is set (checked
+/// before each run, so a run in progress finishes): the result then holds the runs that
+/// completed, in run order (fewer than `range.len()`; not a prefix, the workers split the range).
+pub fn run_sweep_range(
     spec: &Spec,
     opts: &SweepOptions,
+    range: std::ops::Range<usize>,
     progress: &(dyn Fn() + Sync),
     cancel: &AtomicBool,
 ) -> Result<Vec<RunResult>, Error> {
@@ -94,7 +97,8 @@ pub fn run_sweep_until(
     let mut base = base;
     base.config.record_every = usize::MAX;
     let work = || -> Result<Vec<RunResult>, Error> {
-        let done: Vec<Option<RunResult>> = (0..opts.runs)
+        let done: Vec<Option<RunResult>> = range
+            .clone()
             .into_par_iter()
             .map(|i| {
                 if cancel.load(Ordering::Relaxed) {

@@ -13,6 +13,7 @@
 mod keys;
 mod parse;
 mod raw;
+pub mod tune;
 pub(crate) mod types;
 mod validate;
 
