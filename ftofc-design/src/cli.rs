@@ -28,7 +28,7 @@ Examples:
   ftofc-design sweep specs/example1-sweep.toml --runs 1000 --seed 1 --csv sweep.csv
   ftofc-design sweep specs/example1-sweep.toml --runs 1000 --seed 1 --shard 2/4 --csv part2.csv
   ftofc-design merge part1.csv part2.csv part3.csv part4.csv --out sweep.csv
-  ftofc-design tune specs/example1-tune.toml --budget 300 --out best.toml --pareto pareto.svg
+  ftofc-design tune specs/tune/noisy-p2.toml --budget 300 --out best.toml --pareto pareto.svg
 
 Exit codes: 0 all valid, 1 a check failed (sweep: a run diverged), 2 a spec or argument could not
 be read/parsed/validated or an output could not be written. A closed stdout (`| head`) stops
@@ -144,7 +144,8 @@ enum Command {
         out: PathBuf,
     },
     /// Search the values the spec's [tune] table varies for the lowest objective among gain
-    /// sets that pass every check (separable CMA-ES, log-scaled ranges).
+    /// sets that pass every check (a Latin hypercube, then separable CMA-ES with restarts, on
+    /// log-scaled ranges).
     ///
     /// Each candidate is designed with every check (certificates included) and simulated as
     /// `simulate` runs it; BEST.toml is the input with the winning values written in, so

@@ -79,7 +79,8 @@ pub fn pareto_csv(r: &TuneResult) -> String {
     s
 }
 
-/// The SVG: every accepted candidate (grey) and the front (blue line), log-log axes.
+/// The SVG: every accepted candidate (grey) and the front (blue line), axes `log10 J_x` and
+/// `log10 J_u` (labelled whatever the span, unlike a log axis over less than a decade).
 pub fn pareto_svg(r: &TuneResult, title: &str) -> Result<String, Error> {
     let err = |e: &dyn std::fmt::Debug| Error::Numeric {
         origin: title.to_string(),
@@ -91,20 +92,22 @@ pub fn pareto_svg(r: &TuneResult, title: &str) -> Result<String, Error> {
         .filter_map(|c| c.outcome.as_ref().ok())
         .map(|s| (s.indices[0], s.indices[1]))
         .filter(|&(x, u)| x > 0.0 && u > 0.0 && x.is_finite() && u.is_finite())
+        .map(|(x, u)| (x.log10(), u.log10()))
         .collect();
     let fr: Vec<(f64, f64)> = front(r)
         .iter()
         .filter_map(|c| c.outcome.as_ref().ok())
-        .map(|s| (s.indices[0], s.indices[1]))
+        .map(|s| (s.indices[0].log10(), s.indices[1].log10()))
         .filter(|p| pts.contains(p))
         .collect();
     let range = |f: fn(&(f64, f64)) -> f64| {
         let lo = pts.iter().map(f).fold(f64::INFINITY, f64::min);
         let hi = pts.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
         if lo.is_finite() {
-            (lo / 1.2, hi * 1.2)
+            let pad = 0.05 * (hi - lo).max(0.1);
+            (lo - pad, hi + pad)
         } else {
-            (0.1, 10.0)
+            (-1.0, 1.0)
         }
     };
     let (x0, x1) = range(|p| p.0);
@@ -118,12 +121,12 @@ pub fn pareto_svg(r: &TuneResult, title: &str) -> Result<String, Error> {
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(70)
-            .build_cartesian_2d((x0..x1).log_scale(), (u0..u1).log_scale())
+            .build_cartesian_2d(x0..x1, u0..u1)
             .map_err(|e| err(&e))?;
         chart
             .configure_mesh()
-            .x_desc("J_x")
-            .y_desc("J_u")
+            .x_desc("log10 J_x")
+            .y_desc("log10 J_u")
             .draw()
             .map_err(|e| err(&e))?;
         chart
@@ -132,7 +135,8 @@ pub fn pareto_svg(r: &TuneResult, title: &str) -> Result<String, Error> {
                     .map(|&p| Circle::new(p, 2, RGBColor(160, 160, 160).filled())),
             )
             .map_err(|e| err(&e))?
-            .label("accepted candidates");
+            .label("accepted candidates")
+            .legend(|(x, y)| Circle::new((x + 8, y), 3, RGBColor(160, 160, 160).filled()));
         chart
             .draw_series(LineSeries::new(
                 fr.iter().copied(),
