@@ -78,6 +78,8 @@ fn embedded(report: DesignReport, path: String, shown: String) -> Embedded {
         b0: c.b0,
         u_min: c.u_min,
         u_max: c.u_max,
+        dt_range: report.dt_range,
+        du_max: c.du_max,
     }
 }
 
@@ -191,6 +193,8 @@ mod tests {
             b0: 1.0,
             u_min: None,
             u_max: None,
+            dt_range: None,
+            du_max: None,
         }
     }
 

@@ -42,6 +42,10 @@ pub struct Embedded {
     pub u_min: Option<f64>,
     /// Output limits.
     pub u_max: Option<f64>,
+    /// Measured-period range `[dt_min, dt_max]`, if declared.
+    pub dt_range: Option<[f64; 2]>,
+    /// Slew limit (units per second), if declared.
+    pub du_max: Option<f64>,
 }
 
 /// Everything `expand` needs, already checked.

@@ -62,6 +62,11 @@ pub struct DesignParts<'a> {
     pub u_min: Option<f64>,
     /// Upper limit of the applied control, if any.
     pub u_max: Option<f64>,
+    /// Range `[dt_min, dt_max]` of the measured periods `step_with_period` accepts
+    /// (`dt_min <= dt <= dt_max <= min(T_o, T_c)`); `None`: `dt` only.
+    pub dt_range: Option<[f64; 2]>,
+    /// Slew limit of the applied control in control units per second (`> 0`), if any.
+    pub du_max: Option<f64>,
     /// Whether the design tool found every check passed.
     pub valid: bool,
 }
@@ -87,6 +92,8 @@ impl DesignParts<'static> {
         b0: 1.0,
         u_min: None,
         u_max: None,
+        dt_range: None,
+        du_max: None,
         valid: true,
     };
 }
@@ -115,6 +122,8 @@ pub struct Design {
     b0: f64,
     u_min: Option<f64>,
     u_max: Option<f64>,
+    dt_range: [f64; 2],
+    du_max: Option<f64>,
     valid: bool,
     em1_o: f64,
     em1_c: f64,
@@ -355,6 +364,8 @@ impl Design {
                 });
             }
         }
+        let dt_range = tri!(crate::limits::dt_range(&parts));
+        tri!(crate::limits::du_max(parts.du_max));
         let mut l = [0.0; MAX_N];
         let mut poly = [[0.0; MAX_COEFFS]; MAX_N];
         let mut a = [0.0; MAX_P - 1];
@@ -388,6 +399,8 @@ impl Design {
             b0: parts.b0,
             u_min: parts.u_min,
             u_max: parts.u_max,
+            dt_range,
+            du_max: parts.du_max,
             valid: parts.valid,
             em1_o: expm1(parts.dt / parts.t_o),
             em1_c: expm1(parts.dt / parts.t_c),
@@ -462,6 +475,14 @@ impl Design {
     /// Upper output limit.
     pub const fn u_max(&self) -> Option<f64> {
         self.u_max
+    }
+    /// The measured periods accepted, `[dt_min, dt_max]` (`[dt, dt]` unless declared).
+    pub const fn dt_range(&self) -> [f64; 2] {
+        self.dt_range
+    }
+    /// Slew limit of the applied control (units per second), if any.
+    pub const fn du_max(&self) -> Option<f64> {
+        self.du_max
     }
     /// Whether the design tool reported every check passed.
     pub const fn valid(&self) -> bool {

@@ -146,6 +146,8 @@ impl Design {
             b0: c.b0,
             u_min: c.u_min,
             u_max: c.u_max,
+            dt_range: doc.dt_range,
+            du_max: c.du_max,
             valid: doc.valid,
         };
         if allow_invalid {

@@ -6,6 +6,8 @@ mod design;
 mod error;
 #[cfg(feature = "std")]
 mod json;
+mod limits;
+mod step_error;
 
 #[doc(hidden)]
 #[path = "private.rs"]
@@ -13,6 +15,7 @@ pub mod __private;
 
 pub use design::{Design, DesignParts, MAX_COEFFS, MAX_N, MAX_P};
 pub use error::DesignError;
+pub use step_error::StepError;
 
 /// Generates the observer/controller for relative degree `p` on a unit struct.
 ///

@@ -11,6 +11,12 @@ pub trait Float: Copy {
     fn from_design(v: f64, field: &'static str) -> Result<Self, DesignError>;
     /// Converts without a check (bounds such as `u_min = -inf` are meant to be infinite).
     fn lossy(v: f64) -> Self;
+    /// Widens to `f64` (for error values).
+    fn to_f64(self) -> f64;
+    /// `e^x - 1` (`libm`, so also without `std`).
+    fn exp_m1(self) -> Self;
+    /// Smallest sample count `j >= 0` with `j >= self` (`0` for `self <= 0` or NaN; saturates).
+    fn ceil_count(self) -> u64;
 }
 
 impl Float for f64 {
@@ -25,6 +31,19 @@ impl Float for f64 {
     #[inline]
     fn lossy(v: f64) -> Self {
         v
+    }
+    #[inline]
+    fn to_f64(self) -> f64 {
+        self
+    }
+    #[inline]
+    fn exp_m1(self) -> Self {
+        libm::expm1(self)
+    }
+    #[inline]
+    fn ceil_count(self) -> u64 {
+        // A float-to-int `as` saturates (NaN -> 0): no panic path.
+        libm::ceil(self) as u64
     }
 }
 
@@ -44,6 +63,18 @@ impl Float for f32 {
         #[allow(clippy::cast_possible_truncation)]
         let x = v as f32;
         x
+    }
+    #[inline]
+    fn to_f64(self) -> f64 {
+        f64::from(self)
+    }
+    #[inline]
+    fn exp_m1(self) -> Self {
+        libm::expm1f(self)
+    }
+    #[inline]
+    fn ceil_count(self) -> u64 {
+        libm::ceilf(self) as u64
     }
 }
 
@@ -69,4 +100,5 @@ pub fn convert<F: Float, const K: usize>(
 
 pub use crate::design::{Design, DesignParts};
 pub use crate::DesignError as Error;
+pub use crate::StepError;
 pub use ::core;

@@ -6,7 +6,7 @@
 
 use crate::certificate::{controller_certificate, observer_certificate, theta_bound, CertOptions};
 use crate::checks::{bound_check, Bound, BoundCheck, Check};
-use crate::discretize::{check_euler, Discretization};
+use crate::discretize::{check_euler_range, sampled_periods, Discretization};
 use crate::eig::{companion_matrix, eigenvalues, format_eigenvalues, CompanionForm, Eigenvalue};
 use crate::error::{Error, Result};
 use crate::gains::{dense_gains, derive, gains_from_polynomials, GainDerivation};
@@ -144,7 +144,8 @@ fn analyse(spec: &Spec) -> Result<Analysis<'_>> {
     });
     let derivation = derive(p, k, &spec.observer.t.exact, &l.exact);
     let coeffs = derivation.coefficients_f64();
-    let disc = check_euler(&coeffs, &l.values, t_o, spec.dt.value).map_err(|e| numeric(spec, e))?;
+    let disc = check_euler_range(&coeffs, &l.values, t_o, &sampled_periods(spec))
+        .map_err(|e| numeric(spec, e))?;
     Ok(Analysis {
         spec,
         k,
@@ -309,13 +310,18 @@ fn euler_discretization(x: &Analysis<'_>) -> Option<Check> {
         disc.stable(),
         format!(
             "max spectral radius of I + dt (A - g(t) c^T) = {:.8} {where_} ({} frozen matrices, dt = {:e}); after saturation {:.8}",
-            disc.max_spectral_radius, disc.samples, x.spec.dt.value, disc.saturated_radius
+            disc.max_spectral_radius, disc.samples, disc.dt, disc.saturated_radius
         ),
     ))
 }
 
+/// `sigma_S`, plus the `[reference]`'s bound on `|r^(p+1)|` (docs/MATH.md section 13).
 fn sigma_s(spec: &Spec) -> Option<f64> {
-    spec.observer.sigma_s.as_ref().map(|s| s.value)
+    let extra = spec.reference.as_ref().map(|r| r.sigma_s_increment());
+    spec.observer.sigma_s.as_ref().map(|s| match extra {
+        Some(e) => s.value + e,
+        None => s.value,
+    })
 }
 
 /// Searches and exactly re-verifies the controller, observer and theta certificates.
@@ -403,6 +409,7 @@ fn report(
         p: spec.p,
         m: spec.m,
         dt: spec.dt.value,
+        dt_range: spec.dt_range,
         valid: checks.iter().all(|c| c.passed),
         checks,
         observer: ObserverReport {
@@ -416,7 +423,7 @@ fn report(
             remark4_printed: x.remark4_printed.passed(),
             remark4_exact: x.remark4.passed(),
             gain_polynomials: x.coeffs,
-            sigma_s: sigma_s(spec),
+            sigma_s: spec.observer.sigma_s.as_ref().map(|s| s.value),
         },
         controller: ControllerReport {
             t: c.t.value,
@@ -429,6 +436,7 @@ fn report(
             b0: c.b0.value,
             u_min: c.u_min,
             u_max: c.u_max,
+            du_max: c.du_max,
             rho_max_printed: x.rho_printed,
             rho_max_exact: x.rho_exact,
             corollary1_printed,
@@ -436,7 +444,7 @@ fn report(
         },
         discretization: DiscretizationReport {
             method: "euler".to_string(),
-            dt: spec.dt.value,
+            dt: x.disc.dt,
             max_spectral_radius: x.disc.max_spectral_radius,
             worst_t: x.disc.worst_t,
             samples: x.disc.samples,

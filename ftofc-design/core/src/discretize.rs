@@ -20,8 +20,10 @@ pub struct Discretization {
     pub worst_t: Option<f64>,
     /// Spectral radius after saturation.
     pub saturated_radius: f64,
-    /// Times checked in `[0, T_o]` (plus the saturated matrix).
+    /// Times checked in `[0, T_o]` (plus the saturated matrix), per period.
     pub samples: usize,
+    /// The period of the worst matrix (an end of `dt_range`, or `dt`).
+    pub dt: f64,
 }
 
 impl Discretization {
@@ -80,7 +82,43 @@ pub fn check_euler(
         worst_t: worst.1,
         saturated_radius,
         samples: SAMPLES + 1,
+        dt,
     })
+}
+
+/// The periods the sampled-data checks run at: the two ends of the spec's `dt_range`, or `dt`
+/// alone. Both ends suffice for the whole range (docs/MATH.md section 13: the frozen radius
+/// grows with `dt` for a Hurwitz `F`, and the scaled sampled LMI is affine in `1/dt`). The hook
+/// for every per-period check (the sampled certificate loops over these too).
+pub fn sampled_periods(spec: &crate::Spec) -> Vec<f64> {
+    match spec.dt_range {
+        Some([lo, hi]) if lo < hi => vec![lo, hi],
+        _ => vec![spec.dt.value],
+    }
+}
+
+/// [`check_euler`] at each of `periods` (see [`sampled_periods`]): the worst of them (the
+/// first on ties, so a single period is exactly `check_euler`).
+pub fn check_euler_range(
+    coeffs: &[Vec<f64>],
+    l: &[f64],
+    t_o: f64,
+    periods: &[f64],
+) -> Result<Discretization, EigError> {
+    let mut worst: Option<Discretization> = None;
+    for &dt in periods {
+        let d = check_euler(coeffs, l, t_o, dt)?;
+        if worst
+            .as_ref()
+            .is_none_or(|w| d.max_spectral_radius > w.max_spectral_radius)
+        {
+            worst = Some(d);
+        }
+    }
+    match worst {
+        Some(w) => Ok(w),
+        None => Err(EigError::NoConvergence(l.len())),
+    }
 }
 
 #[cfg(test)]

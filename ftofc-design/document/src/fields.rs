@@ -50,11 +50,12 @@ impl Kind {
 
 /// Every field: the dotted path (array indices left out, so `checks.name` is the `name` of any
 /// check) and its [`Kind`].
-pub const FIELDS: [(&str, Kind); 77] = [
+pub const FIELDS: [(&str, Kind); 79] = [
     ("name", Kind::String),
     ("p", Kind::Count),
     ("m", Kind::Count),
     ("dt", Kind::Number),
+    ("dt_range", Kind::Numbers),
     ("valid", Kind::Bool),
     ("checks", Kind::Objects),
     ("checks.name", Kind::String),
@@ -83,6 +84,7 @@ pub const FIELDS: [(&str, Kind); 77] = [
     ("controller.b0", Kind::Number),
     ("controller.u_min", Kind::Number),
     ("controller.u_max", Kind::Number),
+    ("controller.du_max", Kind::Number),
     ("controller.rho_max_printed", Kind::Number),
     ("controller.rho_max_exact", Kind::Number),
     ("controller.corollary1_printed", Kind::Bool),

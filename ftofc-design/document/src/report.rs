@@ -104,6 +104,9 @@ pub struct ControllerReport {
     /// Upper output limit.
     #[serde(default)]
     pub u_max: Option<f64>,
+    /// Slew limit of the control (units per second), absent when none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub du_max: Option<f64>,
     /// Printed `rho_max = 1/(2 T_c)`.
     #[serde(default)]
     pub rho_max_printed: f64,
@@ -148,6 +151,9 @@ pub struct DesignReport {
     pub m: usize,
     /// Sample step (s).
     pub dt: f64,
+    /// Measured-period range `[dt_min, dt_max]`, absent when only `dt`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt_range: Option<[f64; 2]>,
     /// True when every check passed.
     pub valid: bool,
     /// All checks, in order.

@@ -18,6 +18,7 @@ fn full() -> DesignReport {
         p: 2,
         m: 0,
         dt: 1e-4,
+        dt_range: Some([5e-5, 2e-4]),
         valid: true,
         checks: vec![Check::new("A_o Hurwitz", true, "d")],
         observer: ObserverReport {
@@ -44,6 +45,7 @@ fn full() -> DesignReport {
             b0: 1.0,
             u_min: Some(-1.0),
             u_max: Some(1.0),
+            du_max: Some(100.0),
             rho_max_printed: 0.1,
             rho_max_exact: 0.14,
             corollary1_printed: true,

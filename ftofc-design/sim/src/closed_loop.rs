@@ -19,7 +19,7 @@ use super::integrate::Integrate;
 use super::metrics::{sum_sq, Metrics, MetricsAccumulator, DEFAULT_TOL};
 use super::noise::{BandLimitedWhite, NoiseSampler};
 use super::plants::{Plant, MAX_ORDER, MAX_STATES};
-use ftofc_design_core::spec::{DisturbanceSpec, Integrator};
+use ftofc_design_core::spec::{DisturbanceSpec, Integrator, ObserverStart};
 
 /// An observer-based output-feedback controller stepped once per sample.
 ///
@@ -67,6 +67,9 @@ pub struct SimConfig {
     pub noise: Option<BandLimitedWhite>,
     /// Tolerance of the observer convergence time (default 0.05).
     pub tol: f64,
+    /// How the generated controller's observer starts (default zero; `Measured`: the
+    /// generated `reset_to(y_0)` before the first sample).
+    pub observer_start: ObserverStart,
 }
 
 /// Largest accepted number of steps (guards against `t_final / dt` typos).
@@ -87,6 +90,7 @@ impl SimConfig {
             integrator: Integrator::Euler,
             noise: None,
             tol: DEFAULT_TOL,
+            observer_start: ObserverStart::Zero,
         }
     }
 

@@ -10,6 +10,7 @@ use crate::{
     simulate, Chain, DisturbanceSpec, OutputFeedback, Plant, SimConfig, SimError, SimResult,
     StateObserver,
 };
+use ftofc_design_core::spec::ObserverStart;
 use ftofc_runtime::{ftofc, Design, DesignError};
 use std::any::Any;
 
@@ -31,6 +32,8 @@ pub trait Generated: Sized {
     fn estimates_into(&self, out: &mut [f64]);
     /// The generated `reset()`.
     fn reset(&mut self);
+    /// The generated bumpless `reset_to(y)`.
+    fn reset_to(&mut self, y: f64);
     /// The generated `time()` (s).
     fn time(&self) -> f64;
     /// Relative degree `p`.
@@ -65,6 +68,9 @@ macro_rules! generated {
                 }
                 fn reset(&mut self) {
                     $name::reset(self)
+                }
+                fn reset_to(&mut self, y: f64) {
+                    $name::reset_to(self, y)
                 }
                 fn time(&self) -> f64 {
                     $name::time(self)
@@ -116,6 +122,9 @@ macro_rules! generated {
             fn reset(&mut self) {
                 match self { $(Controller::$name(c) => c.reset(),)* }
             }
+            fn reset_to(&mut self, y: f64) {
+                match self { $(Controller::$name(c) => c.reset_to(y),)* }
+            }
             fn time(&self) -> f64 {
                 match self { $(Controller::$name(c) => c.time(),)* }
             }
@@ -145,7 +154,8 @@ macro_rules! generated {
                 x0: &[f64],
                 config: &SimConfig,
             ) -> Result<Result<SimResult, SimError>, DesignError> {
-                let mut ctl = ClosedLoop::<C>::new(design, plant.nominal_gain())?;
+                let mut ctl = ClosedLoop::<C>::new(design, plant.nominal_gain())?
+                    .with_start(config.observer_start);
                 Ok(simulate(plant, &mut ctl, disturbance, x0, config))
             }
             let chain = (plant as &dyn Any).downcast_ref::<Chain>();
@@ -179,10 +189,16 @@ generated!(
 /// `v / b_plant` to the plant, `b_plant` being the plant's nominal gain; the generated `step`
 /// returns the physical `u = v / b0`. So `step` here returns `u * b_plant`, and the plant receives
 /// exactly the generated `u` (up to one rounding when `b_plant` is not a power of two).
+///
+/// With [`ObserverStart::Measured`] ([`ClosedLoop::with_start`]) the first sample after each
+/// reset first runs the generated bumpless `reset_to(y_0)`.
 #[derive(Debug)]
 pub struct ClosedLoop<C = Controller> {
     ctl: C,
     b_plant: f64,
+    start: ObserverStart,
+    /// A measured start is due at the next sample.
+    pending: bool,
 }
 
 impl<C: Generated> ClosedLoop<C> {
@@ -194,7 +210,16 @@ impl<C: Generated> ClosedLoop<C> {
         Ok(Self {
             ctl: C::from_design(design)?,
             b_plant,
+            start: ObserverStart::Zero,
+            pending: false,
         })
+    }
+
+    /// How the observer starts after each reset (`plant.observer_start`).
+    pub fn with_start(mut self, start: ObserverStart) -> Self {
+        self.start = start;
+        self.pending = start == ObserverStart::Measured;
+        self
     }
 
     /// The wrapped generated controller.
@@ -206,6 +231,10 @@ impl<C: Generated> ClosedLoop<C> {
 impl<C: Generated> OutputFeedback for ClosedLoop<C> {
     #[inline]
     fn step(&mut self, y: f64) -> f64 {
+        if self.pending {
+            self.pending = false;
+            self.ctl.reset_to(y);
+        }
         let u = self.ctl.step(y);
         // `u * 1 == u`: skip the multiplication on the loop's critical path.
         if self.b_plant == 1.0 {
@@ -219,7 +248,8 @@ impl<C: Generated> OutputFeedback for ClosedLoop<C> {
         self.ctl.estimates_into(out)
     }
     fn reset(&mut self) {
-        self.ctl.reset()
+        self.ctl.reset();
+        self.pending = self.start == ObserverStart::Measured;
     }
 }
 

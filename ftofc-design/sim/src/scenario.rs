@@ -111,6 +111,7 @@ impl Scenario {
         let config = SimConfig {
             integrator: pl.integrator,
             noise,
+            observer_start: pl.observer_start,
             ..SimConfig::new(spec.dt.value, pl.t_final)
         };
         Ok(Self {

@@ -1,5 +1,5 @@
 //! The public accessors (`estimates`, `set_estimates`, `time`, `samples`, `nonfinite_count`,
-//! `last_u`) and `reset`.
+//! `last_u`), `reset` and the bumpless `reset_to`.
 
 use super::Ctx;
 use proc_macro2::TokenStream;
@@ -22,10 +22,11 @@ pub(super) fn accessors(cx: &Ctx) -> TokenStream {
             self.__xh = xh;
         }
 
-        /// Time `t_k = k dt` of the next sample, in seconds.
+        /// Time of the next sample in seconds: `t_k = k dt`, plus the sum of
+        /// `(h - dt)` over the measured periods `h` given to the `*_with_period` methods.
         #[inline]
         pub fn time(&self) -> #f {
-            self.__k as #f * self.__dt
+            self.__k as #f * self.__dt + self.__t_off
         }
 
         /// Number of samples processed since the last reset.
@@ -50,9 +51,9 @@ pub(super) fn accessors(cx: &Ctx) -> TokenStream {
     }
 }
 
-/// `reset`: back to `t = 0`.
+/// `reset`: back to `t = 0`; `reset_to(y)`: the same, starting from the measurement.
 pub(super) fn reset(cx: &Ctx) -> TokenStream {
-    let n = &cx.n;
+    let Ctx { n, f, .. } = cx;
     quote! {
         /// Back to `t = 0`: estimates zero, time-varying gains restarted, counters cleared.
         pub fn reset(&mut self) {
@@ -62,8 +63,28 @@ pub(super) fn reset(cx: &Ctx) -> TokenStream {
             self.__q_c = 0.5;
             self.__comp_c = 0.0;
             self.__k = 0;
+            self.__n_o = self.__n_o0;
+            self.__n_c = self.__n_c0;
+            self.__t_off = 0.0;
             self.__u_last = 0.0;
             self.__nonfinite = 0;
+        }
+
+        /// Bumpless start from the measurement `y` (the observer's coordinates: `y - r`
+        /// for the tracking methods, `y` for the others): [`Self::reset`], then
+        /// `xih_1 = y`, the rest zero, time restarted.
+        ///
+        /// The first control is the same as after `reset` (the law reads `y`, not `xih_1`);
+        /// what changes is the first observer update: its innovation `y - xih_1` is zero
+        /// instead of `y`, so the large early gains `g_i(0)` do not kick the estimates
+        /// (the disturbance estimate in particular) and the second control does not jump
+        /// (docs/MATH.md section 13). A non-finite `y` is ignored (plain `reset`).
+        pub fn reset_to(&mut self, y: #f) {
+            self.reset();
+            if y.is_finite() {
+                let [x1, ..] = &mut self.__xh;
+                *x1 = y;
+            }
         }
     }
 }

@@ -117,10 +117,14 @@ pub(super) fn from_design(cx: &Ctx) -> TokenStream {
                 __k: 0,
                 __n_o: design.observer_steps(),
                 __n_c: design.controller_steps(),
+                __n_o0: design.observer_steps(),
+                __n_c0: design.controller_steps(),
                 __u_last: 0.0,
                 __nonfinite: 0,
                 __unit_b0: design.b0() == 1.0,
                 __limited: design.u_min().is_some() || design.u_max().is_some(),
+                __slew: design.du_max().is_some(),
+                __t_off: 0.0,
             })
         }
     }
@@ -149,8 +153,10 @@ pub(super) fn inert(cx: &Ctx) -> TokenStream {
                 __a: [0.0; #pv - 1],
                 __dt: 0.0, __k2: 0.0, __theta: 0.0, __inv_phi: 0.0, __b0: 1.0,
                 __inv_b0: 1.0, __u_min: 0.0, __u_max: 0.0, __inv_tc: 0.0,
-                __em1_o: 0.0, __em1_c: 0.0, __q_o: 0.5, __comp_o: 0.0, __q_c: 0.5,
-                __comp_c: 0.0, __k: 0, __n_o: 0, __n_c: 0, __u_last: 0.0,
+                __em1_o: 0.0, __em1_c: 0.0, __inv_to: 0.0, __t_o: 0.0, __t_c: 0.0,
+                __dt_min: 0.0, __dt_max: 0.0, __du_max: 0.0, __t_off: 0.0, __slew: false,
+                __q_o: 0.5, __comp_o: 0.0, __q_c: 0.5,
+                __comp_c: 0.0, __k: 0, __n_o: 0, __n_c: 0, __n_o0: 0, __n_c0: 0, __u_last: 0.0,
                 __nonfinite: 0, __unit_b0: true, __limited: false,
             }
         }

@@ -44,7 +44,14 @@ pub(super) fn embedded_design(e: &Embedded, p: usize) -> TokenStream {
     let l = lits(&e.l);
     let a = lits(&e.a);
     let polys = e.polys.iter().map(|c| lits(c));
-    let (u_min, u_max) = (opt(e.u_min), opt(e.u_max));
+    let (u_min, u_max, du_max) = (opt(e.u_min), opt(e.u_max), opt(e.du_max));
+    let dt_range = match e.dt_range {
+        Some([lo, hi]) => {
+            let (lo, hi) = (lit(lo), lit(hi));
+            quote!(::core::option::Option::Some([#lo, #hi]))
+        }
+        None => quote!(::core::option::Option::None),
+    };
     let track = &e.path;
     let doc = format!(
         "The design of `{}`, verified at compile time by the design library.",
@@ -60,7 +67,8 @@ pub(super) fn embedded_design(e: &Embedded, p: usize) -> TokenStream {
                     p: #p, m: #m, dt: #dt, t_o: #t_o, w_o: #w_o, l: #l,
                     gain_polynomials: &[#(#polys),*],
                     t_c: #t_c, w_c: #w_c, a: #a, k2: #k2, theta: #theta, phi: #phi, b0: #b0,
-                    u_min: #u_min, u_max: #u_max, valid: true,
+                    u_min: #u_min, u_max: #u_max, dt_range: #dt_range, du_max: #du_max,
+                    valid: true,
                 },
             ) {
                 ::core::result::Result::Ok(d) => d,

@@ -36,6 +36,13 @@ pub(super) fn struct_def(cx: &Ctx, item: &syn::ItemStruct) -> TokenStream {
         __inv_tc: #f,
         __em1_o: #f,
         __em1_c: #f,
+        __inv_to: #f,
+        __t_o: #f,
+        __t_c: #f,
+        __dt_min: #f,
+        __dt_max: #f,
+        __du_max: #f,
+        __t_off: #f,
         __q_o: #f,
         __comp_o: #f,
         __q_c: #f,
@@ -43,10 +50,13 @@ pub(super) fn struct_def(cx: &Ctx, item: &syn::ItemStruct) -> TokenStream {
         __k: u64,
         __n_o: u64,
         __n_c: u64,
+        __n_o0: u64,
+        __n_c0: u64,
         __u_last: #f,
         __nonfinite: u64,
         __unit_b0: bool,
         __limited: bool,
+        __slew: bool,
     }
         }
 }

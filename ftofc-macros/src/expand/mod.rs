@@ -3,8 +3,8 @@
 //!
 //! [`expand`] assembles the output from one emitter per generated part: the struct
 //! ([`fields`]), the `DESIGN` constant ([`design`]), the constructors ([`construct`]), the
-//! sample entry points `step`/`control`/`observe` ([`sample`]), the private law and observer
-//! helpers ([`law`], [`observer`]) and the accessors and `reset` ([`access`]).
+//! sample entry points `step*`/`control*`/`observe*`/`try_*` ([`sample`]), the private law and observer
+//! helpers ([`law`], [`observer`]) and the accessors, `reset` and `reset_to` ([`access`]).
 
 mod access;
 mod construct;
@@ -48,6 +48,8 @@ struct Ctx {
     ns: Vec<Ident>,
     /// `a1..a_{p-1}`: the sliding-surface coefficients.
     as_: Vec<Ident>,
+    /// `r0..r_p`: the destructured trajectory `(r, r', ..., r^(p))`.
+    rs: Vec<Ident>,
     /// `__g1..__g_n`: the gain-polynomial fields.
     poly_fields: Vec<Ident>,
     /// Length of each gain polynomial (`i + 2`).
@@ -80,6 +82,7 @@ impl Ctx {
             ls: idents("l", n),
             ns: idents("n", n),
             as_: idents("a", p - 1),
+            rs: (0..n).map(|i| format_ident!("r{}", i)).collect(),
             poly_fields: (0..n).map(|i| format_ident!("__g{}", i + 1)).collect(),
             poly_lens: (0..n).map(|i| i + 2).collect(),
             poly_idx: (0..n).collect(),
@@ -100,14 +103,12 @@ pub fn expand(model: &Model) -> TokenStream {
     let new_fn = construct::new_fn(&cx, model.embedded.is_some());
     let from_design = construct::from_design(&cx);
     let inert = construct::inert(&cx);
-    let step = sample::step(&cx);
-    let control = sample::control(&cx);
-    let observe = sample::observe(&cx);
-    let skip = observer::skip();
+    let entry_points = sample::entry_points(&cx);
+    let skip = observer::skip(&cx);
     let law = law::law(&cx);
     let next = observer::next(&cx);
     let update = observer::update(&cx);
-    let advance = observer::advance();
+    let advance = observer::advance(&cx);
     let accessors = access::accessors(&cx);
     let reset = access::reset(&cx);
 
@@ -129,11 +130,7 @@ pub fn expand(model: &Model) -> TokenStream {
 
                 #inert
 
-                #step
-
-                #control
-
-                #observe
+                #entry_points
 
                 #skip
 

@@ -12,9 +12,11 @@
 
 mod parse;
 mod raw;
+pub(crate) mod setpoint;
 pub(crate) mod types;
 mod validate;
 
+pub use setpoint::{ObserverStart, ReferenceSpec};
 pub use types::{
     ControllerSpec, DisturbanceSpec, GainSource, Integrator, NoiseSpec, Num, ObserverSpec,
     PlantDescriptor, PlantModel, PlantSpec, Pole, Spec, SweepSpec,

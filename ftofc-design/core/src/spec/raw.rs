@@ -16,6 +16,15 @@ pub(super) struct RawSpec {
     pub(super) controller: RawController,
     pub(super) plant: Option<RawPlant>,
     pub(super) sweep: Option<RawSweep>,
+    pub(super) dt_range: Option<Vec<f64>>,
+    pub(super) reference: Option<RawReference>,
+}
+
+/// `[reference]`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawReference {
+    pub(super) rate_bounds: Vec<f64>,
 }
 
 /// `[sweep]`.
@@ -57,6 +66,7 @@ pub(super) struct RawController {
     pub(super) b0: Option<f64>,
     pub(super) u_min: Option<f64>,
     pub(super) u_max: Option<f64>,
+    pub(super) du_max: Option<f64>,
 }
 
 /// `[plant]`; `disturbance` and `noise` stay TOML values (a name or a table).
@@ -71,4 +81,5 @@ pub(super) struct RawPlant {
     pub(super) integrator: Option<String>,
     pub(super) b0: Option<f64>,
     pub(super) seed: Option<i64>,
+    pub(super) observer_start: Option<String>,
 }

@@ -96,6 +96,8 @@ pub struct ControllerSpec {
     pub u_min: Option<f64>,
     /// Optional upper output limit.
     pub u_max: Option<f64>,
+    /// Optional slew limit of `u` (units per second).
+    pub du_max: Option<f64>,
 }
 
 /// Plant models known to the simulator.
@@ -229,6 +231,8 @@ pub struct PlantSpec {
     pub b0: Option<f64>,
     /// Seed of the model-uncertainty draw (manipulator).
     pub seed: u64,
+    /// How the simulation starts the observer.
+    pub observer_start: crate::spec::setpoint::ObserverStart,
 }
 
 /// A validated spec.
@@ -252,6 +256,10 @@ pub struct Spec {
     pub plant: Option<PlantSpec>,
     /// Optional Monte Carlo ranges for `ftofc-design sweep` (requires `[plant]`).
     pub sweep: Option<SweepSpec>,
+    /// Measured-period range `[dt_min, dt_max]`, if declared (else `dt` only).
+    pub dt_range: Option<[f64; 2]>,
+    /// What is known of the tracked reference, if declared.
+    pub reference: Option<crate::spec::setpoint::ReferenceSpec>,
 }
 
 /// `[sweep]`: what `ftofc-design sweep` randomises around the `[plant]` table, each run drawn

@@ -5,6 +5,7 @@ mod controller;
 mod gains;
 mod observer;
 mod plant;
+mod setpoint;
 mod sweep;
 
 use super::raw::RawSpec;
@@ -98,6 +99,8 @@ pub(super) fn spec(raw: RawSpec, origin: &str) -> Result<Spec> {
     if dt.value > shortest {
         return cx.err("dt", format!("must be <= min(observer.T, controller.T) = {shortest} so the gain schedule is sampled, got {}", dt.value));
     }
+    let dt_range = setpoint::dt_range(&cx, raw.dt_range, dt.value, shortest)?;
+    let reference = setpoint::reference(&cx, raw.reference, p)?;
     let plant = raw
         .plant
         .map(|pl| plant::validate(&cx, pl, p, dt.value))
@@ -119,6 +122,8 @@ pub(super) fn spec(raw: RawSpec, origin: &str) -> Result<Spec> {
         controller,
         plant,
         sweep,
+        dt_range,
+        reference,
     };
     // Placed gains must stay in range: absurd poles overflow the coefficients.
     crate::place::observer_gains(&spec)?;

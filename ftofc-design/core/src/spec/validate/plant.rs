@@ -82,6 +82,7 @@ pub(super) fn validate(cx: &Ctx, pl: RawPlant, p: usize, dt: f64) -> Result<Plan
         integrator,
         b0,
         seed,
+        observer_start: super::setpoint::observer_start(cx, pl.observer_start.as_deref())?,
     })
 }
 
