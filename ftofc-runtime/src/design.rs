@@ -201,6 +201,7 @@ macro_rules! tri {
 /// `e^x - 1` for `x >= 0`, accurate to a few ulp on `[0, 1]` (the domain used, `x = dt/T`),
 /// also for tiny `x` where `exp(x) - 1` would cancel; each halving above 1 costs about a
 /// factor 2 in relative error. `const` and `core`-only, because `f64::exp_m1` needs `std`.
+#[inline]
 pub(crate) const fn expm1(x: f64) -> f64 {
     let mut r = x;
     let mut halvings = 0;
@@ -222,6 +223,27 @@ pub(crate) const fn expm1(x: f64) -> f64 {
         halvings -= 1;
     }
     em
+}
+
+/// [`expm1`] with a short path for the small arguments of a measured period (`x <= 0.03`: the
+/// Taylor polynomial to `x^7/7!`, truncation below `x^7/8! < 6e-16` relative), inlined into
+/// the generated code so that the panic proof sees all of it.
+#[inline]
+pub(crate) fn expm1_small(x: f64) -> f64 {
+    if x <= 0.03 {
+        const C: [f64; 6] = [
+            1.0 / 2.0,
+            1.0 / 6.0,
+            1.0 / 24.0,
+            1.0 / 120.0,
+            1.0 / 720.0,
+            1.0 / 5040.0,
+        ];
+        let [c2, c3, c4, c5, c6, c7] = C;
+        x * (1.0 + x * (c2 + x * (c3 + x * (c4 + x * (c5 + x * (c6 + x * c7))))))
+    } else {
+        expm1(x)
+    }
 }
 
 /// Smallest sample index `k` with `k * dt >= t` (exactly as the floating-point product),
@@ -518,6 +540,17 @@ mod tests {
             0.0, 1e-300, 1e-12, 2e-5, 1e-3, 0.1, 0.49, 0.5, 0.51, 0.9, 1.0,
         ] {
             let (a, b) = (expm1(x), f64::exp_m1(x));
+            assert!(
+                (a - b).abs() <= 4.0 * f64::EPSILON * b.abs(),
+                "x = {x}: {a} vs {b}"
+            );
+        }
+    }
+
+    #[test]
+    fn expm1_small_matches_std() {
+        for &x in &[0.0, 1e-9, 1e-4, 1e-3, 0.01, 0.0299, 0.03, 0.031, 0.2, 1.0] {
+            let (a, b) = (expm1_small(x), f64::exp_m1(x));
             assert!(
                 (a - b).abs() <= 4.0 * f64::EPSILON * b.abs(),
                 "x = {x}: {a} vs {b}"

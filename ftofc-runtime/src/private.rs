@@ -13,7 +13,8 @@ pub trait Float: Copy {
     fn lossy(v: f64) -> Self;
     /// Widens to `f64` (for error values).
     fn to_f64(self) -> f64;
-    /// `e^x - 1` (`libm`, so also without `std`).
+    /// `e^x - 1` for `x` in `[0, 1]` (the measured `dt / T`), to a few ulp, without `std` and
+    /// without a call the panic proof cannot see through ([`crate::design::expm1_small`]).
     fn exp_m1(self) -> Self;
     /// Smallest sample count `j >= 0` with `j >= self` (`0` for `self <= 0` or NaN; saturates).
     fn ceil_count(self) -> u64;
@@ -38,12 +39,17 @@ impl Float for f64 {
     }
     #[inline]
     fn exp_m1(self) -> Self {
-        libm::expm1(self)
+        crate::design::expm1_small(self)
     }
     #[inline]
     fn ceil_count(self) -> u64 {
-        // A float-to-int `as` saturates (NaN -> 0): no panic path.
-        libm::ceil(self) as u64
+        // A float-to-int `as` saturates (NaN and negatives -> 0): no panic path.
+        let c = self as u64;
+        if (c as f64) < self {
+            c.saturating_add(1)
+        } else {
+            c
+        }
     }
 }
 
@@ -70,11 +76,13 @@ impl Float for f32 {
     }
     #[inline]
     fn exp_m1(self) -> Self {
-        libm::expm1f(self)
+        #[allow(clippy::cast_possible_truncation)]
+        let x = crate::design::expm1_small(f64::from(self)) as f32;
+        x
     }
     #[inline]
     fn ceil_count(self) -> u64 {
-        libm::ceilf(self) as u64
+        f64::from(self).ceil_count()
     }
 }
 

@@ -35,6 +35,9 @@ struct Loop;
 #[ftofc(p = 4, float = f32)]
 struct Loop4;
 
+#[ftofc(p = 4)]
+struct Loop4d;
+
 fn allocated() -> usize {
     ALLOCATED.with(Cell::get)
 }
@@ -73,4 +76,42 @@ fn a_million_steps_allocate_nothing() {
     }
     std::hint::black_box(c.estimates());
     assert_eq!(allocated() - start, 0, "bytes allocated during 1e6 steps");
+}
+
+#[test]
+fn setpoint_and_period_variants_allocate_nothing() {
+    let d = ftofc_runtime::Design::from_parts(ftofc_runtime::DesignParts {
+        p: 4,
+        dt: 1e-3,
+        t_o: 0.5,
+        t_c: 0.5,
+        l: &[1.0, 2.0, 3.0, 4.0, 5.0],
+        gain_polynomials: &[&[1.0; 2], &[1.0; 3], &[1.0; 4], &[1.0; 5], &[1.0; 6]],
+        a: &[1.0, 2.0, 3.0],
+        dt_range: Some([5e-4, 2e-3]),
+        du_max: Some(100.0),
+        ..ftofc_runtime::DesignParts::EMPTY
+    })
+    .unwrap();
+    let mut c = Loop4d::new(&d).unwrap();
+    let start = allocated();
+    for k in 0..200_000u32 {
+        let t = f64::from(k) * 1e-3;
+        let h = std::hint::black_box(5e-4 + f64::from(k % 16) * 1e-4);
+        let r = [t.sin(), t.cos(), -t.sin(), -t.cos(), t.sin()];
+        std::hint::black_box(c.step_trajectory_with_period(0.1, r, h));
+        std::hint::black_box(c.step_tracking(0.1, r[0]));
+        std::hint::black_box(c.try_step_with_period(f64::NAN, h).is_err());
+        let u = c.control_tracking_with_period(0.1, r[0], h);
+        c.observe_tracking_with_period(0.1, r[0], u, h);
+        if k % 50_000 == 0 {
+            c.reset_to(0.1);
+        }
+    }
+    std::hint::black_box(c.estimates());
+    assert_eq!(
+        allocated() - start,
+        0,
+        "bytes allocated by the setpoint variants"
+    );
 }

@@ -9,7 +9,9 @@
 //! cargo test --release -p ftofc-no-panic
 //! ```
 //!
-//! The variants cover `p = 1, 2, 4, 8` in `f64` and `p = 2` in `f32`.
+//! The variants cover `p = 1, 2, 4, 8` in `f64` and `p = 2` in `f32`, for `step`, `control`,
+//! `observe` and the setpoint, measured-period and checked variants (`step_tracking*`,
+//! `step_trajectory*`, `*_with_period`, `try_*`) and `reset_to`.
 #![cfg(not(debug_assertions))]
 
 use ftofc_runtime::ftofc;
@@ -98,4 +100,71 @@ pub fn design(p: usize) -> Design {
         ..DesignParts::EMPTY
     })
     .unwrap()
+}
+
+#[no_panic]
+/// The generated method, proven panic-free at link time.
+pub fn step_tracking2(c: &mut L2, y: f64, r: f64) -> f64 {
+    c.step_tracking(y, r)
+}
+#[no_panic]
+/// The generated method, proven panic-free at link time.
+pub fn step_trajectory_with_period2f(c: &mut L2f, y: f32, r: [f32; 3], dt: f32) -> f32 {
+    c.step_trajectory_with_period(y, r, dt)
+}
+#[no_panic]
+/// The generated method, proven panic-free at link time.
+pub fn step_trajectory8(c: &mut L8, y: f64, r: [f64; 9]) -> f64 {
+    c.step_trajectory(y, r)
+}
+#[no_panic]
+/// The generated method, proven panic-free at link time.
+pub fn step_with_period4(c: &mut L4, y: f64, dt: f64) -> f64 {
+    c.step_with_period(y, dt)
+}
+#[no_panic]
+/// The generated method, proven panic-free at link time.
+pub fn step_tracking_with_period1(c: &mut L1, y: f64, r: f64, dt: f64) -> f64 {
+    c.step_tracking_with_period(y, r, dt)
+}
+#[no_panic]
+/// The generated method, proven panic-free at link time.
+pub fn try_step_trajectory_with_period2(
+    c: &mut L2,
+    y: f64,
+    r: [f64; 3],
+    dt: f64,
+) -> Result<f64, ftofc_runtime::StepError> {
+    c.try_step_trajectory_with_period(y, r, dt)
+}
+#[no_panic]
+/// The generated method, proven panic-free at link time.
+pub fn try_step2f(c: &mut L2f, y: f32) -> Result<f32, ftofc_runtime::StepError> {
+    c.try_step(y)
+}
+#[no_panic]
+/// The generated method, proven panic-free at link time.
+pub fn try_observe_tracking_with_period8(
+    c: &mut L8,
+    y: f64,
+    r: f64,
+    u: f64,
+    dt: f64,
+) -> Result<(), ftofc_runtime::StepError> {
+    c.try_observe_tracking_with_period(y, r, u, dt)
+}
+#[no_panic]
+/// The generated method, proven panic-free at link time.
+pub fn observe_with_period2f(c: &mut L2f, y: f32, u: f32, dt: f32) {
+    c.observe_with_period(y, u, dt)
+}
+#[no_panic]
+/// The generated method, proven panic-free at link time.
+pub fn control_trajectory_with_period4(c: &L4, y: f64, r: [f64; 5], dt: f64) -> f64 {
+    c.control_trajectory_with_period(y, r, dt)
+}
+#[no_panic]
+/// The generated method, proven panic-free at link time.
+pub fn reset_to2(c: &mut L2, y: f64) {
+    c.reset_to(y)
 }
