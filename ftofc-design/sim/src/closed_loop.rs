@@ -19,6 +19,7 @@ use super::integrate::Integrate;
 use super::metrics::{sum_sq, Metrics, MetricsAccumulator, DEFAULT_TOL};
 use super::noise::{BandLimitedWhite, NoiseSampler};
 use super::plants::{Plant, MAX_ORDER, MAX_STATES};
+use super::reference::ReferenceSignal;
 use ftofc_design_core::spec::{DisturbanceSpec, Integrator, ObserverStart};
 
 /// An observer-based output-feedback controller stepped once per sample.
@@ -34,6 +35,18 @@ pub trait OutputFeedback {
     fn estimates(&self, out: &mut [f64]);
     /// Returns to the initial state (time 0, initial estimates).
     fn reset(&mut self);
+    /// The control for the raw output `y` tracking `r = (y_r, y_r', ..., y_r^(p))`, where
+    /// `y_err = y - y_r` is the tracking error. Default: `step(y_err)` (the derivatives of the
+    /// reference left to the observer as disturbance, estimates of the error).
+    fn step_trajectory(&mut self, y: f64, y_err: f64, r: &[f64]) -> f64 {
+        let _ = (y, r);
+        self.step(y_err)
+    }
+    /// Whether [`Self::step_trajectory`]'s estimates are of the plant's own output (`true`)
+    /// or of the tracking error (`false`, the default).
+    fn plant_coordinates(&self) -> bool {
+        false
+    }
 }
 
 /// An observer driven by a known input, for open-loop runs (Fig. 1).
@@ -70,6 +83,10 @@ pub struct SimConfig {
     /// How the generated controller's observer starts (default zero; `Measured`: the
     /// generated `reset_to(y_0)` before the first sample).
     pub observer_start: ObserverStart,
+    /// The reference the controller tracks (default none: regulation of `y` to zero). The
+    /// plant's output is then the raw `y`; the harness feeds the controller
+    /// [`OutputFeedback::step_trajectory`] and records the tracking error `y - y_r` as `y`.
+    pub reference: Option<ReferenceSignal>,
 }
 
 /// Largest accepted number of steps (guards against `t_final / dt` typos).
@@ -91,6 +108,7 @@ impl SimConfig {
             noise: None,
             tol: DEFAULT_TOL,
             observer_start: ObserverStart::Zero,
+            reference: None,
         }
     }
 
@@ -286,6 +304,10 @@ where
 trait Driver {
     fn estimates(&self, out: &mut [f64]);
     fn act(&mut self, t: f64, y: f64) -> f64;
+    /// With a reference: raw `y`, tracking error `y_err`, `r = (y_r, ..., y_r^(p))`.
+    fn act_tracking(&mut self, t: f64, y: f64, y_err: f64, r: &[f64]) -> f64;
+    /// Estimates of the plant's own output (`true`) or of the tracking error.
+    fn plant_coordinates(&self) -> bool;
 }
 
 struct ClosedDriver<'a, C: ?Sized>(&'a mut C);
@@ -298,6 +320,13 @@ impl<C: OutputFeedback + ?Sized> Driver for ClosedDriver<'_, C> {
     #[inline]
     fn act(&mut self, _t: f64, y: f64) -> f64 {
         self.0.step(y)
+    }
+    #[inline]
+    fn act_tracking(&mut self, _t: f64, y: f64, y_err: f64, r: &[f64]) -> f64 {
+        self.0.step_trajectory(y, y_err, r)
+    }
+    fn plant_coordinates(&self) -> bool {
+        self.0.plant_coordinates()
     }
 }
 
@@ -316,6 +345,13 @@ impl<O: StateObserver + ?Sized, F: FnMut(f64) -> f64> Driver for OpenDriver<'_, 
         let u = (self.input)(t);
         self.observer.observe(y, u);
         u
+    }
+    /// Open loop observes the tracking error (its estimates are the error's).
+    fn act_tracking(&mut self, t: f64, _y: f64, y_err: f64, _r: &[f64]) -> f64 {
+        self.act(t, y_err)
+    }
+    fn plant_coordinates(&self) -> bool {
+        false
     }
 }
 
@@ -358,6 +394,9 @@ where
     let mut xh = [0.0; MAX_ORDER];
     let mut xi = [0.0; MAX_ORDER];
     let mut e = [0.0; MAX_ORDER];
+    // The reference's derivatives at t_k, and whether the estimates are the plant's own.
+    let mut rv = [0.0; MAX_ORDER];
+    let plant_coords = driver.plant_coordinates();
     let mut noise = config.noise.map(NoiseSampler::new);
     let mut dist = DisturbanceSampler::new(disturbance, dt);
     let rows = steps.div_ceil(every);
@@ -377,12 +416,27 @@ where
         // Euler asks for d(t) again; RK4 also for d(t + dt/2), d(t + dt), evaluated directly.
         let d_of = |s: f64| if s == t { d } else { disturbance.value(s) };
         let y_clean = plant.output(t, &x[..nx]);
-        let y = match noise.as_mut() {
-            Some(s) => y_clean + s.value(t),
-            None => y_clean,
+        let n_t = noise.as_mut().map(|s| s.value(t));
+        let with_noise = |v: f64| match n_t {
+            Some(w) => v + w,
+            None => v,
         };
         driver.estimates(&mut xh[..n]);
-        let u = driver.act(t, y);
+        // With a reference, `y` (recorded) is the tracking error `(y - y_r) + noise`.
+        let (y, u) = match config.reference {
+            None => {
+                let y = with_noise(y_clean);
+                (y, driver.act(t, y))
+            }
+            Some(signal) => {
+                signal.write(t, &mut rv[..n]);
+                let y_err = with_noise(y_clean - rv[0]);
+                (
+                    y_err,
+                    driver.act_tracking(t, with_noise(y_clean), y_err, &rv[..n]),
+                )
+            }
+        };
         if !u.is_finite() {
             return Err(SimError::NonFinite {
                 what: "control u",
@@ -395,6 +449,12 @@ where
             None => u / b0,
         };
         plant.extended_state(t, &x[..nx], u_plant, d, &mut xi[..n]);
+        if config.reference.is_some() && !plant_coords {
+            // The controller's estimates are of the tracking error: xi - (y_r, ..., y_r^(p)).
+            for (v, r) in xi[..n].iter_mut().zip(&rv[..n]) {
+                *v -= r;
+            }
+        }
         // One pass over e: the error, its finiteness (`v * 0` is 0 for finite `v`, NaN
         // otherwise; NaN != 0), e^T e and the convergence test.
         let (mut ee, mut nan, mut within) = (0.0, 0.0, true);

@@ -34,6 +34,8 @@ pub trait Generated: Sized {
     fn reset(&mut self);
     /// The generated bumpless `reset_to(y)`.
     fn reset_to(&mut self, y: f64);
+    /// The generated `step_trajectory(y, r)` with `r[..p + 1]` (missing entries zero).
+    fn step_trajectory(&mut self, y: f64, r: &[f64]) -> f64;
     /// The generated `time()` (s).
     fn time(&self) -> f64;
     /// Relative degree `p`.
@@ -71,6 +73,14 @@ macro_rules! generated {
                 }
                 fn reset_to(&mut self, y: f64) {
                     $name::reset_to(self, y)
+                }
+                #[inline]
+                fn step_trajectory(&mut self, y: f64, r: &[f64]) -> f64 {
+                    let mut a = [0.0; $p + 1];
+                    for (o, v) in a.iter_mut().zip(r) {
+                        *o = *v;
+                    }
+                    $name::step_trajectory(self, y, a)
                 }
                 fn time(&self) -> f64 {
                     $name::time(self)
@@ -124,6 +134,10 @@ macro_rules! generated {
             }
             fn reset_to(&mut self, y: f64) {
                 match self { $(Controller::$name(c) => c.reset_to(y),)* }
+            }
+            #[inline]
+            fn step_trajectory(&mut self, y: f64, r: &[f64]) -> f64 {
+                match self { $(Controller::$name(c) => Generated::step_trajectory(c, y, r),)* }
             }
             fn time(&self) -> f64 {
                 match self { $(Controller::$name(c) => c.time(),)* }
@@ -228,20 +242,45 @@ impl<C: Generated> ClosedLoop<C> {
     }
 }
 
-impl<C: Generated> OutputFeedback for ClosedLoop<C> {
+impl<C: Generated> ClosedLoop<C> {
+    /// The pending measured start (`reset_to(y)` in the observer's coordinates), if any.
     #[inline]
-    fn step(&mut self, y: f64) -> f64 {
+    fn start(&mut self, y: f64) {
         if self.pending {
             self.pending = false;
             self.ctl.reset_to(y);
         }
-        let u = self.ctl.step(y);
+    }
+
+    /// The harness's normalised control for the generated physical `u`.
+    #[inline]
+    fn normalised(&self, u: f64) -> f64 {
         // `u * 1 == u`: skip the multiplication on the loop's critical path.
         if self.b_plant == 1.0 {
             u
         } else {
             u * self.b_plant
         }
+    }
+}
+
+impl<C: Generated> OutputFeedback for ClosedLoop<C> {
+    #[inline]
+    fn step(&mut self, y: f64) -> f64 {
+        self.start(y);
+        let u = self.ctl.step(y);
+        self.normalised(u)
+    }
+    /// The generated `step_trajectory`: the observer on the raw `y`, the reference's
+    /// derivatives in the law.
+    #[inline]
+    fn step_trajectory(&mut self, y: f64, _y_err: f64, r: &[f64]) -> f64 {
+        self.start(y);
+        let u = self.ctl.step_trajectory(y, r);
+        self.normalised(u)
+    }
+    fn plant_coordinates(&self) -> bool {
+        true
     }
     #[inline]
     fn estimates(&self, out: &mut [f64]) {

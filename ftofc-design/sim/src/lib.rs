@@ -30,6 +30,7 @@ mod metrics;
 mod model;
 mod noise;
 mod plants;
+mod reference;
 pub mod reproduce;
 pub mod rng;
 pub mod scenario;
@@ -44,9 +45,10 @@ pub use error::SimError;
 pub use ftofc_design_core::spec::{DisturbanceSpec, Integrator, NoiseSpec, PlantModel};
 pub use integrate::Integrate;
 pub use metrics::{Metrics, MetricsAccumulator, DEFAULT_TOL};
-pub use model::{build, Model};
+pub use model::{build, reference_of, Model};
 pub use noise::BandLimitedWhite;
 pub use plants::{
     Chain, Example3, FixedChain, Manipulator, ManipulatorParams, Plant, PlantContext, MAX_ORDER,
     MAX_STATES,
 };
+pub use reference::ReferenceSignal;

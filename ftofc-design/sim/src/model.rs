@@ -6,7 +6,7 @@
 
 use crate::generated::simulate_generated;
 use crate::plants::{Chain, Example3, Manipulator, Plant, PlantContext};
-use crate::{DisturbanceSpec, SimConfig, SimError, SimResult};
+use crate::{DisturbanceSpec, ReferenceSignal, SimConfig, SimError, SimResult};
 use ftofc_design_core::spec::PlantModel;
 use ftofc_runtime::{Design, DesignError};
 use std::any::Any;
@@ -66,4 +66,13 @@ pub fn build(model: PlantModel, cx: &PlantContext<'_>) -> Result<Arc<dyn Model>,
         PlantModel::Manipulator => Arc::new(Manipulator::from_spec(cx)?),
         PlantModel::Example3 => Arc::new(Example3::from_spec(cx)?),
     })
+}
+
+/// The reference the harness supplies with a model's scenario: Example 2's `y_r = cos t` for
+/// the manipulator, none (regulation to zero) for the others.
+pub fn reference_of(model: PlantModel) -> Option<ReferenceSignal> {
+    match model {
+        PlantModel::Manipulator => Some(ReferenceSignal::Cos),
+        PlantModel::Chain | PlantModel::Example3 => None,
+    }
 }

@@ -112,6 +112,7 @@ impl Scenario {
             integrator: pl.integrator,
             noise,
             observer_start: pl.observer_start,
+            reference: crate::reference_of(pl.model),
             ..SimConfig::new(spec.dt.value, pl.t_final)
         };
         Ok(Self {

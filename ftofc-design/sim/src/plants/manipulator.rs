@@ -17,8 +17,8 @@ use crate::rng::SplitMix64;
 ///   nominal ones by the factor `1 + r`; [`ManipulatorParams::with_seeded_uncertainty`] draws
 ///   it uniformly from a seed.
 ///
-/// The output tracks `y_r = cos t`: the controller sees `xi_1 = a - cos t`.
-/// The nominal input gain is `b0 = 1 / M`, so `tau = M u`.
+/// The output is the angle `a`; Example 2's reference `y_r = cos t` is supplied by the
+/// harness ([`crate::reference_of`]), not by the model. The nominal input gain is `b0 = 1 / M`, so `tau = M u`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ManipulatorParams {
     /// Inertia `M` in kg m^2 (printed 32), `> 0`.
@@ -69,7 +69,7 @@ impl ManipulatorParams {
 /// ```
 /// use ftofc_sim::{Manipulator, ManipulatorParams, Plant};
 /// let m = Manipulator::new(ManipulatorParams::default()).unwrap();
-/// assert_eq!(m.output(0.0, &[1.0, 0.0]), 0.0); // a = y_r(0) = cos 0
+/// assert_eq!(m.output(0.0, &[1.0, 0.0]), 1.0); // the angle a
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Manipulator {
@@ -109,12 +109,6 @@ impl Manipulator {
         &self.params
     }
 
-    /// Reference `y_r(t) = cos t` and its first two derivatives.
-    pub fn reference(t: f64) -> [f64; 3] {
-        let (s, c) = t.sin_cos();
-        [c, -s, -c]
-    }
-
     /// Angular acceleration `a''` for physical torque `tau` (N m).
     fn acceleration(&self, t: f64, x: &[f64], tau: f64, d: f64) -> f64 {
         let q = &self.params;
@@ -142,17 +136,16 @@ impl Plant for Manipulator {
     fn nominal_gain(&self) -> f64 {
         1.0 / self.params.inertia
     }
-    fn output(&self, t: f64, x: &[f64]) -> f64 {
-        x[0] - t.cos()
+    fn output(&self, _t: f64, x: &[f64]) -> f64 {
+        x[0]
     }
     fn derivative(&self, t: f64, x: &[f64], tau: f64, d: f64, dx: &mut [f64]) {
         dx[0] = x[1];
         dx[1] = self.acceleration(t, x, tau, d);
     }
     fn extended_state(&self, t: f64, x: &[f64], tau: f64, d: f64, out: &mut [f64]) {
-        let r = Self::reference(t);
-        out[0] = x[0] - r[0];
-        out[1] = x[1] - r[1];
-        out[2] = self.acceleration(t, x, tau, d) - r[2] - tau / self.params.inertia;
+        out[0] = x[0];
+        out[1] = x[1];
+        out[2] = self.acceleration(t, x, tau, d) - tau / self.params.inertia;
     }
 }
