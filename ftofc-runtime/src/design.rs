@@ -62,6 +62,11 @@ pub struct DesignParts<'a> {
     pub u_min: Option<f64>,
     /// Upper limit of the applied control, if any.
     pub u_max: Option<f64>,
+    /// Range `[dt_min, dt_max]` of the measured periods `step_with_period` accepts
+    /// (`dt_min <= dt <= dt_max <= min(T_o, T_c)`); `None`: `dt` only.
+    pub dt_range: Option<[f64; 2]>,
+    /// Slew limit of the applied control in control units per second (`> 0`), if any.
+    pub du_max: Option<f64>,
     /// Whether the design tool found every check passed.
     pub valid: bool,
 }
@@ -87,6 +92,8 @@ impl DesignParts<'static> {
         b0: 1.0,
         u_min: None,
         u_max: None,
+        dt_range: None,
+        du_max: None,
         valid: true,
     };
 }
@@ -115,6 +122,8 @@ pub struct Design {
     b0: f64,
     u_min: Option<f64>,
     u_max: Option<f64>,
+    dt_range: [f64; 2],
+    du_max: Option<f64>,
     valid: bool,
     em1_o: f64,
     em1_c: f64,
@@ -192,6 +201,7 @@ macro_rules! tri {
 /// `e^x - 1` for `x >= 0`, accurate to a few ulp on `[0, 1]` (the domain used, `x = dt/T`),
 /// also for tiny `x` where `exp(x) - 1` would cancel; each halving above 1 costs about a
 /// factor 2 in relative error. `const` and `core`-only, because `f64::exp_m1` needs `std`.
+#[inline]
 pub(crate) const fn expm1(x: f64) -> f64 {
     let mut r = x;
     let mut halvings = 0;
@@ -213,6 +223,27 @@ pub(crate) const fn expm1(x: f64) -> f64 {
         halvings -= 1;
     }
     em
+}
+
+/// [`expm1`] with a short path for the small arguments of a measured period (`x <= 0.03`: the
+/// Taylor polynomial to `x^7/7!`, truncation below `x^7/8! < 6e-16` relative), inlined into
+/// the generated code so that the panic proof sees all of it.
+#[inline]
+pub(crate) fn expm1_small(x: f64) -> f64 {
+    if x <= 0.03 {
+        const C: [f64; 6] = [
+            1.0 / 2.0,
+            1.0 / 6.0,
+            1.0 / 24.0,
+            1.0 / 120.0,
+            1.0 / 720.0,
+            1.0 / 5040.0,
+        ];
+        let [c2, c3, c4, c5, c6, c7] = C;
+        x * (1.0 + x * (c2 + x * (c3 + x * (c4 + x * (c5 + x * (c6 + x * c7))))))
+    } else {
+        expm1(x)
+    }
 }
 
 /// Smallest sample index `k` with `k * dt >= t` (exactly as the floating-point product),
@@ -355,6 +386,8 @@ impl Design {
                 });
             }
         }
+        let dt_range = tri!(crate::limits::dt_range(&parts));
+        tri!(crate::limits::du_max(parts.du_max));
         let mut l = [0.0; MAX_N];
         let mut poly = [[0.0; MAX_COEFFS]; MAX_N];
         let mut a = [0.0; MAX_P - 1];
@@ -388,6 +421,8 @@ impl Design {
             b0: parts.b0,
             u_min: parts.u_min,
             u_max: parts.u_max,
+            dt_range,
+            du_max: parts.du_max,
             valid: parts.valid,
             em1_o: expm1(parts.dt / parts.t_o),
             em1_c: expm1(parts.dt / parts.t_c),
@@ -463,6 +498,14 @@ impl Design {
     pub const fn u_max(&self) -> Option<f64> {
         self.u_max
     }
+    /// The measured periods accepted, `[dt_min, dt_max]` (`[dt, dt]` unless declared).
+    pub const fn dt_range(&self) -> [f64; 2] {
+        self.dt_range
+    }
+    /// Slew limit of the applied control (units per second), if any.
+    pub const fn du_max(&self) -> Option<f64> {
+        self.du_max
+    }
     /// Whether the design tool reported every check passed.
     pub const fn valid(&self) -> bool {
         self.valid
@@ -497,6 +540,17 @@ mod tests {
             0.0, 1e-300, 1e-12, 2e-5, 1e-3, 0.1, 0.49, 0.5, 0.51, 0.9, 1.0,
         ] {
             let (a, b) = (expm1(x), f64::exp_m1(x));
+            assert!(
+                (a - b).abs() <= 4.0 * f64::EPSILON * b.abs(),
+                "x = {x}: {a} vs {b}"
+            );
+        }
+    }
+
+    #[test]
+    fn expm1_small_matches_std() {
+        for &x in &[0.0, 1e-9, 1e-4, 1e-3, 0.01, 0.0299, 0.03, 0.031, 0.2, 1.0] {
+            let (a, b) = (expm1_small(x), f64::exp_m1(x));
             assert!(
                 (a - b).abs() <= 4.0 * f64::EPSILON * b.abs(),
                 "x = {x}: {a} vs {b}"

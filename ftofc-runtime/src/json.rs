@@ -182,6 +182,8 @@ impl Design {
             b0: c.b0,
             u_min: c.u_min,
             u_max: c.u_max,
+            dt_range: doc.dt_range,
+            du_max: c.du_max,
             valid: doc.valid,
         };
         check_digest(&doc, &value)?;

@@ -11,6 +11,13 @@ pub trait Float: Copy {
     fn from_design(v: f64, field: &'static str) -> Result<Self, DesignError>;
     /// Converts without a check (bounds such as `u_min = -inf` are meant to be infinite).
     fn lossy(v: f64) -> Self;
+    /// Widens to `f64` (for error values).
+    fn to_f64(self) -> f64;
+    /// `e^x - 1` for `x` in `[0, 1]` (the measured `dt / T`), to a few ulp, without `std` and
+    /// without a call the panic proof cannot see through ([`crate::design::expm1_small`]).
+    fn exp_m1(self) -> Self;
+    /// Smallest sample count `j >= 0` with `j >= self` (`0` for `self <= 0` or NaN; saturates).
+    fn ceil_count(self) -> u64;
 }
 
 impl Float for f64 {
@@ -25,6 +32,24 @@ impl Float for f64 {
     #[inline]
     fn lossy(v: f64) -> Self {
         v
+    }
+    #[inline]
+    fn to_f64(self) -> f64 {
+        self
+    }
+    #[inline]
+    fn exp_m1(self) -> Self {
+        crate::design::expm1_small(self)
+    }
+    #[inline]
+    fn ceil_count(self) -> u64 {
+        // A float-to-int `as` saturates (NaN and negatives -> 0): no panic path.
+        let c = self as u64;
+        if (c as f64) < self {
+            c.saturating_add(1)
+        } else {
+            c
+        }
     }
 }
 
@@ -44,6 +69,20 @@ impl Float for f32 {
         #[allow(clippy::cast_possible_truncation)]
         let x = v as f32;
         x
+    }
+    #[inline]
+    fn to_f64(self) -> f64 {
+        f64::from(self)
+    }
+    #[inline]
+    fn exp_m1(self) -> Self {
+        #[allow(clippy::cast_possible_truncation)]
+        let x = crate::design::expm1_small(f64::from(self)) as f32;
+        x
+    }
+    #[inline]
+    fn ceil_count(self) -> u64 {
+        f64::from(self).ceil_count()
     }
 }
 
@@ -69,4 +108,5 @@ pub fn convert<F: Float, const K: usize>(
 
 pub use crate::design::{Design, DesignParts};
 pub use crate::DesignError as Error;
+pub use crate::StepError;
 pub use ::core;

@@ -8,7 +8,7 @@ use crate::certificate::{
     controller_certificate, observer_certificate, sampled_certificate, theta_bound, CertOptions,
 };
 use crate::checks::{bound_check, Bound, BoundCheck, Check, Decision};
-use crate::discretize::{check_euler, Discretization};
+use crate::discretize::{check_euler_range, sampled_periods, Discretization};
 use crate::eig::{companion_matrix, eigenvalues, format_eigenvalues, CompanionForm, Eigenvalue};
 use crate::error::{Error, Result};
 use crate::gains::{dense_gains, derive, gains_from_polynomials, GainDerivation};
@@ -148,7 +148,7 @@ fn analyse(spec: &Spec) -> Result<Analysis<'_>> {
     let derivation = derive(p, k, &spec.observer.t.exact, &l.exact);
     let coeffs = derivation.coefficients_f64();
     crate::discretize::schedule_in_range(spec, &coeffs)?;
-    let disc = check_euler(&coeffs, &l.values, t_o, spec.dt.value)
+    let disc = check_euler_range(&coeffs, &l.values, t_o, &sampled_periods(spec))
         .map_err(|e| numeric(spec, format!("Euler discretization: {e}")))?;
     Ok(Analysis {
         spec,
@@ -343,7 +343,7 @@ fn euler_discretization(x: &Analysis<'_>) -> Option<Check> {
         disc.stable(),
         format!(
             "information (frozen-time, necessary only; the sampled observer certificate decides): max spectral radius of I + dt (A - g(t) c^T) = {:.8} {where_} ({} frozen matrices, dt = {:e}); after saturation {:.8}",
-            disc.max_spectral_radius, disc.samples, x.spec.dt.value, disc.saturated_radius
+            disc.max_spectral_radius, disc.samples, disc.dt, disc.saturated_radius
         ),
     ))
 }
@@ -353,8 +353,13 @@ fn sampled_controller(x: &Analysis<'_>) -> Option<Check> {
     Some(crate::sampled_controller::sampled_controller_check(x.spec))
 }
 
+/// `sigma_S`, plus the `[reference]`'s bound on `|r^(p+1)|` (docs/MATH.md section 13).
 fn sigma_s(spec: &Spec) -> Option<f64> {
-    spec.observer.sigma_s.as_ref().map(|s| s.value)
+    let extra = spec.reference.as_ref().map(|r| r.sigma_s_increment());
+    spec.observer.sigma_s.as_ref().map(|s| match extra {
+        Some(e) => s.value + e,
+        None => s.value,
+    })
 }
 
 /// Searches and exactly re-verifies the controller, observer and theta certificates.
@@ -471,6 +476,7 @@ fn report(
         p: spec.p,
         m: spec.m,
         dt: spec.dt.value,
+        dt_range: spec.dt_range,
         valid: checks.iter().all(|c| c.passed),
         checks,
         observer: ObserverReport {
@@ -484,7 +490,7 @@ fn report(
             remark4_printed: x.remark4_printed.passed(),
             remark4_exact: x.remark4.passed(),
             gain_polynomials: x.coeffs,
-            sigma_s: sigma_s(spec),
+            sigma_s: spec.observer.sigma_s.as_ref().map(|s| s.value),
         },
         controller: ControllerReport {
             t: c.t.value,
@@ -497,6 +503,7 @@ fn report(
             b0: c.b0.value,
             u_min: c.u_min,
             u_max: c.u_max,
+            du_max: c.du_max,
             rho_max_printed: x.rho_printed,
             rho_max_exact: x.rho_exact,
             corollary1_printed,
@@ -504,7 +511,7 @@ fn report(
         },
         discretization: DiscretizationReport {
             method: "euler".to_string(),
-            dt: spec.dt.value,
+            dt: x.disc.dt,
             max_spectral_radius: x.disc.max_spectral_radius,
             worst_t: x.disc.worst_t,
             samples: x.disc.samples,

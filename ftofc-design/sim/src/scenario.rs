@@ -121,6 +121,8 @@ impl Scenario {
                 c.u_min.unwrap_or(f64::NEG_INFINITY),
                 c.u_max.unwrap_or(f64::INFINITY),
             ),
+            observer_start: pl.observer_start,
+            reference: crate::reference_of(pl.model),
             ..SimConfig::new(spec.dt.value, pl.t_final)
         };
         Ok(Self {

@@ -14,9 +14,11 @@ mod keys;
 mod parse;
 mod raw;
 pub mod tune;
+pub(crate) mod setpoint;
 pub(crate) mod types;
 mod validate;
 
+pub use setpoint::{ObserverStart, ReferenceSpec};
 pub use types::{
     ControllerSpec, DisturbanceSpec, GainSource, Integrator, NoiseSpec, Num, ObserverSpec,
     PlantDescriptor, PlantModel, PlantSpec, Pole, Spec, SweepSpec,

@@ -96,6 +96,8 @@ pub struct ControllerSpec {
     pub u_min: Option<f64>,
     /// Optional upper output limit.
     pub u_max: Option<f64>,
+    /// Optional slew limit of `u` (units per second).
+    pub du_max: Option<f64>,
 }
 
 /// Plant models known to the simulator.
@@ -251,6 +253,8 @@ pub struct PlantSpec {
     pub b0: Option<f64>,
     /// Seed of the model-uncertainty draw (manipulator).
     pub seed: u64,
+    /// How the simulation starts the observer.
+    pub observer_start: crate::spec::setpoint::ObserverStart,
 }
 
 /// A validated spec.
@@ -276,6 +280,10 @@ pub struct Spec {
     pub sweep: Option<SweepSpec>,
     /// Optional `[tune]` table for `ftofc-design tune` (requires `[plant]`).
     pub tune: Option<super::tune::TuneSpec>,
+    /// Measured-period range `[dt_min, dt_max]`, if declared (else `dt` only).
+    pub dt_range: Option<[f64; 2]>,
+    /// What is known of the tracked reference, if declared.
+    pub reference: Option<crate::spec::setpoint::ReferenceSpec>,
 }
 
 /// `[sweep]`: what `ftofc-design sweep` randomises around the `[plant]` table, each run drawn

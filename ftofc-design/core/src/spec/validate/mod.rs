@@ -6,6 +6,7 @@ mod gains;
 mod observer;
 mod plant;
 mod range;
+mod setpoint;
 mod sweep;
 
 use super::raw::RawSpec;
@@ -112,6 +113,8 @@ pub(super) fn spec(raw: RawSpec, origin: &str) -> Result<Spec> {
         return cx.err("dt", format!("must be <= min(observer.T, controller.T) = {} so the gain schedule is sampled, got {}", echo_num(shortest), echo_num(dt.value)));
     }
     range::schedule_samples(&cx, dt.value, &observer, &controller)?;
+    let dt_range = setpoint::dt_range(&cx, raw.dt_range, dt.value, shortest)?;
+    let reference = setpoint::reference(&cx, raw.reference, p)?;
     let plant = raw
         .plant
         .map(|pl| plant::validate(&cx, pl, p, dt.value))
@@ -138,6 +141,8 @@ pub(super) fn spec(raw: RawSpec, origin: &str) -> Result<Spec> {
         plant,
         sweep,
         tune,
+        dt_range,
+        reference,
     };
     // Placed gains must stay in range: absurd poles overflow the coefficients.
     crate::place::observer_gains(&spec)?;
