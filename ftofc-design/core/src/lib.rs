@@ -40,8 +40,8 @@ macro_rules! internal_mods {
 pub mod certificate;
 mod design;
 pub mod error;
-pub mod recheck;
 pub mod hint;
+pub mod recheck;
 pub mod report;
 pub mod spec;
 

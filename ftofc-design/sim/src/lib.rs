@@ -35,8 +35,8 @@ mod reference;
 pub mod reproduce;
 pub mod rng;
 pub mod scenario;
-pub mod summary;
 pub mod shard;
+pub mod summary;
 pub mod sweep;
 pub mod tune;
 

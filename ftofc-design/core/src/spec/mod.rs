@@ -13,8 +13,8 @@
 mod keys;
 mod parse;
 mod raw;
-pub mod tune;
 pub(crate) mod setpoint;
+pub mod tune;
 pub(crate) mod types;
 mod validate;
 
