@@ -378,8 +378,17 @@ fn certify(x: &Analysis<'_>, opts: &CertOptions) -> CertificatesReport {
             c.theta.value,
             opts,
         ),
-        sampled: sampled_certificate(&x.coeffs, l, x.spec.dt.value, opts),
+        // At the longest period of `dt_range`: for a fixed `P` the inequality at a step `h`
+        // implies it at every shorter one (docs/MATH.md sections 12, 13).
+        sampled: sampled_certificate(&x.coeffs, l, longest_period(x.spec), opts),
     }
+}
+
+/// The longest measured period the design admits (`dt` without a `dt_range`).
+fn longest_period(spec: &Spec) -> f64 {
+    sampled_periods(spec)
+        .into_iter()
+        .fold(spec.dt.value, f64::max)
 }
 
 fn theorem1_certificate(_: &Analysis<'_>, c: &CertificatesReport) -> Check {

@@ -26,8 +26,8 @@
 //! - `digest` is compared last (`ftofc_document::digest` of the document as read).
 
 use crate::certificate::{
-    controller_certificate, theta_bound, upper_f64, verified_at, verify_controller,
-    verify_observer, CertOptions, CertSearch,
+    controller_certificate, sampled_certificate, theta_bound, upper_f64, verified_at,
+    verify_controller, verify_observer, verify_sampled, CertOptions, CertSearch,
 };
 use crate::design::design_with_certificates;
 use crate::error::{Error, Result};
@@ -246,6 +246,30 @@ fn reverify(c: &CertificatesReport, doc: &DesignReport, spec: &Spec) -> Certific
             first
         }
     };
+    out.sampled = reverify_sampled(c, doc, &opts);
+    out
+}
+
+/// The sampled certificate: the document's `P` and `r` re-checked exactly on the enclosure of
+/// its own gain polynomials at its `dt`; `dt_max` re-derived (the search is deterministic).
+fn reverify_sampled(
+    c: &CertificatesReport,
+    doc: &DesignReport,
+    opts: &CertOptions,
+) -> ftofc_document::SampledCertificate {
+    let (s, coeffs, l) = (&c.sampled, &doc.observer.gain_polynomials, &doc.observer.l);
+    let mut out = s.clone();
+    out.dt_max = sampled_certificate(coeffs, l, s.dt, opts).dt_max;
+    if s.verified {
+        let ok = match (&s.p, s.r) {
+            (Some(p), Some(r)) => verify_sampled(p, r, coeffs, l, s.dt, s.pieces),
+            _ => false,
+        };
+        if !ok {
+            out.verified = false;
+            out.detail = REJECTED.into();
+        }
+    }
     out
 }
 

@@ -97,3 +97,29 @@ fn an_edited_controller_p_or_input_is_named() {
     let e = recheck_document(&v.to_string(), "doc.json").unwrap_err();
     assert!(e.to_string().contains("observer.T"), "{e}");
 }
+
+#[test]
+fn an_edited_sampled_p_fails_the_exact_re_check() {
+    let (report, json) = document(COEFFS);
+    assert!(report.certificates.as_ref().unwrap().sampled.verified);
+    let mut v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    // P = I: the symmetric part of A - g c^T has a zero diagonal entry (row 2) beside a
+    // non-zero off-diagonal one, so it is indefinite and ||I + dt F||_2 > 1 > r for small dt.
+    let n = report.observer.l.len();
+    let eye: Vec<Vec<f64>> = (0..n)
+        .map(|i| (0..n).map(|j| f64::from(u8::from(i == j))).collect())
+        .collect();
+    v["certificates"]["sampled"]["P"] = serde_json::json!(eye);
+    let d = recheck_document(&v.to_string(), "doc.json")
+        .unwrap()
+        .disagreement
+        .unwrap();
+    // The checks come first in the document: the sampled certificate's check is the first
+    // field that disagrees.
+    let i = report
+        .checks
+        .iter()
+        .position(|c| c.name == "sampled observer certificate")
+        .unwrap();
+    assert_eq!(d.field, format!("checks[{i}].passed"), "{d}");
+}

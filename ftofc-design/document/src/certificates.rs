@@ -119,8 +119,9 @@ pub struct SampledCertificate {
     pub r: Option<f64>,
     /// The step the certificate is for (s).
     pub dt: f64,
-    /// The largest step for which a certificate was found and exactly verified (bisection,
-    /// verified at its end point); `None` when none was.
+    /// A step up to which a certificate was found and exactly verified there (from the
+    /// generalized eigenvalues of a fixed `P`, shrunk and re-checked: a lower bound on the
+    /// largest certifiable step, docs/MATH.md section 12); `None` when none was.
     pub dt_max: Option<f64>,
     /// Subintervals of `[x_sat, 1]` of the Bernstein enclosure.
     pub pieces: usize,
