@@ -425,13 +425,18 @@ fn theta_bound_check(x: &Analysis<'_>, c: &CertificatesReport) -> Check {
 }
 
 /// The explicit-Euler observer over the whole gain schedule (docs/MATH.md section 12).
-fn sampled_observer_certificate(_: &Analysis<'_>, c: &CertificatesReport) -> Check {
+fn sampled_observer_certificate(x: &Analysis<'_>, c: &CertificatesReport) -> Check {
     let sc = &c.sampled;
+    let hint = (!sc.verified).then(|| {
+        let s = x.spec;
+        crate::hint::sampled_hint((s.p, x.k), &s.observer.t.exact, &x.l.exact, sc.dt, sc.dt_max)
+    });
     Check::new(
         "sampled observer certificate",
         sc.verified,
         sc.detail.clone(),
     )
+    .with_hint(hint)
 }
 
 /// Designs and checks a validated spec with explicit options.

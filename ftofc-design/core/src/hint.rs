@@ -8,7 +8,7 @@
 
 use crate::checks::{roots_left_of, Bound, Decision};
 use crate::poly::Poly;
-use crate::rational::{from_decimal_f64, q_int, Q};
+use crate::rational::{from_decimal_f64, q_frac, q_int, Q};
 use crate::spec::GainSource;
 use ftofc_document::DesignReport;
 
@@ -125,6 +125,62 @@ pub(crate) fn theta_hint(bound: f64) -> Option<String> {
     Some(format!(
         "controller.theta = {theta} (the smallest 3-digit value above the bound {bound:.6e})"
     ))
+}
+
+/// Observer orders `k = p + m + 1` up to which [`sampled_hint`] searches a pole scale (each try
+/// is one sampled-certificate search: about 2 ms at `k = 3`, over a second at `k = 9`).
+pub(crate) const SAMPLED_SCALE_MAX_ORDER: usize = 5;
+
+/// The hint of a failing sampled observer certificate: the largest step with a certificate
+/// for these gains (`dt_max`), and, for `k <= SAMPLED_SCALE_MAX_ORDER`, the largest observer
+/// pole scale `s = j/64` (every pole times `s`, `L_i -> s^i L_i`, the schedule re-derived) whose
+/// certificate verifies at this `dt`: bisection over `j` in `1..64`, each value decided by the
+/// exactly re-checked certificate, the reported one verified.
+pub(crate) fn sampled_hint(
+    (p, k): (usize, usize),
+    t_o: &Q,
+    l: &[Q],
+    dt: f64,
+    dt_max: Option<f64>,
+) -> String {
+    let step = match dt_max {
+        Some(h) => format!("dt <= {h:.4e} has a certificate with these gains"),
+        None => "no step has a certificate with these gains".into(),
+    };
+    if k > SAMPLED_SCALE_MAX_ORDER {
+        return step;
+    }
+    let certified = |j: i64| {
+        let s = q_frac(j, 64);
+        let mut f = q_int(1);
+        let scaled: Vec<Q> = l
+            .iter()
+            .map(|li| {
+                f = &f * &s;
+                li * &f
+            })
+            .collect();
+        let values: Vec<f64> = scaled.iter().map(crate::rational::to_f64).collect();
+        let coeffs = crate::gains::derive(p, k, t_o, &scaled).coefficients_f64();
+        let opts = crate::certificate::CertOptions::default();
+        crate::certificate::sampled_certificate(&coeffs, &values, dt, &opts).verified
+    };
+    if !certified(1) {
+        return format!("{step}; no observer pole scale s >= 1/64 has one at dt = {dt:e} either: change the observer polynomial or T");
+    }
+    let (mut lo, mut hi) = (1i64, 64i64);
+    while hi - lo > 1 {
+        let mid = (lo + hi) / 2;
+        if certified(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    format!(
+        "{step}; at dt = {dt:e}, observer poles scaled by s = {lo}/64 = {:.4} (bandwidth times s) have one (then re-check Remark 4, which needs fast enough poles)",
+        lo as f64 / 64.0
+    )
 }
 
 /// The noise gain of a design: `(G, N)` with `G` the change of the normalised control `v`

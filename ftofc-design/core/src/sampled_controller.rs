@@ -75,23 +75,22 @@ pub(crate) fn sampled_controller_check(spec: &Spec) -> Check {
         Some(false) => (false, ">="),
         None => (false, "undecided against"),
     };
-    let hint = if passed {
-        String::new()
-    } else {
+    let hint = (!passed).then(|| {
         let other = a - dt * k2;
         let k2_max = (2.0 / dt - (other / dt)).max(0.0);
         format!(
-            "\nhint: keep {what} < 2: k2 < {k2_max:.4e} at this dt, or dt < {:.4e} for these gains",
+            "keep {what} < 2: k2 < {k2_max:.4e} at this dt, or dt < {:.4e} for these gains",
             2.0 * dt / a
         )
-    };
+    });
     Check::new(
         "sampled controller",
         passed,
         format!(
-            "max {what} = {a:.4e} {rel} 2 over rho_c in {{0}} u [1/(2T_c), e/((1+e) T_c)) (exact): the Euler-sampled sliding variable's linear factor 1 - {what} stays in (-1, 1]{band}{hint}",
+            "max {what} = {a:.4e} {rel} 2 over rho_c in {{0}} u [1/(2T_c), e/((1+e) T_c)) (exact): the Euler-sampled sliding variable's linear factor 1 - {what} stays in (-1, 1]{band}",
         ),
     )
+    .with_hint(hint)
 }
 
 /// `a_max` as an `f64` from the exact decision's inputs (tests).
@@ -124,7 +123,7 @@ mod tests {
         assert!(sampled_controller_check(&spec("1e-4", "2.0", "0.0")).passed);
         let bad = sampled_controller_check(&spec("1e-4", "1e12", "0.0"));
         assert!(
-            !bad.passed && bad.detail.contains("hint:"),
+            !bad.passed && bad.hint.as_deref().is_some_and(|h| h.contains("k2 <")),
             "{}",
             bad.detail
         );

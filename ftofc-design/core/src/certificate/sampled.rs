@@ -366,12 +366,8 @@ pub fn sampled_certificate(
     if let Some((frame, vx, s)) = last {
         out.dt_max = dt_max(&frame, &vx, dt, None);
         out.solver = s;
-        let hint = match out.dt_max {
-            Some(h) => format!("a certificate exists for dt <= {h:.4e} with these gains (largest step found by bisection, exactly verified)"),
-            None => "no step has a certificate with these gains: the observer's polynomial or the gain schedule needs changing".into(),
-        };
         out.detail = format!(
-            "no common P with A_d^T P A_d <= r^2 P, r < 1, on {} vertices ({} Bernstein pieces of [x_sat, 1], and L) at dt = {dt:e}: solver status {}\nhint: {hint}",
+            "no common P with A_d^T P A_d <= r^2 P, r < 1, on {} vertices ({} Bernstein pieces of [x_sat, 1], and L) at dt = {dt:e}: solver status {}",
             out.vertices, out.pieces, out.solver.status
         );
     }
