@@ -429,7 +429,13 @@ fn sampled_observer_certificate(x: &Analysis<'_>, c: &CertificatesReport) -> Che
     let sc = &c.sampled;
     let hint = (!sc.verified).then(|| {
         let s = x.spec;
-        crate::hint::sampled_hint((s.p, x.k), &s.observer.t.exact, &x.l.exact, sc.dt, sc.dt_max)
+        crate::hint::sampled_hint(
+            (s.p, x.k),
+            &s.observer.t.exact,
+            &x.l.exact,
+            sc.dt,
+            sc.dt_max,
+        )
     });
     Check::new(
         "sampled observer certificate",
