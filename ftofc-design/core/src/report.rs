@@ -40,14 +40,32 @@ fn poly(c: &[f64]) -> String {
 /// ```
 pub fn render_text(r: &DesignReport, origin: &str) -> String {
     let mut s = String::new();
-    let o = &r.observer;
-    let c = &r.controller;
     let _ = writeln!(s, "ftofc design report: {} ({origin})", r.name);
     let _ = writeln!(
         s,
         "  p = {}, m = {}, k = p + m + 1 = {}, dt = {:e} s",
-        r.p, r.m, o.k, r.dt
+        r.p, r.m, r.observer.k, r.dt
     );
+    observer_section(&mut s, &r.observer);
+    controller_section(&mut s, &r.controller);
+    let d = &r.discretization;
+    let _ = writeln!(
+        s,
+        "\ndiscretization ({}, dt = {:e} s): max frozen-time spectral radius {:.8} -> {} (information; the sampled observer certificate decides)",
+        d.method,
+        d.dt,
+        d.max_spectral_radius,
+        if d.stable { "stable" } else { "UNSTABLE" }
+    );
+    if let Some(cert) = &r.certificates {
+        certificates_section(&mut s, cert);
+    }
+    checks_section(&mut s, r);
+    s
+}
+
+/// The observer part of [`render_text`].
+fn observer_section(s: &mut String, o: &ftofc_document::ObserverReport) {
     let _ = writeln!(s, "\nobserver (FT-ESO): T_o = {} s, w_o = {}", o.t, o.w);
     let _ = writeln!(s, "  L             = {}", list(&o.l));
     let _ = writeln!(
@@ -74,6 +92,10 @@ pub fn render_text(r: &DesignReport, origin: &str) -> String {
     for (i, g) in o.gain_polynomials.iter().enumerate() {
         let _ = writeln!(s, "    g_{}(x) = {}", i + 1, poly(g));
     }
+}
+
+/// The controller part of [`render_text`].
+fn controller_section(s: &mut String, c: &ftofc_document::ControllerReport) {
     let _ = writeln!(s, "\ncontroller (FT-OFC): T_c = {} s, w_c = {}", c.t, c.w);
     let _ = writeln!(s, "  a             = {}", list(&c.a));
     let _ = writeln!(
@@ -110,65 +132,62 @@ pub fn render_text(r: &DesignReport, origin: &str) -> String {
         "  k2 = {}, theta = {}, switching = {law}, b0 = {}, output limits {limits}",
         c.k2, c.theta, c.b0
     );
-    let d = &r.discretization;
+}
+
+/// The certificates part of [`render_text`].
+fn certificates_section(s: &mut String, cert: &ftofc_document::CertificatesReport) {
     let _ = writeln!(
         s,
-        "\ndiscretization ({}, dt = {:e} s): max frozen-time spectral radius {:.8} -> {} (information; the sampled observer certificate decides)",
-        d.method,
-        d.dt,
-        d.max_spectral_radius,
-        if d.stable { "stable" } else { "UNSTABLE" }
+        "\ncertificates (Lyapunov equation or Clarabel SDP, re-verified in exact rational arithmetic):"
     );
-    if let Some(cert) = &r.certificates {
-        let _ = writeln!(
-            s,
-            "\ncertificates (Lyapunov equation or Clarabel SDP, re-verified in exact rational arithmetic):"
-        );
-        let cc = &cert.controller;
-        let _ = writeln!(
-            s,
-            "  controller (Theorem 1): {} - {}",
-            status(cc.verified, cc.vacuous),
-            cc.detail
-        );
-        if let Some(p) = &cc.p {
-            let _ = writeln!(s, "    P = {}", matrix(p));
-        }
-        if !cc.vacuous {
-            let _ = writeln!(s, "    found by: {}", search_name(&cc.method, &cc.solver));
-        }
-        let oc = &cert.observer;
-        let _ = writeln!(
-            s,
-            "  observer (Remark 4): {} - {}",
-            status(oc.verified, false),
-            oc.detail
-        );
-        if let Some(p) = &oc.p {
-            let _ = writeln!(s, "    P = {}", matrix(p));
-        }
-        let _ = writeln!(s, "    found by: {}", search_name(&oc.method, &oc.solver));
-        if let Some(bm) = oc.beta_max {
-            let _ = writeln!(
-                s,
-                "    largest certified decay rate beta* = {bm:.4} (margin beta* - beta_o = {:.4})",
-                bm - oc.beta
-            );
-        }
-        let th = &cert.theta;
-        let _ = writeln!(s, "  theta (eq. 45 bound): {}", th.detail);
-        let _ = writeln!(s, "    found by: {}", search_name(&th.method, &th.solver));
-        let sc = &cert.sampled;
-        let _ = writeln!(
-            s,
-            "  sampled observer (explicit Euler, whole schedule): {} - {}",
-            status(sc.verified, false),
-            sc.detail
-        );
-        if let Some(p) = &sc.p {
-            let _ = writeln!(s, "    P = {}", matrix(p));
-        }
+    let cc = &cert.controller;
+    let _ = writeln!(
+        s,
+        "  controller (Theorem 1): {} - {}",
+        status(cc.verified, cc.vacuous),
+        cc.detail
+    );
+    if let Some(p) = &cc.p {
+        let _ = writeln!(s, "    P = {}", matrix(p));
     }
+    if !cc.vacuous {
+        let _ = writeln!(s, "    found by: {}", search_name(&cc.method, &cc.solver));
+    }
+    let oc = &cert.observer;
+    let _ = writeln!(
+        s,
+        "  observer (Remark 4): {} - {}",
+        status(oc.verified, false),
+        oc.detail
+    );
+    if let Some(p) = &oc.p {
+        let _ = writeln!(s, "    P = {}", matrix(p));
+    }
+    let _ = writeln!(s, "    found by: {}", search_name(&oc.method, &oc.solver));
+    if let Some(bm) = oc.beta_max {
+        let _ = writeln!(
+            s,
+            "    largest certified decay rate beta* = {bm:.4} (margin beta* - beta_o = {:.4})",
+            bm - oc.beta
+        );
+    }
+    let th = &cert.theta;
+    let _ = writeln!(s, "  theta (eq. 45 bound): {}", th.detail);
+    let _ = writeln!(s, "    found by: {}", search_name(&th.method, &th.solver));
+    let sc = &cert.sampled;
+    let _ = writeln!(
+        s,
+        "  sampled observer (explicit Euler, whole schedule): {} - {}",
+        status(sc.verified, false),
+        sc.detail
+    );
+    if let Some(p) = &sc.p {
+        let _ = writeln!(s, "    P = {}", matrix(p));
+    }
+}
+
+/// The checks and the verdict of [`render_text`].
+fn checks_section(s: &mut String, r: &DesignReport) {
     let _ = writeln!(s, "\nchecks:");
     for ch in &r.checks {
         let _ = writeln!(
@@ -198,7 +217,6 @@ pub fn render_text(r: &DesignReport, origin: &str) -> String {
             names.join(", ")
         );
     }
-    s
 }
 
 /// Which search produced a certificate, with Clarabel's status when it ran.

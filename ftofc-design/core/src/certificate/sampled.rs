@@ -89,25 +89,7 @@ fn sdp_at(
 ) -> (Option<Mat<f64>>, SolverOutcome) {
     let n = frame.fw.first().map_or(0, |f| f.nrows());
     let ns = sdp::sym_count(n);
-    let basis: Vec<(usize, Mat<f64>)> = (0..n)
-        .flat_map(|j| (0..=j).map(move |i| (i, j)))
-        .map(|(i, j)| (sdp::sym_index(i, j), sdp::sym_basis(i, j, n)))
-        .collect();
-    let mut blocks = vec![
-        Block {
-            dim: n,
-            f0: identity(n, -1.0),
-            terms: basis.clone(),
-        },
-        Block {
-            dim: n,
-            f0: identity(n, opts.p_bound),
-            terms: basis
-                .iter()
-                .map(|(v, e)| (*v, Mat::from_fn(n, n, |i, j| -e[(i, j)])))
-                .collect(),
-        },
-    ];
+    let (basis, mut blocks) = sdp::bounded_p_blocks(n, opts.p_bound);
     for f in &frame.fw {
         let mut terms: Vec<(usize, Mat<f64>)> = basis
             .iter()

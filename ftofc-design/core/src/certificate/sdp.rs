@@ -199,6 +199,31 @@ pub(crate) fn sym_basis(i: usize, j: usize, n: usize) -> Dense {
     m
 }
 
+/// The basis of the symmetric `n x n` matrix variable `P` (variable index, basis matrix) and
+/// the two blocks `P - I >= 0` and `p_bound I - P >= 0` that every certificate SDP starts from.
+pub(crate) fn bounded_p_blocks(n: usize, p_bound: f64) -> (Vec<(usize, Dense)>, Vec<Block>) {
+    let basis: Vec<(usize, Dense)> = (0..n)
+        .flat_map(|j| (0..=j).map(move |i| (i, j)))
+        .map(|(i, j)| (sym_index(i, j), sym_basis(i, j, n)))
+        .collect();
+    let blocks = vec![
+        Block {
+            dim: n,
+            f0: super::dense::identity(n, -1.0),
+            terms: basis.clone(),
+        },
+        Block {
+            dim: n,
+            f0: super::dense::identity(n, p_bound),
+            terms: basis
+                .iter()
+                .map(|(v, e)| (*v, Mat::from_fn(n, n, |i, j| -e[(i, j)])))
+                .collect(),
+        },
+    ];
+    (basis, blocks)
+}
+
 /// Reads the symmetric matrix variable back from `x`.
 pub(crate) fn sym_value(x: &[f64], n: usize) -> Dense {
     let mut m = Mat::zeros(n, n);

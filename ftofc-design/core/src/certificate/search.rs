@@ -127,25 +127,7 @@ fn sdp_candidate(
         .collect();
     let ns = sdp::sym_count(n);
     let tvar = ns;
-    let basis: Vec<(usize, Mat<f64>)> = (0..n)
-        .flat_map(|j| (0..=j).map(move |i| (i, j)))
-        .map(|(i, j)| (sdp::sym_index(i, j), sdp::sym_basis(i, j, n)))
-        .collect();
-    let mut blocks = vec![
-        Block {
-            dim: n,
-            f0: identity(n, -1.0),
-            terms: basis.clone(),
-        },
-        Block {
-            dim: n,
-            f0: identity(n, opts.p_bound),
-            terms: basis
-                .iter()
-                .map(|(v, e)| (*v, Mat::from_fn(n, n, |i, j| -e[(i, j)])))
-                .collect(),
-        },
-    ];
+    let (basis, mut blocks) = sdp::bounded_p_blocks(n, opts.p_bound);
     for (ab, s) in &mats {
         let abt = transpose(ab);
         let mut terms: Vec<(usize, Mat<f64>)> = basis
