@@ -12,7 +12,7 @@ use crate::discretize::{check_euler_range, sampled_periods, Discretization};
 use crate::eig::{companion_matrix, eigenvalues, format_eigenvalues, CompanionForm, Eigenvalue};
 use crate::error::{Error, Result};
 use crate::gains::{dense_gains, derive, gains_from_polynomials, GainDerivation};
-use crate::hint::{theta_hint, Target};
+use crate::hint::{euler_hint, theta_hint, Observer, Target};
 use crate::place::{observer_gains, surface_gains, PlacedGains};
 use crate::profile::{
     beta_exact, beta_printed, beta_printed_q, observer_exponent, rho_max_exact, rho_max_printed,
@@ -120,6 +120,21 @@ struct Analysis<'s> {
     derivation: GainDerivation,
     coeffs: Vec<Vec<f64>>,
     disc: Discretization,
+}
+
+impl Analysis<'_> {
+    /// The observer as the pole-scale hints need it.
+    fn observer(&self) -> Observer<'_> {
+        let o = &self.spec.observer;
+        Observer {
+            p: self.spec.p,
+            k: self.k,
+            t_o: &o.t.exact,
+            t_o_value: o.t.value,
+            l: &self.l.exact,
+            gains: &o.gains,
+        }
+    }
 }
 
 fn analyse(spec: &Spec) -> Result<Analysis<'_>> {
@@ -338,6 +353,14 @@ fn euler_discretization(x: &Analysis<'_>) -> Option<Check> {
         Some(t) => format!("at t = {t:.3} s"),
         None => "after saturation (g = L)".to_string(),
     };
+    let hint = (!disc.stable()).then(|| {
+        euler_hint(
+            &x.observer(),
+            &x.l.values,
+            &x.coeffs,
+            &sampled_periods(x.spec),
+        )
+    });
     Some(Check::new(
         "Euler discretization",
         disc.stable(),
@@ -345,7 +368,7 @@ fn euler_discretization(x: &Analysis<'_>) -> Option<Check> {
             "information (frozen-time, necessary only; the sampled observer certificate decides): max spectral radius of I + dt (A - g(t) c^T) = {:.8} {where_} ({} frozen matrices, dt = {:e}); after saturation {:.8}",
             disc.max_spectral_radius, disc.samples, disc.dt, disc.saturated_radius
         ),
-    ))
+    ).with_hint(hint))
 }
 
 /// `dt (rho_c + k2) < 2` over the exact `rho_c` range (docs/MATH.md section 12).
@@ -427,16 +450,7 @@ fn theta_bound_check(x: &Analysis<'_>, c: &CertificatesReport) -> Check {
 /// The explicit-Euler observer over the whole gain schedule (docs/MATH.md section 12).
 fn sampled_observer_certificate(x: &Analysis<'_>, c: &CertificatesReport) -> Check {
     let sc = &c.sampled;
-    let hint = (!sc.verified).then(|| {
-        let s = x.spec;
-        crate::hint::sampled_hint(
-            (s.p, x.k),
-            &s.observer.t.exact,
-            &x.l.exact,
-            sc.dt,
-            sc.dt_max,
-        )
-    });
+    let hint = (!sc.verified).then(|| crate::hint::sampled_hint(&x.observer(), sc.dt, sc.dt_max));
     Check::new(
         "sampled observer certificate",
         sc.verified,

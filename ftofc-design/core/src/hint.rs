@@ -8,9 +8,15 @@
 
 use crate::checks::{roots_left_of, Bound, Decision};
 use crate::poly::Poly;
-use crate::rational::{from_decimal_f64, q_frac, q_int, Q};
+use crate::rational::{from_decimal_f64, q_int, Q};
 use crate::spec::GainSource;
 use ftofc_document::DesignReport;
+
+mod frozen;
+mod sampled;
+
+pub(crate) use frozen::euler_hint;
+pub(crate) use sampled::sampled_hint;
 
 /// How many candidates above the estimate are decided before a hint gives up.
 const MAX_TRIES: usize = 200;
@@ -70,6 +76,142 @@ fn first_passing(estimate: f64, passes: impl Fn(&Q) -> bool) -> Option<f64> {
     None
 }
 
+/// `v` rounded down to 3 significant digits, as `(m, e)` of `m 10^e`, `100 <= m < 1000`.
+fn down3(v: f64) -> (i64, i32) {
+    let e = v.abs().log10().floor() as i32 - 2;
+    let mut m = (v / 10f64.powi(e) + 1e-9).floor() as i64;
+    while decimal(m, e) > v {
+        m -= 1;
+    }
+    (m, e)
+}
+
+/// One unit less in the last of 3 significant digits (`100 10^e` steps down to `999 10^(e-1)`).
+fn step_down((m, e): (i64, i32)) -> (i64, i32) {
+    if m > 100 {
+        (m - 1, e)
+    } else {
+        (999, e - 1)
+    }
+}
+
+/// The largest 3-digit decimal `<= estimate` (then one unit in the last digit lower at a time)
+/// that `passes`; `None` when none of [`MAX_TRIES`] does.
+fn last_passing(estimate: f64, passes: impl Fn(f64) -> bool) -> Option<f64> {
+    if !(estimate.is_finite() && estimate > 0.0) {
+        return None;
+    }
+    let mut d = down3(estimate);
+    for _ in 0..MAX_TRIES {
+        let v = decimal(d.0, d.1);
+        if passes(v) {
+            return Some(v);
+        }
+        d = step_down(d);
+    }
+    None
+}
+
+/// The observer of a design as the pole-scale hints need it: every pole times `s` is
+/// `L_i -> s^i L_i`, with the gain schedule re-derived for the same `T_o`.
+pub(crate) struct Observer<'a> {
+    /// Relative degree `p`.
+    pub p: usize,
+    /// Observer exponent `k = p + m + 1`.
+    pub k: usize,
+    /// `T_o`, exact and as given.
+    pub t_o: &'a Q,
+    /// `T_o` as given.
+    pub t_o_value: f64,
+    /// The exact gains `L`.
+    pub l: &'a [Q],
+    /// How the gains were given (a bandwidth is hinted as a bandwidth, otherwise as a scale).
+    pub gains: &'a GainSource,
+}
+
+/// Scaled observer gains `s^i L_i` as floats, and the float coefficients of their schedule.
+pub(crate) struct ScaledGains {
+    /// The floats of `s^i L_i`.
+    pub values: Vec<f64>,
+    /// The re-derived gain polynomials' float coefficients.
+    pub coeffs: Vec<Vec<f64>>,
+}
+
+impl Observer<'_> {
+    /// The gains with every pole times `s`.
+    pub(crate) fn scaled(&self, s: &Q) -> ScaledGains {
+        let mut f = q_int(1);
+        let exact: Vec<Q> = self
+            .l
+            .iter()
+            .map(|li| {
+                f = &f * s;
+                li * &f
+            })
+            .collect();
+        let values = exact.iter().map(crate::rational::to_f64).collect();
+        let coeffs = crate::gains::derive(self.p, self.k, self.t_o, &exact).coefficients_f64();
+        ScaledGains { values, coeffs }
+    }
+
+    /// The bandwidth the spec gives (`None` for poles or coefficients).
+    fn bandwidth(&self) -> Option<&crate::spec::Num> {
+        match self.gains {
+            GainSource::Bandwidth(bw) => Some(bw),
+            _ => None,
+        }
+    }
+
+    /// The largest 3-digit pole scale `<= estimate` (a bandwidth when the spec gives one)
+    /// for which `passes(s)` holds, phrased as the change to make; `None` when none does.
+    fn largest_scale(&self, estimate: f64, passes: impl Fn(&Q) -> bool) -> Option<(f64, String)> {
+        match self.bandwidth() {
+            Some(bw) => {
+                let b = last_passing(bw.value * estimate, |b| {
+                    from_decimal_f64(b).is_some_and(|q| passes(&(q / &bw.exact)))
+                })?;
+                Some((
+                    b / bw.value,
+                    format!("observer.bandwidth = {b} (from {})", bw.value),
+                ))
+            }
+            None => {
+                let s = last_passing(estimate, |s| {
+                    from_decimal_f64(s).is_some_and(|q| passes(&q))
+                })?;
+                Some((s, format!("every observer pole times s = {s}")))
+            }
+        }
+    }
+}
+
+/// The largest `v` in `(0, hi)` seen to pass: `hi` halved until a value passes (at most 64
+/// times), then 24 bisection steps in `log v` between it and the failing value above (a
+/// relative width below `1e-7`); `None` when no halving passes. `passes` is taken to be
+/// monotone (true below a threshold), which holds for the frozen radius in `dt` and in the
+/// pole scale of every design tried; the value is re-decided after rounding anyway.
+fn boundary_below(hi: f64, passes: impl Fn(f64) -> bool) -> Option<f64> {
+    let (mut lo, mut top) = (hi / 2.0, hi);
+    let mut halvings = 1;
+    while !passes(lo) {
+        if halvings == 64 {
+            return None;
+        }
+        top = lo;
+        lo /= 2.0;
+        halvings += 1;
+    }
+    for _ in 0..24 {
+        let mid = (lo * top).sqrt();
+        if passes(mid) {
+            lo = mid;
+        } else {
+            top = mid;
+        }
+    }
+    Some(lo)
+}
+
 impl Target<'_> {
     /// Whether every root of `poly` scaled by `s` clears the bound with time constant `t`:
     /// the roots of `s poly` clear `-f e/((1+e) t)` exactly when those of `poly` clear
@@ -125,62 +267,6 @@ pub(crate) fn theta_hint(bound: f64) -> Option<String> {
     Some(format!(
         "controller.theta = {theta} (the smallest 3-digit value above the bound {bound:.6e})"
     ))
-}
-
-/// Observer orders `k = p + m + 1` up to which [`sampled_hint`] searches a pole scale (each try
-/// is one sampled-certificate search: about 2 ms at `k = 3`, over a second at `k = 9`).
-pub(crate) const SAMPLED_SCALE_MAX_ORDER: usize = 5;
-
-/// The hint of a failing sampled observer certificate: the largest step with a certificate
-/// for these gains (`dt_max`), and, for `k <= SAMPLED_SCALE_MAX_ORDER`, the largest observer
-/// pole scale `s = j/64` (every pole times `s`, `L_i -> s^i L_i`, the schedule re-derived) whose
-/// certificate verifies at this `dt`: bisection over `j` in `1..64`, each value decided by the
-/// exactly re-checked certificate, the reported one verified.
-pub(crate) fn sampled_hint(
-    (p, k): (usize, usize),
-    t_o: &Q,
-    l: &[Q],
-    dt: f64,
-    dt_max: Option<f64>,
-) -> String {
-    let step = match dt_max {
-        Some(h) => format!("dt <= {h:.4e} has a certificate with these gains"),
-        None => "no step has a certificate with these gains".into(),
-    };
-    if k > SAMPLED_SCALE_MAX_ORDER {
-        return step;
-    }
-    let certified = |j: i64| {
-        let s = q_frac(j, 64);
-        let mut f = q_int(1);
-        let scaled: Vec<Q> = l
-            .iter()
-            .map(|li| {
-                f = &f * &s;
-                li * &f
-            })
-            .collect();
-        let values: Vec<f64> = scaled.iter().map(crate::rational::to_f64).collect();
-        let coeffs = crate::gains::derive(p, k, t_o, &scaled).coefficients_f64();
-        let opts = crate::certificate::CertOptions::default();
-        crate::certificate::sampled_certificate(&coeffs, &values, dt, &opts).verified
-    };
-    if !certified(1) {
-        return format!("{step}; no observer pole scale s >= 1/64 has one at dt = {dt:e} either: change the observer polynomial or T");
-    }
-    let (mut lo, mut hi) = (1i64, 64i64);
-    while hi - lo > 1 {
-        let mid = (lo + hi) / 2;
-        if certified(mid) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    format!(
-        "{step}; at dt = {dt:e}, observer poles scaled by s = {lo}/64 = {:.4} (bandwidth times s) have one (then re-check Remark 4, which needs fast enough poles)",
-        lo as f64 / 64.0
-    )
 }
 
 /// The noise gain of a design: `(G, N)` with `G` the change of the normalised control `v`
