@@ -12,7 +12,7 @@ use crate::discretize::{check_euler_range, sampled_periods, Discretization};
 use crate::eig::{companion_matrix, eigenvalues, format_eigenvalues, CompanionForm, Eigenvalue};
 use crate::error::{Error, Result};
 use crate::gains::{dense_gains, derive, gains_from_polynomials, GainDerivation};
-use crate::hint::{euler_hint, theta_hint, Observer, Target};
+use crate::hint::{euler_hint, hurwitz_hint, theta_hint, CertTarget, Observer, Target};
 use crate::place::{observer_gains, surface_gains, PlacedGains};
 use crate::profile::{
     beta_exact, beta_printed, beta_printed_q, observer_exponent, rho_max_exact, rho_max_printed,
@@ -219,16 +219,36 @@ fn a_o_hurwitz(x: &Analysis<'_>) -> Option<Check> {
         x.mult_o,
     );
     let routh = routh_hurwitz(&x.l.char_poly);
-    Some(Check::new(
-        "A_o Hurwitz",
-        hurwitz.passed(),
-        hurwitz.annotate(format!(
-            "{}; eig(A_o) = {} (max root multiplicity {})",
-            routh.describe(),
-            format_eigenvalues(&x.ev_o, 4),
-            x.mult_o
-        )),
-    ))
+    let hint = not_hurwitz(&hurwitz, &x.spec.observer.gains).then(|| {
+        hurwitz_hint(
+            "observer",
+            x.l.values[x.k - 1],
+            x.k,
+            x.beta_exact,
+            "Remark 4",
+        )
+    });
+    Some(
+        Check::new(
+            "A_o Hurwitz",
+            hurwitz.passed(),
+            hurwitz.annotate(format!(
+                "{}; eig(A_o) = {} (max root multiplicity {})",
+                routh.describe(),
+                format_eigenvalues(&x.ev_o, 4),
+                x.mult_o
+            )),
+        )
+        .with_hint(hint.flatten()),
+    )
+}
+
+/// Whether a Hurwitz check failed by its exact decision for coefficients given directly
+/// (poles and bandwidths are validated left of the axis; a contradicted decision has no hint).
+fn not_hurwitz(bc: &BoundCheck, gains: &crate::spec::GainSource) -> bool {
+    bc.decision == Decision::NotLeft
+        && bc.agrees
+        && matches!(gains, crate::spec::GainSource::Coefficients(_))
 }
 
 /// Remark 4: eigenvalues of `A_o` left of `-beta_o` (exact bound decides; printed reported).
@@ -271,15 +291,22 @@ fn a_t_hurwitz(x: &Analysis<'_>) -> Option<Check> {
         &x.ev_c,
         x.mult_c,
     );
-    Some(Check::new(
-        "A_t Hurwitz",
-        at0.passed(),
-        at0.annotate(format!(
-            "{}; eig(C_a) = {}",
-            routh_hurwitz(&x.a.char_poly).describe(),
-            format_eigenvalues(&x.ev_c, 4)
-        )),
-    ))
+    let hint = not_hurwitz(&at0, &x.spec.controller.gains).then(|| {
+        let n = x.spec.p - 1;
+        hurwitz_hint("controller", x.a.values[0], n, x.rho_exact, "Corollary 1")
+    });
+    Some(
+        Check::new(
+            "A_t Hurwitz",
+            at0.passed(),
+            at0.annotate(format!(
+                "{}; eig(C_a) = {}",
+                routh_hurwitz(&x.a.char_poly).describe(),
+                format_eigenvalues(&x.ev_c, 4)
+            )),
+        )
+        .with_hint(hint.flatten()),
+    )
 }
 
 /// Corollary 1: `A_t(rho)` Hurwitz over `{0} u [1/(2T_c), rho_max)`; vacuous for `p = 1`.
@@ -414,14 +441,56 @@ fn longest_period(spec: &Spec) -> f64 {
         .fold(spec.dt.value, f64::max)
 }
 
-fn theorem1_certificate(_: &Analysis<'_>, c: &CertificatesReport) -> Check {
+/// Theorem 1's certificate; a failure hints the surface pole scale or `T_c` whose certificate
+/// verifies ([`CertTarget`]).
+fn theorem1_certificate(x: &Analysis<'_>, c: &CertificatesReport) -> Check {
     let cc = &c.controller;
-    Check::new("Theorem 1 certificate", cc.verified, cc.detail.clone())
+    let p = x.spec.p as i32;
+    let certified = |a: &[f64], t: f64| {
+        controller_certificate(a, rho_max_exact(t), &CertOptions::default()).verified
+    };
+    let hint = (!cc.verified).then(|| {
+        CertTarget {
+            table: "controller",
+            gains: &x.spec.controller.gains,
+            exact: &x.a.exact,
+            powers: (1..p).map(|i| p - i).collect(),
+            max_real: x
+                .ev_c
+                .iter()
+                .map(|z| z[0])
+                .fold(f64::NEG_INFINITY, f64::max),
+            t: x.spec.controller.t.value,
+            factor: 1,
+            certified: &certified,
+        }
+        .hint()
+    });
+    Check::new("Theorem 1 certificate", cc.verified, cc.detail.clone()).with_hint(hint)
 }
 
-fn remark4_certificate(_: &Analysis<'_>, c: &CertificatesReport) -> Check {
+/// Remark 4's certificate; a failure hints the observer pole scale or `T_o` whose certificate
+/// verifies ([`CertTarget`]).
+fn remark4_certificate(x: &Analysis<'_>, c: &CertificatesReport) -> Check {
     let oc = &c.observer;
-    Check::new("Remark 4 certificate", oc.verified, oc.detail.clone())
+    let k = x.k;
+    let certified = |l: &[f64], t: f64| {
+        observer_certificate(l, beta_exact(k, t), &CertOptions::default()).verified
+    };
+    let hint = (!oc.verified).then(|| {
+        CertTarget {
+            table: "observer",
+            gains: &x.spec.observer.gains,
+            exact: &x.l.exact,
+            powers: (1..=k as i32).collect(),
+            max_real: x.remark4.max_real,
+            t: x.spec.observer.t.value,
+            factor: k,
+            certified: &certified,
+        }
+        .hint()
+    });
+    Check::new("Remark 4 certificate", oc.verified, oc.detail.clone()).with_hint(hint)
 }
 
 /// `theta` above the certified bound (passes, unchecked, without `observer.sigma_S`).

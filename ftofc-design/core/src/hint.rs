@@ -12,9 +12,11 @@ use crate::rational::{from_decimal_f64, q_int, Q};
 use crate::spec::GainSource;
 use ftofc_document::DesignReport;
 
+mod cert;
 mod frozen;
 mod sampled;
 
+pub(crate) use cert::{hurwitz_hint, CertTarget};
 pub(crate) use frozen::euler_hint;
 pub(crate) use sampled::sampled_hint;
 
