@@ -17,45 +17,28 @@ fn summary(stdout: &str) -> Vec<String> {
         .collect()
 }
 
+/// `sweep SPEC --runs 11 --seed 5` with `extra` arguments, which must succeed.
+fn sweep11(extra: &[&str]) -> std::process::Output {
+    let mut args = vec!["sweep", SPEC, "--runs", "11", "--seed", "5"];
+    args.extend_from_slice(extra);
+    let o = run(&args);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o).1);
+    o
+}
+
 #[test]
 fn merged_shards_equal_the_unsharded_sweep_byte_for_byte() {
     let dir = tempfile::tempdir().unwrap();
     let p = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
     let all = p("all.csv");
-    let o = run(&[
-        "sweep",
-        SPEC,
-        "--runs",
-        "11",
-        "--seed",
-        "5",
-        "--threads",
-        "2",
-        "--csv",
-        &all,
-    ]);
-    assert_eq!(o.status.code(), Some(0), "{}", text(&o).1);
+    let o = sweep11(&["--threads", "2", "--csv", &all]);
     let whole = summary(&text(&o).0);
     // 4 shards of 11 runs (3 + 2 + 3 + 3), each with its own thread count.
     let mut parts = Vec::new();
     for (k, threads) in [(1, "1"), (2, "2"), (3, "1"), (4, "2")] {
         let part = p(&format!("part{k}.csv"));
         let shard = format!("{k}/4");
-        let o = run(&[
-            "sweep",
-            SPEC,
-            "--runs",
-            "11",
-            "--seed",
-            "5",
-            "--shard",
-            &shard,
-            "--threads",
-            threads,
-            "--csv",
-            &part,
-        ]);
-        assert_eq!(o.status.code(), Some(0), "{}", text(&o).1);
+        sweep11(&["--shard", &shard, "--threads", threads, "--csv", &part]);
         parts.push(part);
     }
     let rows = |f: &str| std::fs::read_to_string(f).unwrap().lines().count() - 1;

@@ -20,9 +20,10 @@ const BRACKETED_TRIES: [f64; 3] = [0.9, 0.6, 0.3];
 /// for these gains (`dt_max`), and the largest observer pole scale `s` (every pole times `s`,
 /// `L_i -> s^i L_i`, the schedule re-derived) whose certificate verifies at this `dt`. For
 /// `k <= SAMPLED_SCALE_MAX_ORDER`: `s = j/64`, bisection over `j` in `1..64`, each value decided
-/// by the exactly re-checked certificate. Above: the frozen-time bound `s_f` (bisection on the
-/// frozen radius; no certificate exists above it) and the certificate at the 3-digit values
-/// below `s_f` times [`BRACKETED_TRIES`], the first that verifies reported.
+/// by the exactly re-checked certificate. Above, when some step has a certificate: the
+/// frozen-time bound `s_f` (bisection on the frozen radius; no certificate exists above it) and
+/// the certificate at the 3-digit values below `s_f` times [`BRACKETED_TRIES`], the first that
+/// verifies reported (no search when no step has one: the schedule is the obstacle).
 pub(crate) fn sampled_hint(obs: &Observer<'_>, dt: f64, dt_max: Option<f64>) -> String {
     let step = match dt_max {
         Some(h) => format!("dt <= {h:.4e} has a certificate with these gains"),
@@ -33,6 +34,11 @@ pub(crate) fn sampled_hint(obs: &Observer<'_>, dt: f64, dt_max: Option<f64>) -> 
         sampled_certificate(&g.coeffs, &g.values, dt, &CertOptions::default()).verified
     };
     if obs.k > SAMPLED_SCALE_MAX_ORDER {
+        if dt_max.is_none() {
+            // The schedule, not the step, is what has no common P: the certificate searches
+            // (seconds each at this order) are not spent on pole scales.
+            return format!("{step}: the gain schedule over [0, T_o] has no common P at any step; change the observer polynomial or T (pole scales are searched at k = {} only when some step has a certificate)", obs.k);
+        }
         return format!("{step}; {}", bracketed(obs, dt, certified));
     }
     if !certified(&q_frac(1, 64)) {
