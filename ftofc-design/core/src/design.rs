@@ -380,7 +380,12 @@ fn certify(x: &Analysis<'_>, opts: &CertOptions) -> CertificatesReport {
         ),
         // At the longest period of `dt_range`: for a fixed `P` the inequality at a step `h`
         // implies it at every shorter one (docs/MATH.md sections 12, 13).
-        sampled: sampled_certificate(&x.coeffs, l, longest_period(x.spec), opts),
+        sampled: crate::roundoff::with_roundoff(
+            sampled_certificate(&x.coeffs, l, longest_period(x.spec), opts),
+            &x.coeffs,
+            l,
+            x.spec.dt.value,
+        ),
     }
 }
 

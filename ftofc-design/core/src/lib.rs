@@ -57,6 +57,7 @@ internal_mods! {
 mod int;
 mod place;
 mod profile;
+mod roundoff;
 mod routh;
 mod sampled_controller;
 
@@ -66,6 +67,7 @@ pub use design::{
 };
 pub use error::{Error, Result};
 pub use gains::dense_gains;
+pub use roundoff::roundoff_bound;
 pub use sampled_controller::sliding_band_bound;
 pub use spec::{load_spec, parse_spec, Spec};
 

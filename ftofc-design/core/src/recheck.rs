@@ -270,7 +270,7 @@ fn reverify_sampled(
             out.detail = REJECTED.into();
         }
     }
-    out
+    crate::roundoff::with_roundoff(out, coeffs, l, doc.dt)
 }
 
 /// The first field where `derived` differs from `doc`, in schema order (the order of

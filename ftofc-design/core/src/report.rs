@@ -184,6 +184,9 @@ fn certificates_section(s: &mut String, cert: &ftofc_document::CertificatesRepor
     if let Some(p) = &sc.p {
         let _ = writeln!(s, "    P = {}", matrix(p));
     }
+    if let Some(ro) = &sc.roundoff {
+        let _ = writeln!(s, "    round-off of the generated observer: {}", ro.detail);
+    }
 }
 
 /// The checks and the verdict of [`render_text`].

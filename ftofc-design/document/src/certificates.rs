@@ -129,10 +129,31 @@ pub struct SampledCertificate {
     pub vertices: usize,
     /// True when the exact re-check at `dt` passed with `r < 1`.
     pub verified: bool,
+    /// The a-priori round-off bound of the generated observer derived from `P` and `r`
+    /// (docs/MATH.md section 12); absent when the certificate is not verified.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roundoff: Option<Roundoff>,
     /// How it was found and checked.
     pub method: String,
     /// Clarabel's answer for the reported `P`.
     pub solver: SolverOutcome,
     /// One line for the report.
+    pub detail: String,
+}
+
+/// How far the generated observer's state can drift from the same recursion in exact
+/// arithmetic, per unit of the run's magnitude `S = max_k max(|xih_k|_inf, |y_k|, |b0 u_k|)`:
+/// `|xih_float - xih_exact|_2 <= K S` (a derived a-priori bound, not an exact re-check;
+/// docs/MATH.md section 12 states the assumptions).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Roundoff {
+    /// `K` for the generated `float = f32` code (unit round-off `2^-24`).
+    #[serde(rename = "f32")]
+    pub single: f64,
+    /// `K` for the generated `f64` code (unit round-off `2^-53`).
+    #[serde(rename = "f64")]
+    pub double: f64,
+    /// One line for the report: the formula and its assumptions.
     pub detail: String,
 }

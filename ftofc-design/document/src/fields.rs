@@ -50,7 +50,7 @@ impl Kind {
 
 /// Every field: the dotted path (array indices left out, so `checks.name` is the `name` of any
 /// check) and its [`Kind`].
-pub const FIELDS: [(&str, Kind); 94] = [
+pub const FIELDS: [(&str, Kind); 98] = [
     ("name", Kind::String),
     ("p", Kind::Count),
     ("m", Kind::Count),
@@ -139,6 +139,10 @@ pub const FIELDS: [(&str, Kind); 94] = [
     ("certificates.sampled.pieces", Kind::Count),
     ("certificates.sampled.vertices", Kind::Count),
     ("certificates.sampled.verified", Kind::Bool),
+    ("certificates.sampled.roundoff", Kind::Object),
+    ("certificates.sampled.roundoff.f32", Kind::Number),
+    ("certificates.sampled.roundoff.f64", Kind::Number),
+    ("certificates.sampled.roundoff.detail", Kind::String),
     ("certificates.sampled.method", Kind::String),
     ("certificates.sampled.solver", Kind::Object),
     ("certificates.sampled.solver.status", Kind::String),

@@ -33,7 +33,7 @@ mod fields;
 mod report;
 
 pub use certificates::{
-    CertificatesReport, ControllerCertificate, ObserverCertificate, SampledCertificate,
+    CertificatesReport, ControllerCertificate, ObserverCertificate, Roundoff, SampledCertificate,
     SolverOutcome, ThetaBound,
 };
 #[cfg(feature = "json")]

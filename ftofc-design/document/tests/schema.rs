@@ -98,6 +98,11 @@ fn full() -> DesignReport {
                 pieces: 4,
                 vertices: 17,
                 verified: true,
+                roundoff: Some(Roundoff {
+                    single: 1e-5,
+                    double: 1e-14,
+                    detail: "d".into(),
+                }),
                 method: "m".into(),
                 solver: solver(),
                 detail: "d".into(),

@@ -1,0 +1,215 @@
+//! The a-priori round-off bound of the generated observer (docs/MATH.md section 12, "Round-off"):
+//! from the sampled certificate (`P >= I`, `A_d^T P A_d <= r^2 P` on the whole schedule), how
+//! far the `f32` or `f64` generated observer can drift from the same recursion in exact
+//! arithmetic.
+//!
+//! The float state is the exact map of itself plus a per-step error `w_k` (the forward error of
+//! the operation sequence the macro emits, the computed gains' error times the innovation, the
+//! inputs' conversion), so the difference `d_k` obeys `d_{k+1} = A_d(t_k) d_k + w_k` and
+//! `||d_k||_P <= ||d_0||_P + sup ||w||_P / (1 - r)`. `|w_{k,i}| <= omega_i S` with
+//! `S = max_k max(|xih_k|_inf, |y_k|, |b0 u_k|)`, so `|d_k|_2 <= K S` with
+//! `K = u sqrt(P_11) + sqrt(omega^T |P| omega) / (1 - r)`.
+
+use ftofc_document::{Roundoff, SampledCertificate};
+
+/// Unit round-off of `f32` (round to nearest).
+pub const U_F32: f64 = 1.0 / 16_777_216.0; // 2^-24
+/// Unit round-off of `f64` (round to nearest).
+pub const U_F64: f64 = f64::EPSILON / 2.0; // 2^-53
+
+/// The factor applied to the bound computed in `f64` (covers the evaluation's own rounding,
+/// relative error below `1e-13`, with a wide margin).
+const SAFETY: f64 = 1.001;
+
+/// Roundings of the schedule variable `x = 1/mu_1` (the compensated `mu` recursion and
+/// `1/(q + 1/2)`): `|x_float - x| <= gamma_8 x` (docs/MATH.md section 12).
+const X_ROUNDINGS: f64 = 8.0;
+
+/// The largest rounding count of a `dt`-term of the update (`dt` stored, the product, the sums).
+const TERM_ROUNDINGS: f64 = 5.0;
+
+/// `gamma_m = m u / (1 - m u)`.
+fn gamma(m: f64, u: f64) -> f64 {
+    m * u / (1.0 - m * u)
+}
+
+/// `omega_i` (the per-step error of component `i` per unit `S`) for unit round-off `u`.
+///
+/// `coeffs[i]` ascending in `x` (degree `i + 1`), `l` the saturated gains, `h` the step,
+/// `p = n - 1` the relative degree.
+fn omega(coeffs: &[Vec<f64>], l: &[f64], h: f64, u: f64) -> Vec<f64> {
+    let n = l.len();
+    let p = n - 1;
+    let ex = gamma(X_ROUNDINGS, u);
+    // |e_float| <= 2 S (1 + gamma_2), |e_float - (y - xih_1)| <= gamma_1 (S + |e_float|)
+    let e_rel = 2.0 * (1.0 + gamma(2.0, u));
+    let e_err = gamma(1.0, u) * (1.0 + e_rel);
+    let g5 = gamma(TERM_ROUNDINGS, u);
+    (0..n)
+        .map(|i| {
+            let c = coeffs.get(i).map_or(&[][..], |c| &c[..]);
+            let d = c.len().saturating_sub(1) as f64;
+            // sum |c_j| (1 + ex)^j bounds sum |c_j| |x_float|^j (x <= 1)
+            let (mut a, mut shift, mut g) = (0.0, 0.0, 0.0);
+            for (j, cj) in c.iter().enumerate() {
+                let grow = (1.0 + ex).powi(j as i32);
+                a += cj.abs() * grow;
+                shift += cj.abs() * (grow - 1.0);
+                g += cj.abs();
+            }
+            // Horner with stored coefficients on x_float, plus x_float - x
+            let err = (gamma(2.0 * d + 1.0, u) * a + shift).max(u * l[i].abs());
+            let g = g.max(l[i].abs());
+            let g_float = g + err;
+            let carried = if i < p { 1.0 } else { 0.0 };
+            let (vb, vb_err) = if i + 1 == p {
+                (1.0 + gamma(3.0, u), gamma(3.0, u))
+            } else {
+                (0.0, 0.0)
+            };
+            gamma(1.0, u)
+                + h * (g5 * (carried + vb + g_float * e_rel) + vb_err + err * e_rel + g * e_err)
+        })
+        .collect()
+}
+
+/// `K` for unit round-off `u`: `u sqrt(P_11) + sqrt(omega^T |P| omega) / (1 - r_h)`.
+fn coefficient(p: &[Vec<f64>], one_minus_r: f64, omega: &[f64], u: f64) -> f64 {
+    let quad: f64 = p
+        .iter()
+        .zip(omega)
+        .map(|(row, wi)| {
+            wi * row
+                .iter()
+                .zip(omega)
+                .map(|(a, wj)| a.abs() * wj)
+                .sum::<f64>()
+        })
+        .sum();
+    let p11 = p.first().and_then(|r| r.first()).copied().unwrap_or(0.0);
+    SAFETY * (u * p11.abs().sqrt() + quad.sqrt() / one_minus_r)
+}
+
+/// The round-off bound of the generated observer stepping at `h` (the design `dt`, at most the
+/// certificate's `dt`), from a verified sampled certificate for the gain polynomials `coeffs`
+/// (ascending in `x`) and the saturated gains `l`; `None` when the certificate is not verified
+/// or `h` is outside `(0, dt]`.
+///
+/// At a step `h` below the certificate's `dt` the same `P` certifies the decay rate
+/// `beta = (1 - r^2) / (2 dt)`, so `r_h = sqrt(1 - 2 h beta)` (docs/MATH.md section 12).
+///
+/// ```
+/// use ftofc_design_core::roundoff_bound;
+/// use ftofc_document::SampledCertificate;
+/// // p = 1: identity P, r = 0.9 at dt = 0.01
+/// let sc = SampledCertificate {
+///     p: Some(vec![vec![1.0, 0.0], vec![0.0, 1.0]]),
+///     r: Some(0.9),
+///     dt: 0.01,
+///     verified: true,
+///     ..SampledCertificate::default()
+/// };
+/// let b = roundoff_bound(&sc, &[vec![3.0, 1.0], vec![2.0, 0.5, 0.1]], &[3.0, 2.0], 0.01).unwrap();
+/// assert!(b.single > b.double && b.single < 1e-4);
+/// ```
+pub fn roundoff_bound(
+    sc: &SampledCertificate,
+    coeffs: &[Vec<f64>],
+    l: &[f64],
+    h: f64,
+) -> Option<Roundoff> {
+    let (p, r) = (sc.p.as_ref()?, sc.r?);
+    if !sc.verified || l.is_empty() || !(h > 0.0 && h <= sc.dt && r < 1.0) {
+        return None;
+    }
+    let one_minus_r = if h == sc.dt {
+        1.0 - r
+    } else {
+        let beta = (1.0 - r * r) / (2.0 * sc.dt);
+        1.0 - (1.0 - 2.0 * h * beta).sqrt()
+    };
+    let k = |u| coefficient(p, one_minus_r, &omega(coeffs, l, h, u), u);
+    let (single, double) = (k(U_F32), k(U_F64));
+    (single.is_finite() && double.is_finite()).then(|| Roundoff {
+        single,
+        double,
+        detail: format!(
+            "|xih_float - xih_exact|_2 <= K S, S = max over the run of |xih|_inf, |y|, |b0 u|: K = {single:.3e} (f32), {double:.3e} (f64), at dt = {h:e} with 1 - r = {one_minus_r:.3e}; a derived a-priori bound (forward error of the generated update and gain schedule as an input to the certified contraction, computed in f64 times {SAFETY}), not an exact re-check"
+        ),
+    })
+}
+
+/// `sc` with its [`roundoff_bound`] at the design step `h` filled in (`None` when it has none).
+pub(crate) fn with_roundoff(
+    mut sc: SampledCertificate,
+    coeffs: &[Vec<f64>],
+    l: &[f64],
+    h: f64,
+) -> SampledCertificate {
+    sc.roundoff = roundoff_bound(&sc, coeffs, l, h);
+    sc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// p = 1 by hand: n = 2, gains c_1 = (3, 1) (degree 1), c_2 = (2, 0.5, 0.1) (degree 2),
+    /// L = (3, 2), P = diag(2, 1), r = 0.9, dt = h = 0.01.
+    #[test]
+    fn p1_by_hand() {
+        let u = U_F32;
+        let g = |m: f64| m * u / (1.0 - m * u);
+        let ex = g(8.0);
+        let e_rel = 2.0 * (1.0 + g(2.0));
+        let e_err = g(1.0) * (1.0 + e_rel);
+        let h = 0.01;
+        // component 1 (i = 0 = p - 1): carries xih_2 and b0 u; |c| = 3 + 1 = 4 (>= |L_1| = 3)
+        let err1 = g(3.0) * (3.0 + 1.0 * (1.0 + ex)) + 1.0 * ex;
+        let w1 = g(1.0)
+            + h * (g(5.0) * (1.0 + (1.0 + g(3.0)) + (4.0 + err1) * e_rel)
+                + g(3.0)
+                + err1 * e_rel
+                + 4.0 * e_err);
+        // component 2 (i = p): gain term only; |c| = 2.6 (>= |L_2| = 2)
+        let a2 = 2.0 + 0.5 * (1.0 + ex) + 0.1 * (1.0 + ex) * (1.0 + ex);
+        let err2 = g(5.0) * a2 + 0.5 * ex + 0.1 * ((1.0 + ex) * (1.0 + ex) - 1.0);
+        let w2 = g(1.0) + h * (g(5.0) * ((2.6 + err2) * e_rel) + err2 * e_rel + 2.6 * e_err);
+        let k = 1.001 * (u * 2f64.sqrt() + (2.0 * w1 * w1 + w2 * w2).sqrt() / 0.1);
+        let sc = SampledCertificate {
+            p: Some(vec![vec![2.0, 0.0], vec![0.0, 1.0]]),
+            r: Some(0.9),
+            dt: h,
+            verified: true,
+            ..SampledCertificate::default()
+        };
+        let c = [vec![3.0, 1.0], vec![2.0, 0.5, 0.1]];
+        let b = roundoff_bound(&sc, &c, &[3.0, 2.0], h).unwrap();
+        assert!((b.single - k).abs() <= 1e-12 * k, "{} vs {k}", b.single);
+        // rough magnitude: ~ 1.4 u / 0.1 from the stored states alone
+        assert!(b.single > 1.4 * u / 0.1 && b.single < 1e-5);
+        assert!(b.double < b.single * 1e-8);
+    }
+
+    /// A shorter step: `r_h = sqrt(1 - 2 h beta)`; absent when not verified or `h > dt`.
+    #[test]
+    fn shorter_step_and_absent() {
+        let mut sc = SampledCertificate {
+            p: Some(vec![vec![1.0]]),
+            r: Some(0.8),
+            dt: 0.1,
+            verified: true,
+            ..SampledCertificate::default()
+        };
+        let c = [vec![1.0, 0.0]];
+        let at = |sc: &SampledCertificate, h| roundoff_bound(sc, &c, &[1.0], h).map(|b| b.single);
+        // beta = (1 - 0.64) / 0.2 = 1.8; at h = 0.05: r_h = sqrt(1 - 0.18)
+        let rh = (1.0f64 - 0.18).sqrt();
+        let w = omega(&c, &[1.0], 0.05, U_F32)[0];
+        let want = 1.001 * (U_F32 + w / (1.0 - rh));
+        assert!((at(&sc, 0.05).unwrap() - want).abs() <= 1e-12 * want);
+        assert!(at(&sc, 0.2).is_none());
+        sc.verified = false;
+        assert!(at(&sc, 0.1).is_none());
+    }
+}
