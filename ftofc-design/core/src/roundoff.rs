@@ -7,8 +7,8 @@
 //! the operation sequence the macro emits, the computed gains' error times the innovation, the
 //! inputs' conversion), so the difference `d_k` obeys `d_{k+1} = A_d(t_k) d_k + w_k` and
 //! `||d_k||_P <= ||d_0||_P + sup ||w||_P / (1 - r)`. `|w_{k,i}| <= omega_i S` with
-//! `S = max_k max(|xih_k|_inf, |y_k|, |b0 u_k|)`, so `|d_k|_2 <= K S` with
-//! `K = u sqrt(P_11) + sqrt(omega^T |P| omega) / (1 - r)`.
+//! `S = max_k max(|xih_k|_inf, |y_k|, |b0 u_k|)`, so `|d_k|_inf <= K S` with
+//! `K = max_i sqrt((P^{-1})_ii) (u sqrt(P_11) + sqrt(omega^T |P| omega) / (1 - r))`.
 
 use ftofc_document::{Roundoff, SampledCertificate};
 
@@ -73,7 +73,43 @@ fn omega(coeffs: &[Vec<f64>], l: &[f64], h: f64, u: f64) -> Vec<f64> {
         .collect()
 }
 
-/// `K` for unit round-off `u`: `u sqrt(P_11) + sqrt(omega^T |P| omega) / (1 - r_h)`.
+/// `max_i sqrt((P^{-1})_ii)`: `|v|_inf <= max_i sqrt((P^{-1})_ii) ||v||_P` (the largest `v_i`
+/// on the ellipsoid `v^T P v <= 1`). At most 1 since `P >= I`; 1 when the `f64` Cholesky
+/// factorization fails. Computed with `L^{-1}` of `P = L L^T`, `(P^{-1})_ii = sum_k L^{-1}_{ki}^2`,
+/// raised by `1e-6` relative for its own rounding.
+fn inf_factor(p: &[Vec<f64>]) -> f64 {
+    let n = p.len();
+    let mut l = vec![vec![0.0; n]; n];
+    for i in 0..n {
+        for j in 0..=i {
+            let s = p[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>();
+            if i == j {
+                if !(s > 0.0) {
+                    return 1.0;
+                }
+                l[i][i] = s.sqrt();
+            } else {
+                l[i][j] = s / l[j][j];
+            }
+        }
+    }
+    // columns of L^{-1}: forward substitution L z = e_c
+    let mut diag = vec![0.0; n];
+    for c in 0..n {
+        let mut z = vec![0.0; n];
+        for i in c..n {
+            let rhs = if i == c { 1.0 } else { 0.0 };
+            z[i] = (rhs - (c..i).map(|k| l[i][k] * z[k]).sum::<f64>()) / l[i][i];
+        }
+        // (P^{-1})_cc = sum_k (L^{-1})_{kc}^2 = |z|^2
+        diag[c] = z.iter().map(|v| v * v).sum::<f64>();
+    }
+    let m = diag.iter().copied().fold(0.0, f64::max);
+    (m.sqrt() * (1.0 + 1e-6)).min(1.0)
+}
+
+/// `K` for unit round-off `u`:
+/// `max_i sqrt((P^{-1})_ii) (u sqrt(P_11) + sqrt(omega^T |P| omega) / (1 - r_h))`.
 fn coefficient(p: &[Vec<f64>], one_minus_r: f64, omega: &[f64], u: f64) -> f64 {
     let quad: f64 = p
         .iter()
@@ -87,7 +123,7 @@ fn coefficient(p: &[Vec<f64>], one_minus_r: f64, omega: &[f64], u: f64) -> f64 {
         })
         .sum();
     let p11 = p.first().and_then(|r| r.first()).copied().unwrap_or(0.0);
-    SAFETY * (u * p11.abs().sqrt() + quad.sqrt() / one_minus_r)
+    SAFETY * inf_factor(p) * (u * p11.abs().sqrt() + quad.sqrt() / one_minus_r)
 }
 
 /// The round-off bound of the generated observer stepping at `h` (the design `dt`, at most the
@@ -134,7 +170,7 @@ pub fn roundoff_bound(
         single,
         double,
         detail: format!(
-            "|xih_float - xih_exact|_2 <= K S, S = max over the run of |xih|_inf, |y|, |b0 u|: K = {single:.3e} (f32), {double:.3e} (f64), at dt = {h:e} with 1 - r = {one_minus_r:.3e}; a derived a-priori bound (forward error of the generated update and gain schedule as an input to the certified contraction, computed in f64 times {SAFETY}), not an exact re-check"
+            "|xih_float - xih_exact|_inf <= K S, S = max over the run of |xih|_inf, |y|, |b0 u|: K = {single:.3e} (f32), {double:.3e} (f64), at dt = {h:e} with 1 - r = {one_minus_r:.3e}; a derived a-priori bound (forward error of the generated update and gain schedule as an input to the certified contraction, computed in f64 times {SAFETY}), not an exact re-check"
         ),
     })
 }
@@ -211,5 +247,15 @@ mod tests {
         assert!(at(&sc, 0.2).is_none());
         sc.verified = false;
         assert!(at(&sc, 0.1).is_none());
+    }
+
+    /// `max_i sqrt((P^{-1})_ii)` against inverses by hand.
+    #[test]
+    fn inf_factor_by_hand() {
+        let close = |a: f64, b: f64| (a - b).abs() <= 2e-6 * b;
+        assert!(close(inf_factor(&[vec![4.0, 0.0], vec![0.0, 9.0]]), 0.5));
+        // [[2, 1], [1, 2]]^{-1} = [[2, -1], [-1, 2]] / 3
+        assert!(close(inf_factor(&[vec![2.0, 1.0], vec![1.0, 2.0]]), (2.0f64 / 3.0).sqrt()));
+        assert_eq!(inf_factor(&[vec![1.0, 2.0], vec![2.0, 1.0]]), 1.0); // not positive definite
     }
 }

@@ -143,7 +143,7 @@ pub struct SampledCertificate {
 
 /// How far the generated observer's state can drift from the same recursion in exact
 /// arithmetic, per unit of the run's magnitude `S = max_k max(|xih_k|_inf, |y_k|, |b0 u_k|)`:
-/// `|xih_float - xih_exact|_2 <= K S` (a derived a-priori bound, not an exact re-check;
+/// `|xih_float - xih_exact|_inf <= K S` (a derived a-priori bound, not an exact re-check;
 /// docs/MATH.md section 12 states the assumptions).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
