@@ -99,6 +99,10 @@ enum Command {
         /// Run gains that fail a design check (they are reported, and the run goes ahead).
         #[arg(long)]
         allow_invalid: bool,
+        /// Also replay the run's y and u into the `float = f32` generated observer and print its
+        /// deviation from the f64 observer beside the round-off bound (docs/MATH.md section 12).
+        #[arg(long, value_name = "TYPE", value_parser = ["f64", "f32"], default_value = "f64")]
+        float: String,
     },
     /// Regenerate the reproduction report of the paper's Examples 1-3 (report.md + SVG figures).
     #[command(after_help = EXAMPLES)]
@@ -252,13 +256,14 @@ fn dispatch(command: Option<Command>, out: &mut dyn Write) -> io::Result<u8> {
             every,
             tol,
             allow_invalid,
+            float,
         }) => cmd_simulate(
             out,
             &spec,
             csv.as_deref(),
             usize::try_from(every).unwrap_or(usize::MAX),
             tol,
-            allow_invalid,
+            (allow_invalid, float == "f32"),
         ),
         Some(Command::Reproduce { out: dir }) => cmd_reproduce(out, &dir),
         Some(Command::Sweep {

@@ -8,6 +8,7 @@
 pub mod cli;
 mod document;
 mod exit;
+mod float32;
 mod merge;
 pub mod output;
 mod progress;

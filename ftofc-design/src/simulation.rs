@@ -41,7 +41,7 @@ pub(crate) fn cmd_simulate(
     csv: Option<&Path>,
     every: usize,
     tol: f64,
-    allow_invalid: bool,
+    (allow_invalid, float32): (bool, bool),
 ) -> io::Result<u8> {
     if !(tol.is_finite() && tol > 0.0) {
         errln!("error: --tol: must be a finite number > 0, got {tol}");
@@ -93,6 +93,12 @@ pub(crate) fn cmd_simulate(
     )?;
     write!(w, "{}", render_metrics(&r.metrics))?;
     writeln!(w, "{}", band_line(&sc, &r.trajectory))?;
+    if float32 {
+        match crate::float32::f32_line(&sc, &origin, &r.trajectory) {
+            Ok(line) => writeln!(w, "{line}")?,
+            Err(e) => return Ok(fail(&e)),
+        }
+    }
     write!(w, "{}", ftofc_sim::render_summary(&r.summary))?;
     if let Some(path) = csv {
         writeln!(w, "wrote {} ({} rows)", path.display(), r.trajectory.len())?;

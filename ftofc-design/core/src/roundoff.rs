@@ -255,7 +255,10 @@ mod tests {
         let close = |a: f64, b: f64| (a - b).abs() <= 2e-6 * b;
         assert!(close(inf_factor(&[vec![4.0, 0.0], vec![0.0, 9.0]]), 0.5));
         // [[2, 1], [1, 2]]^{-1} = [[2, -1], [-1, 2]] / 3
-        assert!(close(inf_factor(&[vec![2.0, 1.0], vec![1.0, 2.0]]), (2.0f64 / 3.0).sqrt()));
+        assert!(close(
+            inf_factor(&[vec![2.0, 1.0], vec![1.0, 2.0]]),
+            (2.0f64 / 3.0).sqrt()
+        ));
         assert_eq!(inf_factor(&[vec![1.0, 2.0], vec![2.0, 1.0]]), 1.0); // not positive definite
     }
 }

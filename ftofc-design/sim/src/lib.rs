@@ -32,6 +32,7 @@ mod model;
 mod noise;
 mod plants;
 mod reference;
+pub mod replay;
 pub mod reproduce;
 pub mod rng;
 pub mod scenario;
