@@ -2,13 +2,14 @@
 //! `y` and `u` ([`ftofc_sim::replay::replay_f32`]) against the round-off bound of the design
 //! report (`certificates.sampled.roundoff`, docs/MATH.md section 12).
 
+use ftofc_design_core::roundoff::{drift_bound, U_F32, U_F64};
 use ftofc_design_core::Error;
 use ftofc_sim::scenario::Scenario;
 use ftofc_sim::Trajectory;
 
 /// `f32 deviation (...): measured X (bound Y)`: `max_k |xih_f32 - xih_f64|_inf` of the replay
-/// against `(K_f32 + K_f64) S`, `S` the replay's magnitude (the bound is for each observer
-/// against exact arithmetic, so their difference is within the sum). `traj` is the run's; it
+/// against the sum of the `f32` and the `f64` [`drift_bound`] for the replay's magnitudes (each
+/// bounds that observer against exact arithmetic, so their difference is within the sum). `traj` is the run's; it
 /// is re-run with every sample recorded when `sc` recorded fewer.
 ///
 /// # Errors
@@ -35,17 +36,16 @@ pub(crate) fn f32_line(sc: &Scenario, origin: &str, traj: &Trajectory) -> Result
         sc.config.observer_start,
     )
     .map_err(|e| numeric(e.to_string()))?;
-    let ro = sc
-        .report
-        .certificates
-        .as_ref()
-        .and_then(|c| c.sampled.roundoff.as_ref());
-    let bound = match ro {
-        Some(ro) => format!(
-            "bound {:.3e} = (K_f32 + K_f64) S, S = {:.3e}",
-            (ro.single + ro.double) * d.scale,
-            d.scale
-        ),
+    let r = &sc.report;
+    let bound = r.certificates.as_ref().and_then(|c| {
+        let at = |u| {
+            let (o, s) = (&r.observer, &c.sampled);
+            drift_bound(s, &o.gain_polynomials, &o.l, r.dt, u, &d.magnitudes)
+        };
+        Some(at(U_F32)? + at(U_F64)?)
+    });
+    let bound = match bound {
+        Some(b) => format!("bound {b:.3e}"),
         None => "no bound: the sampled observer certificate is not verified".to_string(),
     };
     Ok(format!(

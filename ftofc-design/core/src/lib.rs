@@ -57,7 +57,7 @@ internal_mods! {
 mod int;
 mod place;
 mod profile;
-mod roundoff;
+pub mod roundoff;
 mod routh;
 mod sampled_controller;
 

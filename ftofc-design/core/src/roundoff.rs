@@ -33,17 +33,20 @@ fn gamma(m: f64, u: f64) -> f64 {
     m * u / (1.0 - m * u)
 }
 
-/// `omega_i` (the per-step error of component `i` per unit `S`) for unit round-off `u`.
+/// `omega_i`, the bound on `|w_i|` (the per-step error of component `i`) for unit round-off
+/// `u` and the run's magnitudes `mags = [|xih_1|, ..., |xih_n|, |y|, |b0 u|]` (maxima over the
+/// run).
 ///
 /// `coeffs[i]` ascending in `x` (degree `i + 1`), `l` the saturated gains, `h` the step,
 /// `p = n - 1` the relative degree.
-fn omega(coeffs: &[Vec<f64>], l: &[f64], h: f64, u: f64) -> Vec<f64> {
+fn omega(coeffs: &[Vec<f64>], l: &[f64], h: f64, u: f64, mags: &[f64]) -> Vec<f64> {
     let n = l.len();
     let p = n - 1;
+    let (my, mu) = (mags[n], mags[n + 1]);
     let ex = gamma(X_ROUNDINGS, u);
-    // |e_float| <= 2 S (1 + gamma_2), |e_float - (y - xih_1)| <= gamma_1 (S + |e_float|)
-    let e_rel = 2.0 * (1.0 + gamma(2.0, u));
-    let e_err = gamma(1.0, u) * (1.0 + e_rel);
+    // |e_float| <= (|y| (1 + u) + |xih_1|) (1 + u), |e_float - (y - xih_1)| <= gamma_1 (|y| + |e_float|)
+    let e_mag = (my * (1.0 + u) + mags[0]) * (1.0 + u);
+    let e_err = gamma(1.0, u) * (my + e_mag);
     let g5 = gamma(TERM_ROUNDINGS, u);
     (0..n)
         .map(|i| {
@@ -61,14 +64,14 @@ fn omega(coeffs: &[Vec<f64>], l: &[f64], h: f64, u: f64) -> Vec<f64> {
             let err = (gamma(2.0 * d + 1.0, u) * a + shift).max(u * l[i].abs());
             let g = g.max(l[i].abs());
             let g_float = g + err;
-            let carried = if i < p { 1.0 } else { 0.0 };
+            let carried = if i < p { mags[i + 1] } else { 0.0 };
             let (vb, vb_err) = if i + 1 == p {
-                (1.0 + gamma(3.0, u), gamma(3.0, u))
+                (mu * (1.0 + gamma(3.0, u)), mu * gamma(3.0, u))
             } else {
                 (0.0, 0.0)
             };
-            gamma(1.0, u)
-                + h * (g5 * (carried + vb + g_float * e_rel) + vb_err + err * e_rel + g * e_err)
+            gamma(1.0, u) * mags[i]
+                + h * (g5 * (carried + vb + g_float * e_mag) + vb_err + err * e_mag + g * e_err)
         })
         .collect()
 }
@@ -108,9 +111,10 @@ fn inf_factor(p: &[Vec<f64>]) -> f64 {
     (m.sqrt() * (1.0 + 1e-6)).min(1.0)
 }
 
-/// `K` for unit round-off `u`:
-/// `max_i sqrt((P^{-1})_ii) (u sqrt(P_11) + sqrt(omega^T |P| omega) / (1 - r_h))`.
-fn coefficient(p: &[Vec<f64>], one_minus_r: f64, omega: &[f64], u: f64) -> f64 {
+/// The bound on `|d|_inf` for unit round-off `u`:
+/// `max_i sqrt((P^{-1})_ii) (u |y| sqrt(P_11) + sqrt(omega^T |P| omega) / (1 - r_h))`
+/// (`my` the largest `|y|`: the start `reset_to(y_0)` rounds `y_0`).
+fn coefficient(p: &[Vec<f64>], one_minus_r: f64, omega: &[f64], u: f64, my: f64) -> f64 {
     let quad: f64 = p
         .iter()
         .zip(omega)
@@ -123,16 +127,54 @@ fn coefficient(p: &[Vec<f64>], one_minus_r: f64, omega: &[f64], u: f64) -> f64 {
         })
         .sum();
     let p11 = p.first().and_then(|r| r.first()).copied().unwrap_or(0.0);
-    SAFETY * inf_factor(p) * (u * p11.abs().sqrt() + quad.sqrt() / one_minus_r)
+    SAFETY * inf_factor(p) * (u * my * p11.abs().sqrt() + quad.sqrt() / one_minus_r)
 }
 
-/// The round-off bound of the generated observer stepping at `h` (the design `dt`, at most the
-/// certificate's `dt`), from a verified sampled certificate for the gain polynomials `coeffs`
-/// (ascending in `x`) and the saturated gains `l`; `None` when the certificate is not verified
-/// or `h` is outside `(0, dt]`.
-///
-/// At a step `h` below the certificate's `dt` the same `P` certifies the decay rate
-/// `beta = (1 - r^2) / (2 dt)`, so `r_h = sqrt(1 - 2 h beta)` (docs/MATH.md section 12).
+/// `1 - r_h` at the step `h` (at most the certificate's `dt`): the same `P` certifies the decay
+/// rate `beta = (1 - r^2) / (2 dt)` at every shorter step, so `r_h = sqrt(1 - 2 h beta)`
+/// (docs/MATH.md section 12). `None` when the certificate is not verified or `h` is outside
+/// `(0, dt]`.
+fn contraction(sc: &SampledCertificate, h: f64) -> Option<(&[Vec<f64>], f64)> {
+    let (p, r) = (sc.p.as_ref()?, sc.r?);
+    if !sc.verified || !(h > 0.0 && h <= sc.dt && r < 1.0) {
+        return None;
+    }
+    let one_minus_r = if h == sc.dt {
+        1.0 - r
+    } else {
+        let beta = (1.0 - r * r) / (2.0 * sc.dt);
+        1.0 - (1.0 - 2.0 * h * beta).sqrt()
+    };
+    Some((p, one_minus_r))
+}
+
+/// The bound on `max_k |xih_float,k - xih_exact,k|_inf` of the generated observer stepping at
+/// `h` with unit round-off `u` (`2^-24` for `f32`, `2^-53` for `f64`), for a run whose
+/// magnitudes are `mags = [max |xih_1|, ..., max |xih_{p+1}|, max |y|, max |b0 u|]`, from a
+/// verified sampled certificate for the gain polynomials `coeffs` (ascending in `x`) and the
+/// saturated gains `l`. `None` when the certificate is not verified, `h` is outside `(0, dt]`
+/// or `mags` has not `p + 3` entries. Homogeneous in `mags`: with every entry `S` it is
+/// `K S` of [`roundoff_bound`].
+pub fn drift_bound(
+    sc: &SampledCertificate,
+    coeffs: &[Vec<f64>],
+    l: &[f64],
+    h: f64,
+    u: f64,
+    mags: &[f64],
+) -> Option<f64> {
+    let (p, one_minus_r) = contraction(sc, h)?;
+    let n = l.len();
+    if n == 0 || mags.len() != n + 2 || p.len() != n {
+        return None;
+    }
+    let w = omega(coeffs, l, h, u, mags);
+    Some(coefficient(p, one_minus_r, &w, u, mags[n])).filter(|k| k.is_finite())
+}
+
+/// The round-off coefficients `K` (`f32` and `f64`) of the generated observer stepping at `h`
+/// (the design `dt`): `|xih_float - xih_exact|_inf <= K S` for a run with every `|xih_i|`,
+/// `|y|` and `|b0 u|` at most `S` ([`drift_bound`] with every magnitude 1); `None` as there.
 ///
 /// ```
 /// use ftofc_design_core::roundoff_bound;
@@ -154,23 +196,15 @@ pub fn roundoff_bound(
     l: &[f64],
     h: f64,
 ) -> Option<Roundoff> {
-    let (p, r) = (sc.p.as_ref()?, sc.r?);
-    if !sc.verified || l.is_empty() || !(h > 0.0 && h <= sc.dt && r < 1.0) {
-        return None;
-    }
-    let one_minus_r = if h == sc.dt {
-        1.0 - r
-    } else {
-        let beta = (1.0 - r * r) / (2.0 * sc.dt);
-        1.0 - (1.0 - 2.0 * h * beta).sqrt()
-    };
-    let k = |u| coefficient(p, one_minus_r, &omega(coeffs, l, h, u), u);
-    let (single, double) = (k(U_F32), k(U_F64));
-    (single.is_finite() && double.is_finite()).then(|| Roundoff {
+    let ones = vec![1.0; l.len() + 2];
+    let single = drift_bound(sc, coeffs, l, h, U_F32, &ones)?;
+    let double = drift_bound(sc, coeffs, l, h, U_F64, &ones)?;
+    let one_minus_r = contraction(sc, h)?.1;
+    Some(Roundoff {
         single,
         double,
         detail: format!(
-            "|xih_float - xih_exact|_inf <= K S, S = max over the run of |xih|_inf, |y|, |b0 u|: K = {single:.3e} (f32), {double:.3e} (f64), at dt = {h:e} with 1 - r = {one_minus_r:.3e}; a derived a-priori bound (forward error of the generated update and gain schedule as an input to the certified contraction, computed in f64 times {SAFETY}), not an exact re-check"
+            "|xih_float - xih_exact|_inf <= K S when every |xih_i|, |y|, |b0 u| of the run is <= S: K = {single:.3e} (f32), {double:.3e} (f64), at dt = {h:e} with 1 - r = {one_minus_r:.3e}; a derived a-priori bound (forward error of the generated update and gain schedule as an input to the certified contraction, computed in f64 times {SAFETY}), not an exact re-check"
         ),
     })
 }
@@ -191,27 +225,30 @@ mod tests {
     use super::*;
 
     /// p = 1 by hand: n = 2, gains c_1 = (3, 1) (degree 1), c_2 = (2, 0.5, 0.1) (degree 2),
-    /// L = (3, 2), P = diag(2, 1), r = 0.9, dt = h = 0.01.
+    /// L = (3, 2), P = diag(2, 1), r = 0.9, dt = h = 0.01, magnitudes |xih| <= (2, 3),
+    /// |y| <= 1.5, |b0 u| <= 4.
     #[test]
     fn p1_by_hand() {
         let u = U_F32;
         let g = |m: f64| m * u / (1.0 - m * u);
         let ex = g(8.0);
-        let e_rel = 2.0 * (1.0 + g(2.0));
-        let e_err = g(1.0) * (1.0 + e_rel);
+        let (m1, m2, my, mu) = (2.0, 3.0, 1.5, 4.0);
+        let e_mag = (my * (1.0 + u) + m1) * (1.0 + u);
+        let e_err = g(1.0) * (my + e_mag);
         let h = 0.01;
         // component 1 (i = 0 = p - 1): carries xih_2 and b0 u; |c| = 3 + 1 = 4 (>= |L_1| = 3)
         let err1 = g(3.0) * (3.0 + 1.0 * (1.0 + ex)) + 1.0 * ex;
-        let w1 = g(1.0)
-            + h * (g(5.0) * (1.0 + (1.0 + g(3.0)) + (4.0 + err1) * e_rel)
-                + g(3.0)
-                + err1 * e_rel
+        let w1 = g(1.0) * m1
+            + h * (g(5.0) * (m2 + mu * (1.0 + g(3.0)) + (4.0 + err1) * e_mag)
+                + mu * g(3.0)
+                + err1 * e_mag
                 + 4.0 * e_err);
         // component 2 (i = p): gain term only; |c| = 2.6 (>= |L_2| = 2)
         let a2 = 2.0 + 0.5 * (1.0 + ex) + 0.1 * (1.0 + ex) * (1.0 + ex);
         let err2 = g(5.0) * a2 + 0.5 * ex + 0.1 * ((1.0 + ex) * (1.0 + ex) - 1.0);
-        let w2 = g(1.0) + h * (g(5.0) * ((2.6 + err2) * e_rel) + err2 * e_rel + 2.6 * e_err);
-        let k = 1.001 * (u * 2f64.sqrt() + (2.0 * w1 * w1 + w2 * w2).sqrt() / 0.1);
+        let w2 = g(1.0) * m2 + h * (g(5.0) * ((2.6 + err2) * e_mag) + err2 * e_mag + 2.6 * e_err);
+        // max_i sqrt((P^-1)_ii) = 1 for diag(2, 1)
+        let k = 1.001 * (u * my * 2f64.sqrt() + (2.0 * w1 * w1 + w2 * w2).sqrt() / 0.1);
         let sc = SampledCertificate {
             p: Some(vec![vec![2.0, 0.0], vec![0.0, 1.0]]),
             r: Some(0.9),
@@ -220,11 +257,19 @@ mod tests {
             ..SampledCertificate::default()
         };
         let c = [vec![3.0, 1.0], vec![2.0, 0.5, 0.1]];
-        let b = roundoff_bound(&sc, &c, &[3.0, 2.0], h).unwrap();
-        assert!((b.single - k).abs() <= 1e-12 * k, "{} vs {k}", b.single);
-        // rough magnitude: ~ 1.4 u / 0.1 from the stored states alone
-        assert!(b.single > 1.4 * u / 0.1 && b.single < 1e-5);
-        assert!(b.double < b.single * 1e-8);
+        let l = [3.0, 2.0];
+        let b = drift_bound(&sc, &c, &l, h, u, &[m1, m2, my, mu]).unwrap();
+        assert!((b - k).abs() <= 1e-12 * k, "{b} vs {k}");
+        // rough magnitude: ~ u sqrt(2 * 2^2 + 3^2) / 0.1 from the stored states alone
+        assert!(b > u * 17f64.sqrt() / 0.1 && b < 1e-4);
+        // K: every magnitude 1; homogeneous
+        let r = roundoff_bound(&sc, &c, &l, h).unwrap();
+        let ones = drift_bound(&sc, &c, &l, h, u, &[1.0; 4]).unwrap();
+        assert_eq!(r.single, ones);
+        let twice = drift_bound(&sc, &c, &l, h, u, &[2.0; 4]).unwrap();
+        assert!((twice - 2.0 * ones).abs() <= 1e-12 * ones);
+        assert!(r.double < r.single * 1e-8);
+        assert!(drift_bound(&sc, &c, &l, h, u, &[1.0; 3]).is_none());
     }
 
     /// A shorter step: `r_h = sqrt(1 - 2 h beta)`; absent when not verified or `h > dt`.
@@ -241,7 +286,7 @@ mod tests {
         let at = |sc: &SampledCertificate, h| roundoff_bound(sc, &c, &[1.0], h).map(|b| b.single);
         // beta = (1 - 0.64) / 0.2 = 1.8; at h = 0.05: r_h = sqrt(1 - 0.18)
         let rh = (1.0f64 - 0.18).sqrt();
-        let w = omega(&c, &[1.0], 0.05, U_F32)[0];
+        let w = omega(&c, &[1.0], 0.05, U_F32, &[1.0; 3])[0];
         let want = 1.001 * (U_F32 + w / (1.0 - rh));
         assert!((at(&sc, 0.05).unwrap() - want).abs() <= 1e-12 * want);
         assert!(at(&sc, 0.2).is_none());

@@ -65,13 +65,13 @@ observers_f32!(
 );
 
 /// What the replay measured.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Drift {
     /// `max_k |xih_f32 - xih_f64|_inf` over the replay.
     pub deviation: f64,
-    /// The run's magnitude `S = max_k max(|xih_k|_inf, |y_k|, |b0 u_k|)` (both observers),
-    /// the unit of the round-off bound.
-    pub scale: f64,
+    /// The run's magnitudes `[max |xih_1|, ..., max |xih_{p+1}|, max |y|, max |b0 u|]` (both
+    /// observers), what the round-off bound is a function of.
+    pub magnitudes: Vec<f64>,
     /// Samples replayed.
     pub samples: usize,
 }
@@ -80,7 +80,7 @@ pub struct Drift {
 /// the `f64` generated observer of `design`: each row's `y` and physical input
 /// `u = v / b_plant` (`v` the recorded normalised control), starting as the closed loop did
 /// (`start`, bumpless `reset_to(y_0)` for [`ObserverStart::Measured`]). `b0` is the design's
-/// input gain (for the scale `S`).
+/// input gain (for the magnitude of `b0 u`).
 ///
 /// # Errors
 /// What the generated constructors report.
@@ -97,7 +97,7 @@ pub fn replay_f32(
     let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
     let mut out = Drift {
         deviation: 0.0,
-        scale: 0.0,
+        magnitudes: vec![0.0; n + 2],
         samples: 0,
     };
     for (k, row) in traj.rows().enumerate() {
@@ -110,12 +110,13 @@ pub fn replay_f32(
         hi.observe(y, u);
         lo.estimates_into(&mut a);
         hi.estimates_into(&mut b);
-        let mut s = y.abs().max((b0 * u).abs());
-        for (x, z) in a.iter().zip(&b) {
+        let m = &mut out.magnitudes;
+        for (i, (x, z)) in a.iter().zip(&b).enumerate() {
             out.deviation = out.deviation.max((x - z).abs());
-            s = s.max(x.abs()).max(z.abs());
+            m[i] = m[i].max(x.abs()).max(z.abs());
         }
-        out.scale = out.scale.max(s);
+        m[n] = m[n].max(y.abs());
+        m[n + 1] = m[n + 1].max((b0 * u).abs());
         out.samples += 1;
     }
     Ok(out)
