@@ -87,7 +87,7 @@ fn inf_factor(p: &[Vec<f64>]) -> f64 {
         for j in 0..=i {
             let s = p[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>();
             if i == j {
-                if !(s > 0.0) {
+                if s.is_nan() || s <= 0.0 {
                     return 1.0;
                 }
                 l[i][i] = s.sqrt();
