@@ -98,14 +98,14 @@ fn inf_factor(p: &[Vec<f64>]) -> f64 {
     }
     // columns of L^{-1}: forward substitution L z = e_c
     let mut diag = vec![0.0; n];
-    for c in 0..n {
+    for (c, dc) in diag.iter_mut().enumerate() {
         let mut z = vec![0.0; n];
         for i in c..n {
             let rhs = if i == c { 1.0 } else { 0.0 };
             z[i] = (rhs - (c..i).map(|k| l[i][k] * z[k]).sum::<f64>()) / l[i][i];
         }
         // (P^{-1})_cc = sum_k (L^{-1})_{kc}^2 = |z|^2
-        diag[c] = z.iter().map(|v| v * v).sum::<f64>();
+        *dc = z.iter().map(|v| v * v).sum::<f64>();
     }
     let m = diag.iter().copied().fold(0.0, f64::max);
     (m.sqrt() * (1.0 + 1e-6)).min(1.0)
@@ -136,7 +136,7 @@ fn coefficient(p: &[Vec<f64>], one_minus_r: f64, omega: &[f64], u: f64, my: f64)
 /// `(0, dt]`.
 fn contraction(sc: &SampledCertificate, h: f64) -> Option<(&[Vec<f64>], f64)> {
     let (p, r) = (sc.p.as_ref()?, sc.r?);
-    if !sc.verified || !(h > 0.0 && h <= sc.dt && r < 1.0) {
+    if !(sc.verified && h > 0.0 && h <= sc.dt && r < 1.0) {
         return None;
     }
     let one_minus_r = if h == sc.dt {
