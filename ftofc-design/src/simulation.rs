@@ -193,7 +193,15 @@ pub(crate) fn cmd_sweep(
     // The CSV is the result: it is written before anything is printed, so a closed stdout
     // cannot lose it.
     if let Some(path) = csv {
-        if let Err(e) = write_atomic(path, to_csv(&results, nx).as_bytes()) {
+        if let Err(e) = write_atomic(
+            path,
+            to_csv(
+                &results,
+                nx,
+                spec.sweep.as_ref().is_some_and(|s| s.dt_jitter.is_some()),
+            )
+            .as_bytes(),
+        ) {
             return Ok(fail(&e));
         }
     }

@@ -9,13 +9,17 @@
 //! 5. `x_{k+1}` by the chosen [`Integrator`] with `u_plant` held over the step.
 //!
 //! Samples `k = 0..N-1` with `N = round(t_final / dt)` are recorded; nothing allocates per step
-//! except pushing rows into storage reserved up front.
+//! except pushing rows into storage reserved up front. With [`SimConfig::jitter`] each sample
+//! has its own period `h_k` ([`PeriodJitter`]): `t_{k+1} = t_k + h_k` (accumulated), samples
+//! while `t_k < t_final - dt/2`, the controller stepped by its `*_with_period(.., h_k)`, the
+//! disturbance evaluated at `t_k`, the plant integrated over `h_k`, the indices weighted by `h_k`.
 
 use std::io::{self, Write};
 
 use super::disturbance::{DisturbanceSampler, Signal};
 use super::error::{positive, SimError};
 use super::integrate::Integrate;
+use super::jitter::{Clock, Fixed, Jittered, PeriodJitter};
 use super::metrics::{sum_sq, Metrics, MetricsAccumulator, DEFAULT_TOL};
 use super::noise::{BandLimitedWhite, NoiseSampler};
 use super::plants::{Plant, MAX_ORDER, MAX_STATES};
@@ -42,6 +46,17 @@ pub trait OutputFeedback {
     fn step_trajectory(&mut self, y: f64, y_err: f64, r: &[f64]) -> f64 {
         let _ = (y, r);
         self.step(y_err)
+    }
+    /// [`Self::step`] for a sample period `h` (jittered runs). Default: `step(y)`, the period
+    /// ignored (a controller with a fixed period).
+    fn step_with_period(&mut self, y: f64, h: f64) -> f64 {
+        let _ = h;
+        self.step(y)
+    }
+    /// [`Self::step_trajectory`] for a sample period `h`. Default: the period ignored.
+    fn step_trajectory_with_period(&mut self, y: f64, y_err: f64, r: &[f64], h: f64) -> f64 {
+        let _ = h;
+        self.step_trajectory(y, y_err, r)
     }
     /// Whether [`Self::step_trajectory`]'s estimates are of the plant's own output (`true`)
     /// or of the tracking error (`false`, the default).
@@ -91,6 +106,8 @@ pub struct SimConfig {
     /// plant's output is then the raw `y`; the harness feeds the controller
     /// [`OutputFeedback::step_trajectory`] and records the tracking error `y - y_r` as `y`.
     pub reference: Option<ReferenceSignal>,
+    /// Per-sample period draw (default none: every period is `dt`). Closed loop only.
+    pub jitter: Option<PeriodJitter>,
 }
 
 /// Largest accepted number of steps (guards against `t_final / dt` typos).
@@ -114,6 +131,7 @@ impl SimConfig {
             limits: (f64::NEG_INFINITY, f64::INFINITY),
             observer_start: ObserverStart::Zero,
             reference: None,
+            jitter: None,
         }
     }
 
@@ -132,7 +150,10 @@ impl SimConfig {
         if let Some(n) = &self.noise {
             n.validate()?;
         }
-        let n = (tf / dt).round();
+        let mut n = (tf / dt).round();
+        if let Some(j) = &self.jitter {
+            n = n.max(j.max_steps(tf)?);
+        }
         if !(n >= 1.0 && n <= MAX_STEPS as f64) {
             return Err(SimError::Invalid {
                 field: "plant.t_final",
@@ -244,6 +265,8 @@ pub struct SimResult {
     pub metrics: Metrics,
     /// The response in plant units.
     pub summary: Summary,
+    /// `(min h_k, max h_k)` of a jittered run ([`SimConfig::jitter`]); `None` for a fixed `dt`.
+    pub periods: Option<(f64, f64)>,
 }
 
 /// Runs `plant` in closed loop with `controller` from `x0` (calls `controller.reset()` first).
@@ -298,6 +321,13 @@ where
     F: FnMut(f64) -> f64,
 {
     observer.reset();
+    if config.jitter.is_some() {
+        return Err(SimError::Invalid {
+            field: "sweep.dt_jitter",
+            value: f64::NAN,
+            rule: "open-loop observer runs use the fixed dt",
+        });
+    }
     run(
         plant,
         &mut OpenDriver { observer, input },
@@ -310,9 +340,10 @@ where
 /// What produces `u_k` in the loop; lets closed and open loop share one implementation.
 trait Driver {
     fn estimates(&self, out: &mut [f64]);
-    fn act(&mut self, t: f64, y: f64) -> f64;
+    /// `u_k` for `y_k`; `h` is the sample's period when it varies (`None`: the fixed `dt`).
+    fn act(&mut self, t: f64, y: f64, h: Option<f64>) -> f64;
     /// With a reference: raw `y`, tracking error `y_err`, `r = (y_r, ..., y_r^(p))`.
-    fn act_tracking(&mut self, t: f64, y: f64, y_err: f64, r: &[f64]) -> f64;
+    fn act_tracking(&mut self, t: f64, y: f64, y_err: f64, r: &[f64], h: Option<f64>) -> f64;
     /// Estimates of the plant's own output (`true`) or of the tracking error.
     fn plant_coordinates(&self) -> bool;
 }
@@ -325,12 +356,18 @@ impl<C: OutputFeedback + ?Sized> Driver for ClosedDriver<'_, C> {
         self.0.estimates(out)
     }
     #[inline]
-    fn act(&mut self, _t: f64, y: f64) -> f64 {
-        self.0.step(y)
+    fn act(&mut self, _t: f64, y: f64, h: Option<f64>) -> f64 {
+        match h {
+            None => self.0.step(y),
+            Some(h) => self.0.step_with_period(y, h),
+        }
     }
     #[inline]
-    fn act_tracking(&mut self, _t: f64, y: f64, y_err: f64, r: &[f64]) -> f64 {
-        self.0.step_trajectory(y, y_err, r)
+    fn act_tracking(&mut self, _t: f64, y: f64, y_err: f64, r: &[f64], h: Option<f64>) -> f64 {
+        match h {
+            None => self.0.step_trajectory(y, y_err, r),
+            Some(h) => self.0.step_trajectory_with_period(y, y_err, r, h),
+        }
     }
     fn plant_coordinates(&self) -> bool {
         self.0.plant_coordinates()
@@ -348,14 +385,14 @@ impl<O: StateObserver + ?Sized, F: FnMut(f64) -> f64> Driver for OpenDriver<'_, 
         self.observer.estimates(out)
     }
     #[inline]
-    fn act(&mut self, t: f64, y: f64) -> f64 {
+    fn act(&mut self, t: f64, y: f64, _h: Option<f64>) -> f64 {
         let u = (self.input)(t);
         self.observer.observe(y, u);
         u
     }
     /// Open loop observes the tracking error (its estimates are the error's).
-    fn act_tracking(&mut self, t: f64, _y: f64, y_err: f64, _r: &[f64]) -> f64 {
-        self.act(t, y_err)
+    fn act_tracking(&mut self, t: f64, _y: f64, y_err: f64, _r: &[f64], h: Option<f64>) -> f64 {
+        self.act(t, y_err, h)
     }
     fn plant_coordinates(&self) -> bool {
         false
@@ -375,6 +412,34 @@ where
 {
     let steps = config.steps()?;
     disturbance.validate()?;
+    let dt = config.dt;
+    match &config.jitter {
+        None => {
+            let clock = Fixed { k: 0, steps, dt };
+            run_clocked(plant, driver, disturbance, x0, config, steps, clock)
+        }
+        Some(j) => {
+            let clock = Jittered::new(j, config.t_final, dt);
+            run_clocked(plant, driver, disturbance, x0, config, steps, clock)
+        }
+    }
+}
+
+/// The loop of [`run`] on the sample times of `clock` (at most `steps` samples).
+fn run_clocked<P, D, K>(
+    plant: &P,
+    driver: &mut D,
+    disturbance: &DisturbanceSpec,
+    x0: &[f64],
+    config: &SimConfig,
+    steps: usize,
+    mut clock: K,
+) -> Result<SimResult, SimError>
+where
+    P: Plant + ?Sized,
+    D: Driver,
+    K: Clock,
+{
     let nx = plant.state_dim();
     let p = plant.relative_degree();
     let n = p + 1;
@@ -395,6 +460,12 @@ where
     // needs nothing.
     let inv_b0 = exact_reciprocal(b0);
     let dt = config.dt;
+    // The nominal sample count (the summary's final window), `steps` unless jittered.
+    let nominal = if K::VARIABLE {
+        ((config.t_final / dt).round() as usize).clamp(1, steps)
+    } else {
+        steps
+    };
     let every = config.record_every;
     let mut x = [0.0; MAX_STATES];
     x[..nx].copy_from_slice(x0);
@@ -413,16 +484,21 @@ where
     }
     let mut traj = Trajectory::new(nx, n, rows);
     let mut acc = MetricsAccumulator::new(dt, config.tol);
-    let mut summ = SummaryAccumulator::new(dt, steps, config.limits);
+    let mut summ = SummaryAccumulator::new(dt, nominal, config.limits);
     let mut until_record = 0usize;
     let bound = divergence_bound(x0);
     let bound_sq = bound * bound;
     // x_k^T x_k, computed where x_k is produced (x0 here, then after each integration step).
     let mut xx = sum_sq(&x[..nx]);
-    for k in 0..steps {
-        let t = k as f64 * dt;
-        // d(t_k) by rotation, re-synchronised exactly every few samples (no sin/cos per step).
-        let d = dist.next_value();
+    while let Some((t, h)) = clock.next() {
+        // d(t_k) by rotation, re-synchronised exactly every few samples (no sin/cos per step);
+        // with a varying period evaluated directly.
+        let d = if K::VARIABLE {
+            disturbance.value(t)
+        } else {
+            dist.next_value()
+        };
+        let period = K::VARIABLE.then_some(h);
         // Euler asks for d(t) again; RK4 also for d(t + dt/2), d(t + dt), evaluated directly.
         let d_of = |s: f64| if s == t { d } else { disturbance.value(s) };
         let y_clean = plant.output(t, &x[..nx]);
@@ -436,14 +512,14 @@ where
         let (y, u) = match config.reference {
             None => {
                 let y = with_noise(y_clean);
-                (y, driver.act(t, y))
+                (y, driver.act(t, y, period))
             }
             Some(signal) => {
                 signal.write(t, &mut rv[..n]);
                 let y_err = with_noise(y_clean - rv[0]);
                 (
                     y_err,
-                    driver.act_tracking(t, with_noise(y_clean), y_err, &rv[..n]),
+                    driver.act_tracking(t, with_noise(y_clean), y_err, &rv[..n], period),
                 )
             }
         };
@@ -480,7 +556,11 @@ where
                 t,
             });
         }
-        acc.push_sums(t, xx, u, ee, within);
+        if K::VARIABLE {
+            acc.push_weighted(t, h, xx, u, ee, within);
+        } else {
+            acc.push_sums(t, xx, u, ee, within);
+        }
         summ.push(t, y_clean, u_plant);
         // A countdown instead of `k % every`: a 64-bit division per step is measurable.
         if until_record == 0 {
@@ -493,21 +573,22 @@ where
         until_record -= 1;
         config
             .integrator
-            .step(plant, t, dt, u_plant, d_of, &mut x[..nx]);
+            .step(plant, t, h, u_plant, d_of, &mut x[..nx]);
         // x^T x for the next sample's metrics; it decides divergence too (a NaN or infinite
         // entry makes `sq` NaN or infinite).
         let sq = sum_sq(&x[..nx]);
         if sq > bound_sq || sq.is_nan() {
-            return Err(diverged_state(&x[..nx], bound, t + dt));
+            return Err(diverged_state(&x[..nx], bound, t + h));
         }
         xx = sq;
     }
     let metrics = acc.finish();
-    finite_indices(&metrics, steps as f64 * dt)?;
+    finite_indices(&metrics, clock.end())?;
     Ok(SimResult {
         trajectory: traj,
         metrics,
         summary: summ.finish(),
+        periods: clock.periods(),
     })
 }
 

@@ -36,6 +36,9 @@ pub trait Generated: Sized {
     fn reset_to(&mut self, y: f64);
     /// The generated `step_trajectory(y, r)` with `r[..p + 1]` (missing entries zero).
     fn step_trajectory(&mut self, y: f64, r: &[f64]) -> f64;
+    /// The generated `step_with_period(y, h)` (`r` empty) or `step_trajectory_with_period(y,
+    /// r, h)` (`r[..p + 1]`, missing entries zero): the sample period `h` measured.
+    fn with_period(&mut self, y: f64, r: Option<&[f64]>, h: f64) -> f64;
     /// The generated `time()` (s).
     fn time(&self) -> f64;
     /// Relative degree `p`.
@@ -81,6 +84,19 @@ macro_rules! generated {
                         *o = *v;
                     }
                     $name::step_trajectory(self, y, a)
+                }
+                #[inline]
+                fn with_period(&mut self, y: f64, r: Option<&[f64]>, h: f64) -> f64 {
+                    match r {
+                        None => $name::step_with_period(self, y, h),
+                        Some(r) => {
+                            let mut a = [0.0; $p + 1];
+                            for (o, v) in a.iter_mut().zip(r) {
+                                *o = *v;
+                            }
+                            $name::step_trajectory_with_period(self, y, a, h)
+                        }
+                    }
                 }
                 fn time(&self) -> f64 {
                     $name::time(self)
@@ -138,6 +154,10 @@ macro_rules! generated {
             #[inline]
             fn step_trajectory(&mut self, y: f64, r: &[f64]) -> f64 {
                 match self { $(Controller::$name(c) => Generated::step_trajectory(c, y, r),)* }
+            }
+            #[inline]
+            fn with_period(&mut self, y: f64, r: Option<&[f64]>, h: f64) -> f64 {
+                match self { $(Controller::$name(c) => c.with_period(y, r, h),)* }
             }
             fn time(&self) -> f64 {
                 match self { $(Controller::$name(c) => c.time(),)* }
@@ -277,6 +297,20 @@ impl<C: Generated> OutputFeedback for ClosedLoop<C> {
     fn step_trajectory(&mut self, y: f64, _y_err: f64, r: &[f64]) -> f64 {
         self.start(y);
         let u = self.ctl.step_trajectory(y, r);
+        self.normalised(u)
+    }
+    /// The generated `step_with_period`.
+    #[inline]
+    fn step_with_period(&mut self, y: f64, h: f64) -> f64 {
+        self.start(y);
+        let u = self.ctl.with_period(y, None, h);
+        self.normalised(u)
+    }
+    /// The generated `step_trajectory_with_period`.
+    #[inline]
+    fn step_trajectory_with_period(&mut self, y: f64, _y_err: f64, r: &[f64], h: f64) -> f64 {
+        self.start(y);
+        let u = self.ctl.with_period(y, Some(r), h);
         self.normalised(u)
     }
     fn plant_coordinates(&self) -> bool {

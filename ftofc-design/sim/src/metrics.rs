@@ -3,7 +3,8 @@
 /// Summary of one run over the samples `t_k = k dt`, `k = 0..N-1`.
 ///
 /// Integrals use the left rectangle rule `sum_k f(t_k) dt`; the `sum_*` fields are the plain
-/// sums `sum_k f(t_k)` (the paper's printed magnitudes look like these), so `j = sum * dt`.
+/// sums `sum_k f(t_k)` (the paper's printed magnitudes look like these), so `j = sum * dt`
+/// (with jittered periods `h_k`, a `[sweep] dt_jitter` run: `j = sum_k f(t_k) h_k`).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Metrics {
     /// `J_x = int x^T x dt` over the plant state.
@@ -64,6 +65,9 @@ pub struct MetricsAccumulator {
     /// Time of the first sample after the latest violating one (`Some(t0)` if none violated).
     settled_since: Option<f64>,
     last_violated: bool,
+    /// With varying periods ([`Self::push_weighted`]): `sum_k f(t_k) h_k` of `x^T x`, `u^2`,
+    /// `e^T e`, and the end of the run `t_{k+1}`.
+    weighted: Option<([f64; 3], f64)>,
 }
 
 impl MetricsAccumulator {
@@ -79,6 +83,7 @@ impl MetricsAccumulator {
             samples: 0,
             settled_since: None,
             last_violated: true,
+            weighted: None,
         }
     }
 
@@ -114,20 +119,37 @@ impl MetricsAccumulator {
         self.last_violated = violated;
     }
 
+    /// [`Self::push_sums`] for a sample of period `h` (jittered runs): the integrals become
+    /// `sum_k f(t_k) h_k` and the run ends at `t + h` of the last sample.
+    #[inline]
+    pub(crate) fn push_weighted(&mut self, t: f64, h: f64, xx: f64, u: f64, ee: f64, within: bool) {
+        self.push_sums(t, xx, u, ee, within);
+        let (mut j, _) = self.weighted.unwrap_or(([0.0; 3], 0.0));
+        j[0] += xx * h;
+        j[1] += u * u * h;
+        j[2] += ee * h;
+        self.weighted = Some((j, t + h));
+    }
+
     /// The indices so far.
     pub fn finish(&self) -> Metrics {
+        let ([j_x, j_u, j_e], t_end) = self.weighted.unwrap_or((
+            [
+                self.sum_x * self.dt,
+                self.sum_u * self.dt,
+                self.sum_e * self.dt,
+            ],
+            self.samples as f64 * self.dt,
+        ));
         Metrics {
-            j_x: self.sum_x * self.dt,
-            j_u: self.sum_u * self.dt,
-            j_e: self.sum_e * self.dt,
+            j_x,
+            j_u,
+            j_e,
             sum_x: self.sum_x,
             sum_u: self.sum_u,
             sum_e: self.sum_e,
             peak_u: self.peak_u,
-            convergence_time: crate::summary::settled(
-                self.settled_since,
-                self.samples as f64 * self.dt,
-            ),
+            convergence_time: crate::summary::settled(self.settled_since, t_end),
             tol: self.tol,
             samples: self.samples,
         }

@@ -20,6 +20,8 @@ pub struct Overrides {
     pub uncertainty: Option<f64>,
     /// Noise seed instead of `plant.noise.seed` (ignored without noise).
     pub noise_seed: Option<u64>,
+    /// Per-sample period draw (`[sweep] dt_jitter`), if the periods jitter.
+    pub jitter: Option<crate::PeriodJitter>,
 }
 
 /// Everything one closed-loop run needs, built from a validated spec.
@@ -123,6 +125,7 @@ impl Scenario {
             ),
             observer_start: pl.observer_start,
             reference: crate::reference_of(pl.model),
+            jitter: ov.jitter,
             ..SimConfig::new(spec.dt.value, pl.t_final)
         };
         Ok(Self {

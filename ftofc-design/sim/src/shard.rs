@@ -89,6 +89,7 @@ pub fn merge(parts: &[(String, String)]) -> Result<Merged, Error> {
         return Err(bad("merge", "no CSV files given".into()));
     };
     let nx = h.split(',').filter(|c| c.starts_with("x0_")).count();
+    let jittered = h.contains(crate::sweep::PERIOD_COLUMNS);
     rows.sort_by_key(|r| r.0);
     let mut csv = format!("{h}\n");
     let mut runs = Vec::with_capacity(rows.len());
@@ -104,7 +105,7 @@ pub fn merge(parts: &[(String, String)]) -> Result<Merged, Error> {
             };
             return Err(bad("merge", what));
         }
-        runs.push(parse_row(line, nx).map_err(|m| bad(name, format!("run {run}: {m}")))?);
+        runs.push(parse_row(line, nx, jittered).map_err(|m| bad(name, format!("run {run}: {m}")))?);
         csv.push_str(line);
         csv.push('\n');
     }
@@ -112,13 +113,21 @@ pub fn merge(parts: &[(String, String)]) -> Result<Merged, Error> {
 }
 
 /// One row of [`crate::sweep::to_csv`] back to a [`RunResult`].
-fn parse_row(line: &str, nx: usize) -> Result<RunResult, String> {
-    let cells: Vec<&str> = line.split(',').collect();
-    if cells.len() != nx + 12 {
-        return Err(format!("{} columns, expected {}", cells.len(), nx + 12));
+fn parse_row(line: &str, nx: usize, jittered: bool) -> Result<RunResult, String> {
+    let mut cells: Vec<&str> = line.split(',').collect();
+    let width = nx + 12 + 2 * usize::from(jittered);
+    if cells.len() != width {
+        return Err(format!("{} columns, expected {width}", cells.len()));
     }
     let num = |c: &str| c.parse::<f64>().map_err(|_| format!("not a number: {c:?}"));
     let opt = |c: &str| (!c.is_empty()).then(|| num(c)).transpose();
+    // `h_min,h_max` (after `noise_seed`), taken out so the rest is the unjittered layout.
+    let periods = if jittered {
+        let hs: Vec<&str> = cells.drain(nx + 3..nx + 5).collect();
+        opt(hs[0])?.zip(opt(hs[1])?)
+    } else {
+        None
+    };
     let index = cells[0].parse().map_err(|_| "bad run index".to_string())?;
     let x0 = cells[1..=nx]
         .iter()
@@ -151,6 +160,7 @@ fn parse_row(line: &str, nx: usize) -> Result<RunResult, String> {
         uncertainty: opt(r[0])?,
         noise_seed,
         metrics,
+        periods,
     })
 }
 

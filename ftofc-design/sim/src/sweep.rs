@@ -39,6 +39,9 @@ pub struct RunResult {
     pub noise_seed: Option<u64>,
     /// Metrics of the run; `None` if it diverged.
     pub metrics: Option<Metrics>,
+    /// `(min h_k, max h_k)` of the run's sample periods, with `[sweep] dt_jitter` (`None`
+    /// without, or when the run diverged).
+    pub periods: Option<(f64, f64)>,
 }
 
 /// The draws of run `index` (pure function of the spec, the master seed and the index).
@@ -66,6 +69,14 @@ pub fn draw(spec: &Spec, seed: u64, index: usize) -> Result<Overrides, Error> {
     }
     if pl.noise.is_some() {
         ov.noise_seed = Some(rng.next_u64());
+    }
+    // Drawn last, so the other draws are those of a sweep without jitter.
+    if let Some((lo, hi)) = spec.sweep.as_ref().and_then(|sw| sw.dt_jitter) {
+        ov.jitter = Some(crate::PeriodJitter {
+            lo,
+            hi,
+            seed: rng.next_u64(),
+        });
     }
     Ok(ov)
 }
@@ -131,9 +142,9 @@ fn one_run(spec: &Spec, base: &Scenario, seed: u64, i: usize) -> Result<RunResul
     let ov = draw(spec, seed, i)?;
     let mut sc = Scenario::with_report(spec, base.report.clone(), &ov)?;
     sc.config.record_every = usize::MAX;
-    let metrics = match sc.run(&spec.origin) {
-        Ok(r) => Some(r.metrics),
-        Err(Error::Diverged { .. } | Error::Numeric { .. }) => None,
+    let (metrics, periods) = match sc.run(&spec.origin) {
+        Ok(r) => (Some(r.metrics), r.periods),
+        Err(Error::Diverged { .. } | Error::Numeric { .. }) => (None, None),
         Err(e) => return Err(e),
     };
     Ok(RunResult {
@@ -142,6 +153,7 @@ fn one_run(spec: &Spec, base: &Scenario, seed: u64, i: usize) -> Result<RunResul
         uncertainty: ov.uncertainty,
         noise_seed: ov.noise_seed,
         metrics,
+        periods,
     })
 }
 
@@ -158,6 +170,16 @@ pub fn summary(results: &[RunResult]) -> String {
     let mut out = String::new();
     let diverged = results.len() - ok.len();
     let _ = writeln!(out, "{} runs, {} diverged", results.len(), diverged);
+    if let Some((lo, hi)) = results
+        .iter()
+        .filter_map(|r| r.periods)
+        .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)))
+    {
+        let _ = writeln!(
+            out,
+            "sample periods h_k (dt_jitter) in [{lo:.6e}, {hi:.6e}] s over the converged runs"
+        );
+    }
     if ok.is_empty() {
         return out;
     }
@@ -196,15 +218,21 @@ pub fn summary(results: &[RunResult]) -> String {
     out
 }
 
-/// CSV, one row per run.
-pub fn to_csv(results: &[RunResult], nx: usize) -> String {
+/// The CSV columns of a jittered sweep's `(min h_k, max h_k)`, after `noise_seed`.
+pub(crate) const PERIOD_COLUMNS: &str = ",h_min,h_max";
+
+/// CSV, one row per run; `jittered` (the spec declares `[sweep] dt_jitter`) adds the columns
+/// `h_min,h_max` (the run's shortest and longest sample period; empty if it diverged).
+pub fn to_csv(results: &[RunResult], nx: usize, jittered: bool) -> String {
     let mut s = String::from("run");
     for i in 1..=nx {
         let _ = write!(s, ",x0_{i}");
     }
-    s.push_str(
-        ",uncertainty,noise_seed,diverged,J_x,J_u,J_e,sum_x,sum_u,sum_e,peak_u,convergence_time\n",
-    );
+    s.push_str(",uncertainty,noise_seed");
+    if jittered {
+        s.push_str(PERIOD_COLUMNS);
+    }
+    s.push_str(",diverged,J_x,J_u,J_e,sum_x,sum_u,sum_e,peak_u,convergence_time\n");
     for r in results {
         let _ = write!(s, "{}", r.index);
         for v in &r.x0 {
@@ -217,6 +245,15 @@ pub fn to_csv(results: &[RunResult], nx: usize) -> String {
             opt(r.uncertainty.map(|v| v.to_string())),
             opt(r.noise_seed.map(|v| v.to_string()))
         );
+        if jittered {
+            let (lo, hi) = r.periods.unzip();
+            let _ = write!(
+                s,
+                ",{},{}",
+                opt(lo.map(|v| v.to_string())),
+                opt(hi.map(|v| v.to_string()))
+            );
+        }
         match &r.metrics {
             Some(m) => {
                 let _ = writeln!(
@@ -256,6 +293,10 @@ pub fn varied(spec: &Spec) -> Option<String> {
             }
             Some((lo, _)) => parts.push(format!("fixed uncertainty {lo}")),
             None => {}
+        }
+        if let Some((lo, hi)) = sw.dt_jitter {
+            parts.push(format!("sample periods U[{lo:.4e}, {hi:.4e}]"));
+            varies = true;
         }
     }
     if !varies {

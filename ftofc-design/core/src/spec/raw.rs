@@ -34,6 +34,7 @@ pub(super) struct RawReference {
 pub(super) struct RawSweep {
     pub(super) x0_spread: Option<Vec<f64>>,
     pub(super) gain_range: Option<Vec<f64>>,
+    pub(super) dt_jitter: Option<toml::Value>,
 }
 
 /// `[observer]`.

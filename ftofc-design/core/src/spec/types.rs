@@ -294,6 +294,8 @@ pub struct Spec {
 /// x0_spread = [0.5, 0.5]   # x0[i] uniform in [x0[i] - s[i], x0[i] + s[i]]
 /// gain_range = [0.8, 1.2]  # chain: true input gain b = plant.b0 * U(lo, hi);
 ///                          # manipulator: uncertainty factor r ~ U(lo, hi), within [0, 1]
+/// dt_jitter = 0.1          # each sample's period U(0.9 dt, 1.1 dt), within dt_range; or
+///                          # dt_jitter = { kind = "uniform", range = [dt_lo, dt_hi] }
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepSpec {
@@ -301,4 +303,7 @@ pub struct SweepSpec {
     pub x0_spread: Vec<f64>,
     /// Range of the model-uncertainty draw (see the type doc), if any.
     pub gain_range: Option<(f64, f64)>,
+    /// Range `[h_lo, h_hi]` of the per-sample period draw, if the periods jitter (`None`: the
+    /// fixed `dt`; a zero jitter is `None`).
+    pub dt_jitter: Option<(f64, f64)>,
 }

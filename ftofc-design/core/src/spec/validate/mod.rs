@@ -3,6 +3,7 @@
 
 mod controller;
 mod gains;
+mod jitter;
 mod observer;
 mod plant;
 mod range;
@@ -123,7 +124,7 @@ pub(super) fn spec(raw: RawSpec, origin: &str) -> Result<Spec> {
         None => None,
         Some(sw) => match &plant {
             None => return cx.err("sweep", "needs a [plant] table to randomise around"),
-            Some(pl) => Some(sweep::validate(&cx, sw, pl)?),
+            Some(pl) => Some(sweep::validate(&cx, sw, pl, dt.value, dt_range)?),
         },
     };
     let tune = raw

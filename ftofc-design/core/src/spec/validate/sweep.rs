@@ -6,7 +6,13 @@ use crate::spec::raw::RawSweep;
 use crate::spec::types::{PlantModel, PlantSpec, SweepSpec, MAX_GAIN};
 
 /// Validates `[sweep]` against the validated `[plant]` it randomises.
-pub(super) fn validate(cx: &Ctx, sw: RawSweep, plant: &PlantSpec) -> Result<SweepSpec> {
+pub(super) fn validate(
+    cx: &Ctx,
+    sw: RawSweep,
+    plant: &PlantSpec,
+    dt: f64,
+    dt_range: Option<[f64; 2]>,
+) -> Result<SweepSpec> {
     let nx = plant.x0.len();
     let x0_spread = match sw.x0_spread {
         None => vec![0.0; nx],
@@ -59,8 +65,14 @@ pub(super) fn validate(cx: &Ctx, sw: RawSweep, plant: &PlantSpec) -> Result<Swee
             Some((lo, hi))
         }
     };
+    let dt_jitter = sw
+        .dt_jitter
+        .map(|v| super::jitter::dt_jitter(cx, &v, dt, dt_range))
+        .transpose()?
+        .flatten();
     Ok(SweepSpec {
         x0_spread,
         gain_range,
+        dt_jitter,
     })
 }
