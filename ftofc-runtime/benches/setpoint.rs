@@ -8,33 +8,12 @@
 mod impls;
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use ftofc_runtime::{ftofc, Design, DesignParts};
-use impls::{design, Gen2, Scalar};
+use ftofc_runtime::ftofc;
+use impls::{ranged, Gen2, Scalar};
 use ladrc_no_std::{LadrcSecondOrder, LadrcSecondOrderConfig};
 
 #[ftofc(p = 2, float = f32)]
 pub struct Gen2f;
-
-/// `design(2)` with `dt_range = [0.5 dt, 2 dt]`.
-fn ranged() -> Design {
-    let d = design(2);
-    let polys: Vec<&[f64]> = (0..=2).map(|i| d.gain_polynomial(i)).collect();
-    Design::from_parts(DesignParts {
-        p: 2,
-        dt: d.dt(),
-        t_o: d.t_o(),
-        t_c: d.t_c(),
-        l: d.l(),
-        gain_polynomials: &polys,
-        a: d.a(),
-        k2: d.k2(),
-        theta: d.theta(),
-        phi: d.phi(),
-        dt_range: Some([0.5 * d.dt(), 2.0 * d.dt()]),
-        ..DesignParts::EMPTY
-    })
-    .unwrap()
-}
 
 fn signal(k: u32) -> f64 {
     0.5 + 1e-3 * f64::from(k % 1000)
@@ -46,7 +25,7 @@ fn period(dt: f64, k: u32) -> f64 {
 }
 
 fn bench(c: &mut Criterion) {
-    let d = ranged();
+    let d = ranged(2);
     let dt = d.dt();
     let mut group = c.benchmark_group("setpoint");
     macro_rules! case {

@@ -46,6 +46,27 @@ pub fn design(p: usize) -> Design {
     }
 }
 
+/// [`design`]`(p)` with `dt_range = [0.5 dt, 2 dt]` (for the measured-period variants).
+pub fn ranged(p: usize) -> Design {
+    let d = design(p);
+    let polys: Vec<&[f64]> = (0..=p).map(|i| d.gain_polynomial(i)).collect();
+    Design::from_parts(DesignParts {
+        p,
+        dt: d.dt(),
+        t_o: d.t_o(),
+        t_c: d.t_c(),
+        l: d.l(),
+        gain_polynomials: &polys,
+        a: d.a(),
+        k2: d.k2(),
+        theta: d.theta(),
+        phi: d.phi(),
+        dt_range: Some([0.5 * d.dt(), 2.0 * d.dt()]),
+        ..DesignParts::EMPTY
+    })
+    .unwrap()
+}
+
 /// Hand-written scalar version: fixed arrays and plain loops (the compiler unrolls them).
 pub struct Scalar<const N: usize> {
     xh: [f64; N],

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Instructions per step (valgrind callgrind `Ir`) of the setpoint and measured-period variants
+# (issue 14): the generated code (f64 and f32, p = 2 and 4), the hand-written scalar reference
+# (benches/support/impls.rs, fed y - r) and ladrc-no-std 0.2's second-order update,
+# update_with_trajectory, update_with_period (f32), in one release build. Deterministic: the
+# count does not depend on the machine's load. Per-step cost = (Ir(N steps) - Ir(0 steps)) / N;
+# the `inputs` row is the loop computing the inputs alone (included in every other row).
+# Usage: scripts/callgrind-steps.sh [N=200000]   (not part of .ci/run)
+set -euo pipefail
+N=${1:-200000}
+cd "$(dirname "$0")/.."
+command -v valgrind >/dev/null || { echo "valgrind not installed (apt-get install -y valgrind)" >&2; exit 2; }
+# No `spec` feature: the designs are built from parts, so the design library is not built.
+cargo build --release -q -p ftofc-runtime --no-default-features --example callgrind_setpoint
+BIN="${CARGO_TARGET_DIR:-target}/release/examples/callgrind_setpoint"
+ir() {
+  local out; out=$(mktemp)
+  valgrind --tool=callgrind --callgrind-out-file="$out" "$BIN" "$1" "$2" >/dev/null 2>&1
+  callgrind_annotate "$out" 2>/dev/null | awk '/PROGRAM TOTALS/ {gsub(",", "", $1); print $1}'
+  rm -f "$out"
+}
+echo "valgrind $(valgrind --version | sed 's/valgrind-//'), N = $N, $(rustc --version)"
+printf '| %s | %s |\n|---|---|\n' variant "Ir/step"
+"$BIN" list | while IFS= read -r v; do
+  base=$(ir "$v" 0); full=$(ir "$v" "$N")
+  awk -v v="$v" -v a="$base" -v b="$full" -v n="$N" 'BEGIN { printf "| %s | %.1f |\n", v, (b - a) / n }'
+done
