@@ -5,7 +5,8 @@
 mod common;
 use common::{run, text};
 
-const SPEC: &str = "name = \"jit\"\np = 2\ndt = 1e-3\ndt_range = [5e-4, 2e-3]\n[observer]\nT = 1.0\n\
+const SPEC: &str =
+    "name = \"jit\"\np = 2\ndt = 1e-3\ndt_range = [5e-4, 2e-3]\n[observer]\nT = 1.0\n\
 bandwidth = 3.0\n[controller]\nT = 1.0\na = [1.0]\nk2 = 1.0\ntheta = 0.5\nphi = 0.2\n[plant]\n\
 model = \"chain\"\nx0 = [1.0, -1.0]\nt_final = 0.5\ndisturbance = \"example1\"\n\
 noise = { kind = \"band_limited_white\", power = 1e-8, sample_time = 1e-2, seed = 3 }\n\
@@ -39,7 +40,11 @@ fn jittered_shards_merge_byte_identical_to_the_unsharded_sweep() {
     for (k, threads) in [(1, "1"), (2, "2"), (3, "1")] {
         let part = p(&format!("part{k}.csv"));
         let shard = format!("{k}/3");
-        sweep(&spec, &["--runs", "7", "--shard", &shard, "--threads", threads], &part);
+        sweep(
+            &spec,
+            &["--runs", "7", "--shard", &shard, "--threads", threads],
+            &part,
+        );
         parts.push(part);
     }
     let merged = p("merged.csv");
@@ -47,7 +52,11 @@ fn jittered_shards_merge_byte_identical_to_the_unsharded_sweep() {
     assert_eq!(o.status.code(), Some(0), "{}", text(&o).1);
     assert_eq!(std::fs::read_to_string(&merged).unwrap(), whole);
     // The merge's summary (parsed back from the CSV) reports the same periods line.
-    let line = |s: &str| s.lines().find(|l| l.starts_with("sample periods")).map(String::from);
+    let line = |s: &str| {
+        s.lines()
+            .find(|l| l.starts_with("sample periods"))
+            .map(String::from)
+    };
     assert!(line(&whole_out).is_some(), "{whole_out}");
     assert_eq!(line(&text(&o).0), line(&whole_out));
 
@@ -76,7 +85,10 @@ fn zero_jitter_is_the_fixed_period_sweep_byte_for_byte() {
     // The same file path for both, so the echoed path does not differ.
     std::fs::write(&spec, SPEC).unwrap();
     let fixed = sweep(&spec, &["--runs", "5"], &p("a.csv"));
-    for zero in ["dt_jitter = 0", "dt_jitter = { kind = \"uniform\", range = [1e-3, 1e-3] }"] {
+    for zero in [
+        "dt_jitter = 0",
+        "dt_jitter = { kind = \"uniform\", range = [1e-3, 1e-3] }",
+    ] {
         std::fs::write(&spec, format!("{SPEC}{zero}\n")).unwrap();
         assert_eq!(sweep(&spec, &["--runs", "5"], &p("b.csv")), fixed, "{zero}");
     }

@@ -120,7 +120,11 @@ fn measure(v: &str, steps: u32) -> Option<f64> {
             .with_max_sample_period(2.0 * dt)
             .unwrap()
     };
-    let (yf, rf, hf) = (|k| y(k) as f32, |k| r(k) as f32, |k| h(f64::from(dt), k) as f32);
+    let (yf, rf, hf) = (
+        |k| y(k) as f32,
+        |k| r(k) as f32,
+        |k| h(f64::from(dt), k) as f32,
+    );
     match v {
         "inputs" => Some(run(steps, |k| y(k) + r(k) + h(d2.dt(), k))),
         "f64-p2/hand-written step(y - r)" => {

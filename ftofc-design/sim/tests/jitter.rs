@@ -144,13 +144,21 @@ fn jittered_example1_stays_within_a_tenth_percent_of_the_fixed_run() {
         let (ra, rb) = (a.run("j").unwrap(), b.run("f").unwrap());
         assert!(ra.periods.is_some() && rb.periods.is_none());
         let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
-        assert!(rel(ra.metrics.j_x, rb.metrics.j_x) < 1e-3, "{:?}", (ra.metrics, rb.metrics));
+        assert!(
+            rel(ra.metrics.j_x, rb.metrics.j_x) < 1e-3,
+            "{:?}",
+            (ra.metrics, rb.metrics)
+        );
         assert!(rel(ra.metrics.j_u, rb.metrics.j_u) < 1e-3);
         // Converged from |x0| > 1 to the disturbance's residual level (Example 1's disturbance
         // does not vanish: the fixed run ends at |x| = 0.147), and to the fixed run's state.
         let last = |r: &ftofc_sim::SimResult| {
             let row = r.trajectory.row(r.trajectory.len() - 1);
-            (row[0], row[3].hypot(row[4]), r.trajectory.row(0)[3].hypot(r.trajectory.row(0)[4]))
+            (
+                row[0],
+                row[3].hypot(row[4]),
+                r.trajectory.row(0)[3].hypot(r.trajectory.row(0)[4]),
+            )
         };
         let ((ta, xa, a0), (tb, xb, _)) = (last(&ra), last(&rb));
         assert!(a0 > 1.0 && xa < 0.2, "|x| = {a0} -> {xa}");
