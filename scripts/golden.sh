@@ -63,7 +63,7 @@ for s in $specs; do
   run "$n.json" "$BIN" design "$s" --json
   run "$n.sdp" "$BIN" design "$s" --json --search sdp
   run "$n.sim" "$BIN" simulate "$s" --csv "$n.sim.csv" --every 50 --allow-invalid
-  case $n in var-p[1248]-m0|example1-sweep)
+  case $n in var-p[1248]-m0|example1-sweep|example1-jitter)
     run "$n.sweep" "$BIN" sweep "$s" --runs 6 --seed 3 --threads 2 --csv "$n.sweep.csv";;
   esac
 done
