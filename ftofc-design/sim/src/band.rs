@@ -2,7 +2,7 @@
 //! last 10 % of a run, `sigmah = xih_p + a_1 y + a_2 xih_2 + ... + a_{p-1} xih_{p-1}` (the
 //! switching variable of section 5; `p = 1`: `y`), recomputed from the recorded rows.
 
-use crate::closed_loop::Trajectory;
+use crate::trajectory::Trajectory;
 
 /// The largest `|sigmah|` over the recorded rows with `t >= 0.9 t_last`, for the surface
 /// coefficients `a` (`p - 1` values); `None` without rows (or with a non-finite value there).

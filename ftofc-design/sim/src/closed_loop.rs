@@ -14,8 +14,6 @@
 //! while `t_k < t_final - dt/2`, the controller stepped by its `*_with_period(.., h_k)`, the
 //! disturbance evaluated at `t_k`, the plant integrated over `h_k`, the indices weighted by `h_k`.
 
-use std::io::{self, Write};
-
 use super::disturbance::{DisturbanceSampler, Signal};
 use super::error::{positive, SimError};
 use super::integrate::Integrate;
@@ -25,6 +23,7 @@ use super::noise::{BandLimitedWhite, NoiseSampler};
 use super::plants::{Plant, MAX_ORDER, MAX_STATES};
 use super::reference::ReferenceSignal;
 use super::summary::{Summary, SummaryAccumulator};
+use super::trajectory::Trajectory;
 use ftofc_design_core::spec::{DisturbanceSpec, Integrator, ObserverStart};
 
 /// An observer-based output-feedback controller stepped once per sample.
@@ -162,97 +161,6 @@ impl SimConfig {
             });
         }
         Ok(n as usize)
-    }
-}
-
-/// Recorded samples: one row per recorded step, laid out as
-/// `t, y, u, x1..x{nx}, xh1..xh{p+1}, e1..e{p+1}`.
-///
-/// `y` is the (noisy) measurement the controller saw, `u` the normalised control, `e` the true
-/// estimation error `xi - xih` (with `xi_{p+1} = Delta`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Trajectory {
-    state_dim: usize,
-    order: usize,
-    data: Vec<f64>,
-}
-
-impl Trajectory {
-    /// Values per row for plant dimension `state_dim` and observer order `order`.
-    fn width(state_dim: usize, order: usize) -> usize {
-        3 + state_dim + 2 * order
-    }
-
-    fn new(state_dim: usize, order: usize, rows: usize) -> Self {
-        let mut data = Vec::new();
-        data.reserve_exact(rows * Self::width(state_dim, order));
-        Self {
-            state_dim,
-            order,
-            data,
-        }
-    }
-
-    /// Plant state dimension `nx`.
-    pub fn state_dim(&self) -> usize {
-        self.state_dim
-    }
-    /// Observer order `p + 1`.
-    pub fn order(&self) -> usize {
-        self.order
-    }
-    /// Values per row: `3 + nx + 2 (p + 1)`.
-    pub fn row_len(&self) -> usize {
-        Self::width(self.state_dim, self.order)
-    }
-    /// Number of rows.
-    pub fn len(&self) -> usize {
-        self.data.len() / self.row_len()
-    }
-    /// `true` if no row was recorded.
-    pub fn is_empty(&self) -> bool {
-        self.data.is_empty()
-    }
-    /// Row `i` (panics if `i >= len()`, like slice indexing).
-    pub fn row(&self, i: usize) -> &[f64] {
-        let w = self.row_len();
-        &self.data[i * w..(i + 1) * w]
-    }
-    /// Iterator over rows.
-    pub fn rows(&self) -> impl Iterator<Item = &[f64]> {
-        self.data.chunks_exact(self.row_len())
-    }
-    /// Column names: `t, y, u, x1.., xh1.., e1..`.
-    pub fn header(&self) -> Vec<String> {
-        let mut h: Vec<String> = ["t", "y", "u"].iter().map(|s| s.to_string()).collect();
-        h.extend((1..=self.state_dim).map(|i| format!("x{i}")));
-        h.extend((1..=self.order).map(|i| format!("xh{i}")));
-        h.extend((1..=self.order).map(|i| format!("e{i}")));
-        h
-    }
-    /// Index of the column called `name` (see [`Trajectory::header`]).
-    pub fn column_index(&self, name: &str) -> Option<usize> {
-        self.header().iter().position(|h| h == name)
-    }
-    /// All values of column `j`.
-    pub fn column(&self, j: usize) -> Vec<f64> {
-        self.rows().map(|r| r[j]).collect()
-    }
-    /// Writes a CSV with [`Trajectory::header`] and all rows (shortest round-trip decimals).
-    pub fn write_csv<W: Write>(&self, mut w: W) -> io::Result<()> {
-        writeln!(w, "{}", self.header().join(","))?;
-        for r in self.rows() {
-            let mut first = true;
-            for v in r {
-                if !first {
-                    w.write_all(b",")?;
-                }
-                first = false;
-                write!(w, "{v}")?;
-            }
-            w.write_all(b"\n")?;
-        }
-        Ok(())
     }
 }
 
@@ -412,6 +320,17 @@ where
 {
     let steps = config.steps()?;
     disturbance.validate()?;
+    let nx = plant.state_dim();
+    if x0.len() != nx {
+        return Err(SimError::Length {
+            field: "plant.x0",
+            expected: nx,
+            got: x0.len(),
+        });
+    }
+    for &v in x0 {
+        super::error::finite("plant.x0", v)?;
+    }
     let dt = config.dt;
     match &config.jitter {
         None => {
@@ -441,19 +360,8 @@ where
     K: Clock,
 {
     let nx = plant.state_dim();
-    let p = plant.relative_degree();
-    let n = p + 1;
+    let n = plant.relative_degree() + 1;
     debug_assert!(nx <= MAX_STATES && n <= MAX_ORDER);
-    if x0.len() != nx {
-        return Err(SimError::Length {
-            field: "plant.x0",
-            expected: nx,
-            got: x0.len(),
-        });
-    }
-    for &v in x0 {
-        super::error::finite("plant.x0", v)?;
-    }
     let b0 = plant.nominal_gain();
     // `u / b0` is on the loop's critical path; for a power-of-two `b0` (Example 1's 1, the
     // manipulator's 1/32) multiplying by the exact reciprocal gives the same bits, and `b0 = 1`
@@ -461,11 +369,7 @@ where
     let inv_b0 = exact_reciprocal(b0);
     let dt = config.dt;
     // The nominal sample count (the summary's final window), `steps` unless jittered.
-    let nominal = if K::VARIABLE {
-        ((config.t_final / dt).round() as usize).clamp(1, steps)
-    } else {
-        steps
-    };
+    let nominal = ((config.t_final / dt).round() as usize).clamp(1, steps);
     let every = config.record_every;
     let mut x = [0.0; MAX_STATES];
     x[..nx].copy_from_slice(x0);

@@ -39,11 +39,12 @@ pub mod scenario;
 pub mod shard;
 pub mod summary;
 pub mod sweep;
+mod trajectory;
 pub mod tune;
 
 pub use closed_loop::{
     divergence_bound, simulate, simulate_observer, OutputFeedback, SimConfig, SimResult,
-    StateObserver, Trajectory, MAX_RECORDED_VALUES, MAX_STEPS,
+    StateObserver, MAX_RECORDED_VALUES, MAX_STEPS,
 };
 pub use disturbance::{DisturbanceSampler, Signal, RESYNC_STEPS};
 pub use error::SimError;
@@ -59,3 +60,4 @@ pub use plants::{
 };
 pub use reference::ReferenceSignal;
 pub use summary::{render_summary, Summary, SummaryAccumulator};
+pub use trajectory::Trajectory;
