@@ -4,10 +4,11 @@
 # (benches/support/impls.rs, fed y - r) and ladrc-no-std 0.2's second-order update,
 # update_with_trajectory, update_with_period (f32), in one release build. Deterministic: the
 # count does not depend on the machine's load. Per-step cost = (Ir(N steps) - Ir(0 steps)) / N;
-# the `inputs` row is the loop computing the inputs alone (included in every other row).
-# Usage: scripts/callgrind-steps.sh [N=200000]   (not part of .ci/run)
+# the `inputs/*` rows are the loop computing the inputs alone (included in the other rows).
+# Usage: scripts/callgrind-steps.sh [N=200000] [VARIANT-REGEX]   (not part of .ci/run)
 set -euo pipefail
 N=${1:-200000}
+ONLY=${2:-.}
 cd "$(dirname "$0")/.."
 command -v valgrind >/dev/null || { echo "valgrind not installed (apt-get install -y valgrind)" >&2; exit 2; }
 # No `spec` feature: the designs are built from parts, so the design library is not built.
@@ -21,7 +22,7 @@ ir() {
 }
 echo "valgrind $(valgrind --version | sed 's/valgrind-//'), N = $N, $(rustc --version)"
 printf '| %s | %s |\n|---|---|\n' variant "Ir/step"
-"$BIN" list | while IFS= read -r v; do
+"$BIN" list | grep -E -- "$ONLY" | while IFS= read -r v; do
   base=$(ir "$v" 0); full=$(ir "$v" "$N")
   awk -v v="$v" -v a="$base" -v b="$full" -v n="$N" 'BEGIN { printf "| %s | %.1f |\n", v, (b - a) / n }'
 done

@@ -4,8 +4,8 @@
 //!
 //! Inputs per sample `k`: `y = 0.5 + 1e-3 (k mod 1000)`, `r = 0.4 + 1e-4 (k mod 500)`, the
 //! trajectory `[r, 0.1, 0, ...]`, the period `h = dt (0.75 + 0.5 (k mod 97) / 97)` (inside the
-//! design's `dt_range = [0.5 dt, 2 dt]`, so never clamped). The `inputs` variant computes and
-//! sums the same inputs without a controller: the harness's own share of every count.
+//! design's `dt_range = [0.5 dt, 2 dt]`, so never clamped). The `inputs/*` variants compute
+//! and sum the same inputs without a controller: the loop's own share of the counts.
 #![allow(missing_docs)]
 
 #[path = "../benches/support/impls.rs"]
@@ -63,6 +63,9 @@ macro_rules! generated {
             Some("step_with_period") => {
                 Some(run(steps, |k| c.step_with_period(yf(k), hf(k)) as f64))
             }
+            Some("step_tracking_with_period") => Some(run(steps, |k| {
+                c.step_tracking_with_period(yf(k), rf(k), hf(k)) as f64
+            })),
             Some("step_trajectory_with_period") => Some(run(steps, |k| {
                 c.step_trajectory_with_period(yf(k), traj(k), hf(k)) as f64
             })),
@@ -78,11 +81,15 @@ macro_rules! generated {
 
 /// Every variant name, in the order the script prints them.
 pub const VARIANTS: &[&str] = &[
-    "inputs",
+    "inputs/y",
+    "inputs/y+r",
+    "inputs/y+h",
+    "inputs/y+r+h",
     "f64-p2/step",
     "f64-p2/step_tracking",
     "f64-p2/step_trajectory",
     "f64-p2/step_with_period",
+    "f64-p2/step_tracking_with_period",
     "f64-p2/step_trajectory_with_period",
     "f64-p2/try_step",
     "f64-p2/try_step_trajectory_with_period",
@@ -91,6 +98,7 @@ pub const VARIANTS: &[&str] = &[
     "f32-p2/step_tracking",
     "f32-p2/step_trajectory",
     "f32-p2/step_with_period",
+    "f32-p2/step_tracking_with_period",
     "f32-p2/step_trajectory_with_period",
     "f32-p2/try_step",
     "f32-p2/try_step_trajectory_with_period",
@@ -126,7 +134,10 @@ fn measure(v: &str, steps: u32) -> Option<f64> {
         |k| h(f64::from(dt), k) as f32,
     );
     match v {
-        "inputs" => Some(run(steps, |k| y(k) + r(k) + h(d2.dt(), k))),
+        "inputs/y" => Some(run(steps, y)),
+        "inputs/y+r" => Some(run(steps, |k| y(k) + r(k))),
+        "inputs/y+h" => Some(run(steps, |k| y(k) + h(d2.dt(), k))),
+        "inputs/y+r+h" => Some(run(steps, |k| y(k) + r(k) + h(d2.dt(), k))),
         "f64-p2/hand-written step(y - r)" => {
             let mut c = Scalar::<3>::new(&d2);
             Some(run(steps, |k| c.step(y(k) - r(k))))
