@@ -27,6 +27,7 @@ mod disturbance;
 mod error;
 pub mod generated;
 mod integrate;
+mod jitter;
 mod metrics;
 mod model;
 mod noise;
@@ -39,16 +40,18 @@ pub mod scenario;
 pub mod shard;
 pub mod summary;
 pub mod sweep;
+mod trajectory;
 pub mod tune;
 
 pub use closed_loop::{
     divergence_bound, simulate, simulate_observer, OutputFeedback, SimConfig, SimResult,
-    StateObserver, Trajectory, MAX_RECORDED_VALUES, MAX_STEPS,
+    StateObserver, MAX_RECORDED_VALUES, MAX_STEPS,
 };
 pub use disturbance::{DisturbanceSampler, Signal, RESYNC_STEPS};
 pub use error::SimError;
 pub use ftofc_design_core::spec::{DisturbanceSpec, Integrator, NoiseSpec, PlantModel};
 pub use integrate::Integrate;
+pub use jitter::PeriodJitter;
 pub use metrics::{Metrics, MetricsAccumulator, DEFAULT_TOL};
 pub use model::{build, reference_of, Model};
 pub use noise::BandLimitedWhite;
@@ -58,3 +61,4 @@ pub use plants::{
 };
 pub use reference::ReferenceSignal;
 pub use summary::{render_summary, Summary, SummaryAccumulator};
+pub use trajectory::Trajectory;
