@@ -15,8 +15,8 @@ use crate::gains::{dense_gains, derive, gains_from_polynomials, GainDerivation};
 use crate::hint::{theta_hint, Target};
 use crate::place::{observer_gains, surface_gains, PlacedGains};
 use crate::profile::{
-    beta_exact, beta_printed, beta_printed_q, observer_exponent, rho_max_exact, rho_max_printed,
-    rho_max_printed_q,
+    beta_printed, beta_printed_q, certified_schedule, observer_exponent, rho_max_printed,
+    rho_max_printed_q, Rates,
 };
 use crate::rational::q_int;
 use crate::routh::routh_hurwitz;
@@ -130,7 +130,8 @@ fn analyse(spec: &Spec) -> Result<Analysis<'_>> {
     let a_o = companion_matrix(&l.values, CompanionForm::FirstColumn);
     let ev_o = eigenvalues(a_o.as_ref()).map_err(|e| numeric(spec, format!("A_o Hurwitz: {e}")))?;
     let mult_o = l.char_poly.max_root_multiplicity();
-    let beta_x = Bound::EFactor(q_int(k as i64) / &spec.observer.t.exact);
+    let (obs, ctl) = (Rates(spec.observer.profile), Rates(spec.controller.profile));
+    let beta_x = obs.bound(q_int(k as i64) / &spec.observer.t.exact);
     let remark4 = bound_check(&l.char_poly, &beta_x, &ev_o, mult_o);
     let beta_p = Bound::Rational(beta_printed_q(k, &spec.observer.t.exact));
     let remark4_printed = bound_check(&l.char_poly, &beta_p, &ev_o, mult_o);
@@ -138,7 +139,7 @@ fn analyse(spec: &Spec) -> Result<Analysis<'_>> {
     let ev_c = eigenvalues(c_a.as_ref()).map_err(|e| numeric(spec, format!("A_t Hurwitz: {e}")))?;
     let mult_c = a.char_poly.max_root_multiplicity();
     let corollary1 = (p > 1).then(|| {
-        let rho_x = Bound::EFactor(q_int(1) / &spec.controller.t.exact);
+        let rho_x = ctl.bound(q_int(1) / &spec.controller.t.exact);
         let rho_p = Bound::Rational(rho_max_printed_q(&spec.controller.t.exact));
         (
             bound_check(&a.char_poly, &rho_x, &ev_c, mult_c),
@@ -159,11 +160,11 @@ fn analyse(spec: &Spec) -> Result<Analysis<'_>> {
         mult_o,
         ev_c,
         mult_c,
-        beta_exact: beta_exact(k, t_o),
+        beta_exact: obs.sup(k, t_o),
         beta_printed: beta_printed(k, t_o),
         remark4,
         remark4_printed,
-        rho_exact: rho_max_exact(t_c),
+        rho_exact: ctl.sup(1, t_c),
         rho_printed: rho_max_printed(t_c),
         corollary1,
         derivation,
@@ -223,9 +224,10 @@ fn remark4(x: &Analysis<'_>) -> Option<Check> {
         "Remark 4",
         r.passed(),
         r.annotate(format!(
-            "max Re eig(A_o) = {:.4} {} left of -{bx:.4} (exact beta_o = k e/((1+e) T_o), k = {k}); printed bound -{bp:.4} (k/(2 T_o)) {}",
+            "max Re eig(A_o) = {:.4} {} left of -{bx:.4} (exact beta_o = {}, k = {k}); printed bound -{bp:.4} (k/(2 T_o)) {}",
             r.max_real,
             if r.passed() { "is" } else { "is not" },
+            Rates(x.spec.observer.profile).sup_text("k", "T_o"),
             verdict(&x.remark4_printed)
         )),
     ).with_hint(failed_hint(r, || Target {
@@ -281,9 +283,10 @@ fn corollary1(x: &Analysis<'_>) -> Option<Check> {
         "Corollary 1",
         cor.passed(),
         cor.annotate(format!(
-            "max Re eig(C_a) = {:.4} {} left of -{rx:.4} (exact rho_max = e/((1+e) T_c)); printed bound -{rp:.4} (1/(2 T_c)) {}",
+            "max Re eig(C_a) = {:.4} {} left of -{rx:.4} (exact rho_max = {}); printed bound -{rp:.4} (1/(2 T_c)) {}",
             cor.max_real,
             if cor.passed() { "is" } else { "is not" },
+            Rates(x.spec.controller.profile).sup_text("1", "T_c"),
             verdict(cor_p)
         )),
     ).with_hint(failed_hint(cor, || Target {
@@ -380,7 +383,12 @@ fn certify(x: &Analysis<'_>, opts: &CertOptions) -> CertificatesReport {
         ),
         // At the longest period of `dt_range`: for a fixed `P` the inequality at a step `h`
         // implies it at every shorter one (docs/MATH.md sections 12, 13).
-        sampled: sampled_certificate(&x.coeffs, l, longest_period(x.spec), opts),
+        sampled: sampled_certificate(
+            &certified_schedule(x.spec.observer.profile, &x.coeffs, l),
+            l,
+            longest_period(x.spec),
+            opts,
+        ),
     }
 }
 
@@ -511,6 +519,7 @@ fn report(
             remark4_exact: x.remark4.passed(),
             gain_polynomials: x.coeffs,
             sigma_s: spec.observer.sigma_s.as_ref().map(|s| s.value),
+            profile: spec.observer.profile,
         },
         controller: ControllerReport {
             t: c.t.value,
@@ -528,6 +537,7 @@ fn report(
             rho_max_exact: x.rho_exact,
             corollary1_printed,
             corollary1,
+            profile: c.profile,
         },
         discretization: DiscretizationReport {
             method: "euler".to_string(),

@@ -5,8 +5,108 @@
 //! `[1/(2T), e/((1+e) T))`, and `rho = 0` after saturation. The toolkit decides on the exact
 //! bounds and reports the printed ones beside them.
 
-use crate::rational::{q_frac, Q};
+use crate::checks::Bound;
+use crate::rational::{e_over_one_plus_e, q_frac, q_int, Enclosure, Q};
+use crate::spec::Profile;
 use std::f64::consts::E;
+
+/// The per-profile ranges of the rate `rho = mu'/mu` (and of `mu_o'/mu_o = k rho`), in one
+/// place: every check, certificate and report reads them from here (docs/MATH.md section 14).
+///
+/// | profile | `rho` over `t >= 0` | sup of `T rho` | observer `x = 1/mu_1` |
+/// |---|---|---|---|
+/// | saturated | `{0} u [1/(2T), e/((1+e)T))` | `e/(1+e)` | `(x_sat, 1]`, then `g = L` |
+/// | unbounded | `[1/(2T), 1/T)` | `1` | `(0, 1]` |
+/// | fixed | `{0}` | `0` | none: `g = L` |
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Rates(pub(crate) Profile);
+
+impl Rates {
+    /// A rigorous enclosure of `sup T rho`.
+    pub(crate) fn factor_enclosure(self) -> Enclosure {
+        let point = |q: Q| Enclosure {
+            lo: q.clone(),
+            hi: q,
+        };
+        match self.0 {
+            Profile::Saturated => e_over_one_plus_e(),
+            Profile::Unbounded => point(q_int(1)),
+            Profile::Fixed => point(q_int(0)),
+        }
+    }
+
+    /// The exact bound `scale * sup T rho` for a rational `scale` (`k/T_o` for Remark 4,
+    /// `1/T_c` for Corollary 1).
+    pub(crate) fn bound(self, scale: Q) -> Bound {
+        match self.0 {
+            Profile::Saturated => Bound::EFactor(scale),
+            Profile::Unbounded => Bound::Rational(scale),
+            Profile::Fixed => Bound::Rational(q_int(0)),
+        }
+    }
+
+    /// `sup rho` for the time constant `big_t`, times `scale` (`k` or 1).
+    pub(crate) fn sup(self, scale: usize, big_t: f64) -> f64 {
+        match self.0 {
+            Profile::Saturated => beta_exact(scale, big_t),
+            Profile::Unbounded => scale as f64 / big_t,
+            Profile::Fixed => 0.0,
+        }
+    }
+
+    /// The exact sup as text, `"k e/((1+e) T_o)"` style: `what` is the numerator (`"k"`, `"1"`)
+    /// and `t` the time constant's name.
+    pub(crate) fn sup_text(self, what: &str, t: &str) -> String {
+        match self.0 {
+            Profile::Saturated if what == "1" => format!("e/((1+e) {t})"),
+            Profile::Saturated => format!("{what} e/((1+e) {t})"),
+            Profile::Unbounded => format!("{what}/{t}, profile unbounded"),
+            Profile::Fixed => "0, profile fixed".to_string(),
+        }
+    }
+
+    /// The range of `rho` over `t >= 0` as text, for the time constant named `t`.
+    pub(crate) fn range_text(self, t: &str) -> String {
+        match self.0 {
+            Profile::Saturated => format!("{{0}} u [1/(2{t}), e/((1+e) {t}))"),
+            Profile::Unbounded => format!("[1/(2{t}), 1/{t})"),
+            Profile::Fixed => "{0}".to_string(),
+        }
+    }
+
+    /// `rho` after the transient (its limit for `t -> inf`): `1/T` when unbounded, else 0.
+    pub(crate) fn steady(self, big_t: f64) -> f64 {
+        match self.0 {
+            Profile::Unbounded => 1.0 / big_t,
+            Profile::Saturated | Profile::Fixed => 0.0,
+        }
+    }
+}
+
+/// The gain polynomials whose schedule the sampled observer certificate encloses for
+/// `profile` (docs/MATH.md section 14): the design's own for saturated and unbounded (the
+/// certificate's `x` range is chosen by the profile), and for fixed the constants `g_i = L_i`
+/// (degree kept), whose enclosure is the single vertex `L`, exactly.
+pub(crate) fn certified_schedule(
+    profile: Profile,
+    coeffs: &[Vec<f64>],
+    l: &[f64],
+) -> Vec<Vec<f64>> {
+    match profile {
+        Profile::Saturated | Profile::Unbounded => coeffs.to_vec(),
+        Profile::Fixed => coeffs
+            .iter()
+            .zip(l)
+            .map(|(c, &li)| {
+                let mut out = vec![0.0; c.len()];
+                if let Some(c0) = out.first_mut() {
+                    *c0 = li;
+                }
+                out
+            })
+            .collect(),
+    }
+}
 
 /// `mu(t, T)` before saturation.
 pub(crate) fn mu(t: f64, big_t: f64) -> f64 {
@@ -29,6 +129,7 @@ pub(crate) fn rho_max_printed(big_t: f64) -> f64 {
 }
 
 /// Exact `sup rho = e/((1+e) T)`.
+#[cfg(test)]
 pub(crate) fn rho_max_exact(big_t: f64) -> f64 {
     E / ((1.0 + E) * big_t)
 }

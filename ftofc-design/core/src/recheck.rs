@@ -31,7 +31,7 @@ use crate::certificate::{
 };
 use crate::design::design_with_certificates;
 use crate::error::{Error, Result};
-use crate::profile::{beta_exact, observer_exponent, rho_max_exact};
+use crate::profile::{certified_schedule, observer_exponent, Rates};
 use crate::spec::{parse_spec, Spec};
 use ftofc_document::{digest, CertificatesReport, DesignReport, FIELDS};
 use serde_json::Value;
@@ -155,6 +155,9 @@ fn spec_text(doc: &DesignReport) -> String {
     if let Some(s) = o.sigma_s {
         observer.insert("sigma_S".into(), T::Float(s));
     }
+    if !o.profile.is_saturated() {
+        observer.insert("profile".into(), T::String(o.profile.name().into()));
+    }
     let mut controller = toml::Table::new();
     for (key, v) in [
         ("T", c.t),
@@ -171,6 +174,9 @@ fn spec_text(doc: &DesignReport) -> String {
         if let Some(v) = v {
             controller.insert(key.into(), T::Float(v));
         }
+    }
+    if !c.profile.is_saturated() {
+        controller.insert("profile".into(), T::String(c.profile.name().into()));
     }
     let mut spec = toml::Table::new();
     spec.insert("name".into(), T::String(doc.name.clone()));
@@ -189,8 +195,9 @@ const REJECTED: &str = "the document's P fails the exact re-check (P >= I and th
 /// the document's.
 fn reverify(c: &CertificatesReport, doc: &DesignReport, spec: &Spec) -> CertificatesReport {
     let (l, a) = (&doc.observer.l, &doc.controller.a);
-    let rho = rho_max_exact(spec.controller.t.value);
-    let beta_o = beta_exact(observer_exponent(spec.p, spec.m), spec.observer.t.value);
+    let rho = Rates(spec.controller.profile).sup(1, spec.controller.t.value);
+    let k = observer_exponent(spec.p, spec.m);
+    let beta_o = Rates(spec.observer.profile).sup(k, spec.observer.t.value);
     let opts = CertOptions::default();
     let mut out = c.clone();
     if a.is_empty() {
@@ -257,7 +264,9 @@ fn reverify_sampled(
     doc: &DesignReport,
     opts: &CertOptions,
 ) -> ftofc_document::SampledCertificate {
-    let (s, coeffs, l) = (&c.sampled, &doc.observer.gain_polynomials, &doc.observer.l);
+    let (s, l) = (&c.sampled, &doc.observer.l);
+    let schedule = certified_schedule(doc.observer.profile, &doc.observer.gain_polynomials, l);
+    let coeffs = &schedule;
     let mut out = s.clone();
     out.dt_max = sampled_certificate(coeffs, l, s.dt, opts).dt_max;
     if s.verified {

@@ -7,16 +7,16 @@
 //! `e/(1+e)`, and the discrete sliding band it implies.
 
 use crate::checks::Check;
-use crate::rational::{e_over_one_plus_e, q_int, Q};
+use crate::profile::Rates;
+use crate::rational::{q_int, Q};
 use crate::spec::Spec;
 use num_traits::Zero;
 
 /// The largest `a = dt (rho_c + k2 [+ theta/phi])` over the `rho_c` range (its closure), in
 /// floating point, for reports.
-fn a_max_f64(dt: f64, t_c: f64, k2: f64, theta: f64, phi: f64) -> f64 {
-    let e = std::f64::consts::E;
+fn a_max_f64(rates: Rates, dt: f64, t_c: f64, k2: f64, theta: f64, phi: f64) -> f64 {
     let layer = if phi > 0.0 { theta / phi } else { 0.0 };
-    dt * (e / ((1.0 + e) * t_c) + k2 + layer)
+    dt * (rates.sup(1, t_c) + k2 + layer)
 }
 
 /// Bound on the discrete sliding band `|sigma|` after the reaching phase, with `|E| <= theta`
@@ -34,7 +34,8 @@ pub fn sliding_band_bound(dt: f64, k2: f64, theta: f64, phi: f64) -> Option<f64>
     (phi == 0.0 && a < 2.0).then(|| dt * 2.0 * theta / (2.0 - a).min(1.0))
 }
 
-/// `a < 2` at `rho_max`, exactly: `e/(1+e) < T_c (2/dt - k2 - theta/phi)`.
+/// `a < 2` at `rho_max`, exactly: `sup T_c rho_c < T_c (2/dt - k2 - theta/phi)` (`e/(1+e)`
+/// for the saturated profile, docs/MATH.md section 14 for the others).
 fn decide(spec: &Spec) -> Option<bool> {
     let c = &spec.controller;
     let mut room = q_int(2) / &spec.dt.exact - &c.k2.exact;
@@ -42,7 +43,7 @@ fn decide(spec: &Spec) -> Option<bool> {
         room -= &c.theta.exact / &c.phi.exact;
     }
     let q: Q = &c.t.exact * room;
-    let enc = e_over_one_plus_e();
+    let enc = Rates(c.profile).factor_enclosure();
     if enc.hi < q {
         Some(true)
     } else if enc.lo >= q {
@@ -58,14 +59,15 @@ pub(crate) fn sampled_controller_check(spec: &Spec) -> Check {
     let c = &spec.controller;
     let (dt, t_c) = (spec.dt.value, c.t.value);
     let (k2, theta, phi) = (c.k2.value, c.theta.value, c.phi.value);
-    let a = a_max_f64(dt, t_c, k2, theta, phi);
+    let rates = Rates(c.profile);
+    let a = a_max_f64(rates, dt, t_c, k2, theta, phi);
     let verdict = decide(spec);
     let what = if phi > 0.0 {
         "dt (rho_c + k2 + theta/phi)"
     } else {
         "dt (rho_c + k2)"
     };
-    let band = match sliding_band_bound(dt, k2, theta, phi) {
+    let band = match sliding_band_bound(dt, k2 + rates.steady(t_c), theta, phi) {
         Some(b) => format!("; discrete sliding band |sigma| <= {b:.3e} after T_c (2 dt theta / min(1, 2 - dt k2), |E| <= theta)"),
         None if phi > 0.0 => format!("; boundary layer phi = {phi}: band set by phi"),
         None => String::new(),
@@ -87,7 +89,8 @@ pub(crate) fn sampled_controller_check(spec: &Spec) -> Check {
         "sampled controller",
         passed,
         format!(
-            "max {what} = {a:.4e} {rel} 2 over rho_c in {{0}} u [1/(2T_c), e/((1+e) T_c)) (exact): the Euler-sampled sliding variable's linear factor 1 - {what} stays in (-1, 1]{band}",
+            "max {what} = {a:.4e} {rel} 2 over rho_c in {} (exact): the Euler-sampled sliding variable's linear factor 1 - {what} stays in (-1, 1]{band}",
+            rates.range_text("T_c"),
         ),
     )
     .with_hint(hint)
@@ -98,6 +101,7 @@ pub(crate) fn sampled_controller_check(spec: &Spec) -> Check {
 fn a_of(spec: &Spec) -> f64 {
     let c = &spec.controller;
     a_max_f64(
+        Rates(c.profile),
         spec.dt.value,
         c.t.value,
         c.k2.value,

@@ -50,7 +50,7 @@ impl Kind {
 
 /// Every field: the dotted path (array indices left out, so `checks.name` is the `name` of any
 /// check) and its [`Kind`].
-pub const FIELDS: [(&str, Kind); 94] = [
+pub const FIELDS: [(&str, Kind); 96] = [
     ("name", Kind::String),
     ("p", Kind::Count),
     ("m", Kind::Count),
@@ -74,6 +74,7 @@ pub const FIELDS: [(&str, Kind); 94] = [
     ("observer.remark4_exact", Kind::Bool),
     ("observer.gain_polynomials", Kind::Rows),
     ("observer.sigma_S", Kind::Number),
+    ("observer.profile", Kind::String),
     ("controller", Kind::Object),
     ("controller.T", Kind::Number),
     ("controller.w", Kind::Number),
@@ -90,6 +91,7 @@ pub const FIELDS: [(&str, Kind); 94] = [
     ("controller.rho_max_exact", Kind::Number),
     ("controller.corollary1_printed", Kind::Bool),
     ("controller.corollary1", Kind::Bool),
+    ("controller.profile", Kind::String),
     ("discretization", Kind::Object),
     ("discretization.method", Kind::String),
     ("discretization.dt", Kind::Number),

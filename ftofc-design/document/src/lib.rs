@@ -30,6 +30,7 @@ mod certificates;
 #[cfg(feature = "json")]
 mod digest;
 mod fields;
+mod profile;
 mod report;
 
 pub use certificates::{
@@ -39,6 +40,7 @@ pub use certificates::{
 #[cfg(feature = "json")]
 pub use digest::{canonical, digest, DIGEST_KEY};
 pub use fields::{field, Kind, FIELDS};
+pub use profile::Profile;
 pub use report::{
     Check, ControllerReport, DesignReport, DiscretizationReport, Eigenvalue, ObserverReport,
 };

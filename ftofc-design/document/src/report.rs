@@ -83,6 +83,9 @@ pub struct ObserverReport {
     /// Optional `sigma_S` from the spec.
     #[serde(rename = "sigma_S", skip_serializing_if = "Option::is_none", default)]
     pub sigma_s: Option<f64>,
+    /// Gain profile of `mu_1` (absent: saturated).
+    #[serde(default, skip_serializing_if = "crate::Profile::is_saturated")]
+    pub profile: crate::Profile,
 }
 
 /// Controller part of the report.
@@ -130,6 +133,9 @@ pub struct ControllerReport {
     /// Corollary 1 with the exact bound (this one decides).
     #[serde(default)]
     pub corollary1: bool,
+    /// Gain profile of `mu_c` (absent: saturated).
+    #[serde(default, skip_serializing_if = "crate::Profile::is_saturated")]
+    pub profile: crate::Profile,
 }
 
 /// Discretization part of the report.

@@ -33,6 +33,7 @@ fn full() -> DesignReport {
             remark4_exact: true,
             gain_polynomials: vec![vec![1.0, 2.0]],
             sigma_s: Some(0.5),
+            profile: ftofc_document::Profile::Unbounded,
         },
         controller: ControllerReport {
             t: 5.0,
@@ -50,6 +51,7 @@ fn full() -> DesignReport {
             rho_max_exact: 0.14,
             corollary1_printed: true,
             corollary1: true,
+            profile: ftofc_document::Profile::Fixed,
         },
         discretization: DiscretizationReport {
             method: "euler".into(),

@@ -18,6 +18,7 @@ pub mod tune;
 pub(crate) mod types;
 mod validate;
 
+pub use ftofc_document::Profile;
 pub use setpoint::{ObserverStart, ReferenceSpec};
 pub use types::{
     ControllerSpec, DisturbanceSpec, GainSource, Integrator, NoiseSpec, Num, ObserverSpec,

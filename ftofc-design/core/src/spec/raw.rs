@@ -49,6 +49,7 @@ pub(super) struct RawObserver {
     pub(super) bandwidth: Option<f64>,
     #[serde(rename = "sigma_S")]
     pub(super) sigma_s: Option<f64>,
+    pub(super) profile: Option<String>,
 }
 
 /// `[controller]`.
@@ -68,6 +69,7 @@ pub(super) struct RawController {
     pub(super) u_min: Option<f64>,
     pub(super) u_max: Option<f64>,
     pub(super) du_max: Option<f64>,
+    pub(super) profile: Option<String>,
 }
 
 /// `[plant]`; `disturbance` and `noise` stay TOML values (a name or a table).

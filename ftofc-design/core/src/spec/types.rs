@@ -73,6 +73,8 @@ pub struct ObserverSpec {
     pub gains: GainSource,
     /// Optional bound on `|S| = |Delta'|`, for the theta certificate.
     pub sigma_s: Option<Num>,
+    /// Gain profile of `mu_1` (`observer.profile`, default saturated).
+    pub profile: crate::spec::Profile,
 }
 
 /// `[controller]`.
@@ -98,6 +100,8 @@ pub struct ControllerSpec {
     pub u_max: Option<f64>,
     /// Optional slew limit of `u` (units per second).
     pub du_max: Option<f64>,
+    /// Gain profile of `mu_c` (`controller.profile`, default saturated).
+    pub profile: crate::spec::Profile,
 }
 
 /// Plant models known to the simulator.

@@ -57,5 +57,6 @@ pub(super) fn validate(cx: &Ctx, c: RawController, p: usize) -> Result<Controlle
         u_min: c.u_min,
         u_max: c.u_max,
         du_max: super::setpoint::du_max(cx, c.du_max)?,
+        profile: super::setpoint::profile(cx, "controller.profile", c.profile.as_deref())?,
     })
 }

@@ -19,5 +19,6 @@ pub(super) fn validate(cx: &Ctx, o: RawObserver, p: usize) -> Result<ObserverSpe
         w: w_o,
         gains: obs_gains,
         sigma_s,
+        profile: super::setpoint::profile(cx, "observer.profile", o.profile.as_deref())?,
     })
 }

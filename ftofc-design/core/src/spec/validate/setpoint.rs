@@ -6,6 +6,7 @@ use crate::error::Result;
 use crate::spec::raw::RawReference;
 use crate::spec::setpoint::{ObserverStart, ReferenceSpec};
 use crate::spec::types::{MAX_GAIN, MAX_TIME};
+use crate::spec::Profile;
 
 /// `dt_range = [dt_min, dt_max]`: `0 < dt_min <= dt <= dt_max <= min(T_o, T_c)`.
 pub(super) fn dt_range(
@@ -73,6 +74,24 @@ pub(super) fn reference(
     Ok(Some(ReferenceSpec {
         rate_bounds: r.rate_bounds,
     }))
+}
+
+/// `observer.profile` / `controller.profile` (`field`): one of [`Profile::ALL`], default
+/// saturated.
+pub(super) fn profile(cx: &Ctx, field: &str, raw: Option<&str>) -> Result<Profile> {
+    let Some(name) = raw else {
+        return Ok(Profile::default());
+    };
+    match Profile::from_name(name) {
+        Some(p) => Ok(p),
+        None => {
+            let known: Vec<&str> = Profile::ALL.iter().map(|p| p.name()).collect();
+            cx.err(
+                field,
+                format!("unknown profile `{name}`; known: {}", known.join(", ")),
+            )
+        }
+    }
 }
 
 /// `plant.observer_start`: `"zero"` (default) or `"measured"`.
