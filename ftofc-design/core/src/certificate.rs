@@ -64,7 +64,8 @@ pub(crate) use observer::verified_at;
 #[cfg(not(feature = "internals"))]
 pub(crate) use observer::{observer_certificate, verified_at, verify_observer};
 #[cfg(not(feature = "internals"))]
-pub(crate) use sampled::{sampled_certificate, verify_sampled};
+pub(crate) use sampled::sampled_certificate;
+pub(crate) use sampled::{sampled_certificate_on, verify_sampled_on, Span};
 #[cfg(not(feature = "internals"))]
 pub(crate) use theta::theta_bound;
 #[cfg(not(feature = "internals"))]

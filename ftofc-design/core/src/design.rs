@@ -5,7 +5,7 @@
 //! added to one of the two lists.
 
 use crate::certificate::{
-    controller_certificate, observer_certificate, sampled_certificate, theta_bound, CertOptions,
+    controller_certificate, observer_certificate, sampled_certificate_on, theta_bound, CertOptions,
 };
 use crate::checks::{bound_check, Bound, BoundCheck, Check, Decision};
 use crate::discretize::{check_euler_range, sampled_periods, Discretization};
@@ -383,12 +383,10 @@ fn certify(x: &Analysis<'_>, opts: &CertOptions) -> CertificatesReport {
         ),
         // At the longest period of `dt_range`: for a fixed `P` the inequality at a step `h`
         // implies it at every shorter one (docs/MATH.md sections 12, 13).
-        sampled: sampled_certificate(
-            &certified_schedule(x.spec.observer.profile, &x.coeffs, l),
-            l,
-            longest_period(x.spec),
-            opts,
-        ),
+        sampled: {
+            let (span, polys) = certified_schedule(x.spec.observer.profile, &x.coeffs, l);
+            sampled_certificate_on(span, &polys, l, longest_period(x.spec), opts)
+        },
     }
 }
 

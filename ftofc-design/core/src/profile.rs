@@ -5,6 +5,7 @@
 //! `[1/(2T), e/((1+e) T))`, and `rho = 0` after saturation. The toolkit decides on the exact
 //! bounds and reports the printed ones beside them.
 
+use crate::certificate::Span;
 use crate::checks::Bound;
 use crate::rational::{e_over_one_plus_e, q_frac, q_int, Enclosure, Q};
 use crate::spec::Profile;
@@ -83,16 +84,16 @@ impl Rates {
     }
 }
 
-/// The gain polynomials whose schedule the sampled observer certificate encloses for
-/// `profile` (docs/MATH.md section 14): the design's own for saturated and unbounded (the
-/// certificate's `x` range is chosen by the profile), and for fixed the constants `g_i = L_i`
-/// (degree kept), whose enclosure is the single vertex `L`, exactly.
+/// The part of the gain schedule the sampled observer certificate encloses for `profile`
+/// (docs/MATH.md section 14) and the polynomials it encloses: saturated, the design's own on
+/// `[x_sat, 1]` and `L`; unbounded, the design's own on `[0, 1]`; fixed, the constants
+/// `g_i = L_i` (degree kept), whose enclosure is the single vertex `L`, exactly.
 pub(crate) fn certified_schedule(
     profile: Profile,
     coeffs: &[Vec<f64>],
     l: &[f64],
-) -> Vec<Vec<f64>> {
-    match profile {
+) -> (Span, Vec<Vec<f64>>) {
+    let polys = match profile {
         Profile::Saturated | Profile::Unbounded => coeffs.to_vec(),
         Profile::Fixed => coeffs
             .iter()
@@ -105,7 +106,13 @@ pub(crate) fn certified_schedule(
                 out
             })
             .collect(),
-    }
+    };
+    let span = match profile {
+        Profile::Saturated => Span::Saturated,
+        Profile::Unbounded => Span::Unbounded,
+        Profile::Fixed => Span::Fixed,
+    };
+    (span, polys)
 }
 
 /// `mu(t, T)` before saturation.

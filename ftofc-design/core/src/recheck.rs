@@ -26,8 +26,8 @@
 //! - `digest` is compared last (`ftofc_document::digest` of the document as read).
 
 use crate::certificate::{
-    controller_certificate, sampled_certificate, theta_bound, upper_f64, verified_at,
-    verify_controller, verify_observer, verify_sampled, CertOptions, CertSearch,
+    controller_certificate, sampled_certificate_on, theta_bound, upper_f64, verified_at,
+    verify_controller, verify_observer, verify_sampled_on, CertOptions, CertSearch,
 };
 use crate::design::design_with_certificates;
 use crate::error::{Error, Result};
@@ -265,13 +265,14 @@ fn reverify_sampled(
     opts: &CertOptions,
 ) -> ftofc_document::SampledCertificate {
     let (s, l) = (&c.sampled, &doc.observer.l);
-    let schedule = certified_schedule(doc.observer.profile, &doc.observer.gain_polynomials, l);
+    let (span, schedule) =
+        certified_schedule(doc.observer.profile, &doc.observer.gain_polynomials, l);
     let coeffs = &schedule;
     let mut out = s.clone();
-    out.dt_max = sampled_certificate(coeffs, l, s.dt, opts).dt_max;
+    out.dt_max = sampled_certificate_on(span, coeffs, l, s.dt, opts).dt_max;
     if s.verified {
         let ok = match (&s.p, s.r) {
-            (Some(p), Some(r)) => verify_sampled(p, r, coeffs, l, s.dt, s.pieces),
+            (Some(p), Some(r)) => verify_sampled_on(span, p, r, coeffs, l, s.dt, s.pieces),
             _ => false,
         };
         if !ok {

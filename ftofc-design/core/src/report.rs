@@ -2,6 +2,8 @@
 
 use crate::design::DesignReport;
 use crate::eig::format_eigenvalues;
+use crate::profile::Rates;
+use crate::spec::Profile;
 use std::fmt::Write;
 
 fn list(v: &[f64]) -> String {
@@ -64,9 +66,24 @@ pub fn render_text(r: &DesignReport, origin: &str) -> String {
     s
 }
 
+/// `", profile P"` for a profile other than the default, else nothing.
+fn profile_note(p: Profile) -> String {
+    if p.is_saturated() {
+        String::new()
+    } else {
+        format!(", profile {}", p.name())
+    }
+}
+
 /// The observer part of [`render_text`].
 fn observer_section(s: &mut String, o: &ftofc_document::ObserverReport) {
-    let _ = writeln!(s, "\nobserver (FT-ESO): T_o = {} s, w_o = {}", o.t, o.w);
+    let _ = writeln!(
+        s,
+        "\nobserver (FT-ESO): T_o = {} s, w_o = {}{}",
+        o.t,
+        o.w,
+        profile_note(o.profile)
+    );
     let _ = writeln!(s, "  L             = {}", list(&o.l));
     let _ = writeln!(
         s,
@@ -75,8 +92,10 @@ fn observer_section(s: &mut String, o: &ftofc_document::ObserverReport) {
     );
     let _ = writeln!(
         s,
-        "  Remark 4 bound: beta_o exact = {:.6} (k e/((1+e) T_o)), printed = {:.6} (k/(2 T_o))",
-        o.beta_exact, o.beta_printed
+        "  Remark 4 bound: beta_o exact = {:.6} ({}), printed = {:.6} (k/(2 T_o))",
+        o.beta_exact,
+        Rates(o.profile).sup_text("k", "T_o"),
+        o.beta_printed
     );
     let _ = writeln!(
         s,
@@ -84,11 +103,15 @@ fn observer_section(s: &mut String, o: &ftofc_document::ObserverReport) {
         pass(o.remark4_exact),
         pass(o.remark4_printed)
     );
-    let _ = writeln!(
-        s,
-        "  gains for t < T_o, x = 1/mu_1 in ({:.4}, 1]:",
-        2.0 / (1.0 + std::f64::consts::E)
-    );
+    let _ = match o.profile {
+        Profile::Saturated => writeln!(
+            s,
+            "  gains for t < T_o, x = 1/mu_1 in ({:.4}, 1]:",
+            2.0 / (1.0 + std::f64::consts::E)
+        ),
+        Profile::Unbounded => writeln!(s, "  gains for all t, x = 1/mu_1 in (0, 1]:"),
+        Profile::Fixed => writeln!(s, "  gains g = L for all t (profile fixed; not used):"),
+    };
     for (i, g) in o.gain_polynomials.iter().enumerate() {
         let _ = writeln!(s, "    g_{}(x) = {}", i + 1, poly(g));
     }
@@ -96,7 +119,13 @@ fn observer_section(s: &mut String, o: &ftofc_document::ObserverReport) {
 
 /// The controller part of [`render_text`].
 fn controller_section(s: &mut String, c: &ftofc_document::ControllerReport) {
-    let _ = writeln!(s, "\ncontroller (FT-OFC): T_c = {} s, w_c = {}", c.t, c.w);
+    let _ = writeln!(
+        s,
+        "\ncontroller (FT-OFC): T_c = {} s, w_c = {}{}",
+        c.t,
+        c.w,
+        profile_note(c.profile)
+    );
     let _ = writeln!(s, "  a             = {}", list(&c.a));
     let _ = writeln!(
         s,
@@ -105,8 +134,10 @@ fn controller_section(s: &mut String, c: &ftofc_document::ControllerReport) {
     );
     let _ = writeln!(
         s,
-        "  rho_max       : exact = {:.6} (e/((1+e) T_c)), printed = {:.6} (1/(2 T_c))",
-        c.rho_max_exact, c.rho_max_printed
+        "  rho_max       : exact = {:.6} ({}), printed = {:.6} (1/(2 T_c))",
+        c.rho_max_exact,
+        Rates(c.profile).sup_text("1", "T_c"),
+        c.rho_max_printed
     );
     let _ = writeln!(
         s,

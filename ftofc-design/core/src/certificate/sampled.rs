@@ -19,6 +19,7 @@ use super::balance;
 use super::dense::{cholesky, identity, lower_inverse, matmul, min_eig, transpose, Mat};
 use super::observer::observer_companion;
 use super::sampled_exact::{contracts_on, r_upper, scale_above_identity, scaled_vertices};
+pub(crate) use super::sampled_hull::Span;
 use super::sampled_hull::{gain_vertices, Vertex};
 use super::sdp::{self, Block, LmiProblem};
 use super::search::lyap_shifted;
@@ -308,6 +309,17 @@ pub fn sampled_certificate(
     dt: f64,
     opts: &CertOptions,
 ) -> SampledCertificate {
+    sampled_certificate_on(Span::Saturated, coeffs, l, dt, opts)
+}
+
+/// [`sampled_certificate`] on the part `span` of the schedule (docs/MATH.md section 14).
+pub(crate) fn sampled_certificate_on(
+    span: Span,
+    coeffs: &[Vec<f64>],
+    l: &[f64],
+    dt: f64,
+    opts: &CertOptions,
+) -> SampledCertificate {
     let mut out = SampledCertificate {
         dt,
         method: METHOD.into(),
@@ -320,7 +332,7 @@ pub fn sampled_certificate(
     }
     let mut last = None;
     for pieces in PIECES {
-        let Some(vx) = gain_vertices(coeffs, l, pieces) else {
+        let Some(vx) = gain_vertices(span, coeffs, l, pieces) else {
             out.detail = "gain polynomials or L not finite".into();
             return out;
         };
@@ -331,9 +343,10 @@ pub fn sampled_certificate(
             Ok((v, pb)) => {
                 out.dt_max = dt_max(&frame, &vx, dt, Some(&pb));
                 out.detail = format!(
-                    "P >= I with A_d^T P A_d <= r^2 P, r = {:.10} (exact check), on {} vertices ({pieces} Bernstein pieces of [x_sat, 1], and L), dt = {dt:e}; dt_max >= {:e}",
+                    "P >= I with A_d^T P A_d <= r^2 P, r = {:.10} (exact check), on {} vertices ({pieces} Bernstein pieces of {}), dt = {dt:e}; dt_max >= {:e}",
                     v.r,
                     vx.len(),
+                    span.text(),
                     out.dt_max.unwrap_or(dt)
                 );
                 out.p = Some(to_rows(v.p.as_ref()));
@@ -349,8 +362,8 @@ pub fn sampled_certificate(
         out.dt_max = dt_max(&frame, &vx, dt, None);
         out.solver = s;
         out.detail = format!(
-            "no common P with A_d^T P A_d <= r^2 P, r < 1, on {} vertices ({} Bernstein pieces of [x_sat, 1], and L) at dt = {dt:e}: solver status {}",
-            out.vertices, out.pieces, out.solver.status
+            "no common P with A_d^T P A_d <= r^2 P, r < 1, on {} vertices ({} Bernstein pieces of {}) at dt = {dt:e}: solver status {}",
+            out.vertices, out.pieces, span.text(), out.solver.status
         );
     }
     out
@@ -376,12 +389,25 @@ pub fn verify_sampled(
     dt: f64,
     pieces: usize,
 ) -> bool {
+    verify_sampled_on(Span::Saturated, p, r, coeffs, l, dt, pieces)
+}
+
+/// [`verify_sampled`] on the part `span` of the schedule.
+pub(crate) fn verify_sampled_on(
+    span: Span,
+    p: &[Vec<f64>],
+    r: f64,
+    coeffs: &[Vec<f64>],
+    l: &[f64],
+    dt: f64,
+    pieces: usize,
+) -> bool {
     let n = l.len();
     if p.len() != n || p.iter().any(|row| row.len() != n) || r.is_nan() || r >= 1.0 {
         return false;
     }
     let pm = Mat::from_fn(n, n, |i, j| p[i][j]);
-    let Some(vx) = gain_vertices(coeffs, l, pieces) else {
+    let Some(vx) = gain_vertices(span, coeffs, l, pieces) else {
         return false;
     };
     super::sampled_exact::above_identity(&pm)

@@ -23,6 +23,37 @@ pub(crate) fn x_lower() -> Q {
     Q::new(BigInt::from(units), BigInt::from(1 << 20))
 }
 
+/// Which part of the gain schedule the enclosure covers (docs/MATH.md sections 12 and 14).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Span {
+    /// `x in [x_lo, 1]` and `L` (the saturated profile).
+    Saturated,
+    /// As [`Span::Saturated`], for the fixed profile's constant polynomials `g = L`: every
+    /// vertex is `L`.
+    Fixed,
+    /// `x in [0, 1]`, no `L` (the unbounded profile: `x = 1/mu_1 -> 0`, `L` is never used).
+    Unbounded,
+}
+
+impl Span {
+    /// The lower end of the `x` interval (dyadic).
+    fn lower(self) -> Q {
+        match self {
+            Span::Saturated | Span::Fixed => x_lower(),
+            Span::Unbounded => Q::zero(),
+        }
+    }
+
+    /// The enclosure as the detail text names it.
+    pub(crate) fn text(self) -> &'static str {
+        match self {
+            Span::Saturated => "[x_sat, 1], and L",
+            Span::Fixed => "the constants g = L, and L: profile fixed",
+            Span::Unbounded => "[0, 1]: profile unbounded",
+        }
+    }
+}
+
 /// One vertex of the enclosure: a gain vector, exactly and as the nearest `f64`s.
 #[derive(Clone, Debug)]
 pub(crate) struct Vertex {
@@ -69,9 +100,14 @@ fn bernstein(c: &[Q], d: usize) -> Vec<Q> {
 }
 
 /// The vertices: the Bernstein control points of the gain curve on `pieces` equal
-/// subintervals of `[x_lower(), 1]`, then `L` last. `None` for non-finite coefficients or no
-/// pieces.
-pub(crate) fn gain_vertices(coeffs: &[Vec<f64>], l: &[f64], pieces: usize) -> Option<Vec<Vertex>> {
+/// subintervals of `[span.lower(), 1]`, then `L` last ([`Span::Saturated`] only). `None` for
+/// non-finite coefficients or no pieces.
+pub(crate) fn gain_vertices(
+    span: Span,
+    coeffs: &[Vec<f64>],
+    l: &[f64],
+    pieces: usize,
+) -> Option<Vec<Vertex>> {
     let exact: Vec<Vec<Q>> = coeffs
         .iter()
         .map(|c| {
@@ -85,7 +121,7 @@ pub(crate) fn gain_vertices(coeffs: &[Vec<f64>], l: &[f64], pieces: usize) -> Op
         return None;
     }
     let d = exact.iter().map(|c| c.len().saturating_sub(1)).max()?;
-    let lo = x_lower();
+    let lo = span.lower();
     let h = (Q::one() - &lo) / q_int(pieces as i64);
     let mut out = Vec::with_capacity(pieces * (d + 1) + 1);
     for s in 0..pieces {
@@ -98,7 +134,9 @@ pub(crate) fn gain_vertices(coeffs: &[Vec<f64>], l: &[f64], pieces: usize) -> Op
             out.push(Vertex::new(cps.iter().map(|b| b[j].clone()).collect()));
         }
     }
-    out.push(Vertex::new(lq));
+    if span != Span::Unbounded {
+        out.push(Vertex::new(lq));
+    }
     Some(out)
 }
 
@@ -143,7 +181,7 @@ mod tests {
     #[test]
     fn vertices_count_and_end_points() {
         let coeffs = vec![vec![10.8, -0.9], vec![37.88, -6.66, 0.36]];
-        let v = gain_vertices(&coeffs, &[9.0, 26.0], 3).unwrap();
+        let v = gain_vertices(Span::Saturated, &coeffs, &[9.0, 26.0], 3).unwrap();
         assert_eq!(v.len(), 3 * 3 + 1);
         assert_eq!(v[v.len() - 1].approx, vec![9.0, 26.0]);
         // the last control point of the last piece is g(1)
