@@ -80,6 +80,17 @@ fn embedded(report: DesignReport, path: String, shown: String) -> Embedded {
         u_max: c.u_max,
         dt_range: report.dt_range,
         du_max: c.du_max,
+        profile_o: variant(o.profile),
+        profile_c: variant(c.profile),
+    }
+}
+
+/// The `ftofc_runtime::Profile` variant of a document profile.
+fn variant(p: ftofc_design_core::Profile) -> &'static str {
+    match p {
+        ftofc_design_core::Profile::Saturated => "Saturated",
+        ftofc_design_core::Profile::Unbounded => "Unbounded",
+        ftofc_design_core::Profile::Fixed => "Fixed",
     }
 }
 
@@ -195,6 +206,8 @@ mod tests {
             u_max: None,
             dt_range: None,
             du_max: None,
+            profile_o: "Saturated",
+            profile_c: "Saturated",
         }
     }
 

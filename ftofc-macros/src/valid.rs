@@ -46,6 +46,42 @@ pub struct Embedded {
     pub dt_range: Option<[f64; 2]>,
     /// Slew limit (units per second), if declared.
     pub du_max: Option<f64>,
+    /// The observer's gain profile, as the `ftofc_runtime::Profile` variant name.
+    pub profile_o: &'static str,
+    /// The controller's gain profile, as the variant name.
+    pub profile_c: &'static str,
+}
+
+impl Embedded {
+    /// The time the observer's `mu_1` recursion ends (as `Design::observer_schedule_end`).
+    #[cfg_attr(not(feature = "spec"), allow(dead_code))]
+    pub fn schedule_end_o(&self) -> f64 {
+        schedule_end(self.profile_o, self.t_o)
+    }
+    /// The time the controller's `mu_c` recursion ends.
+    #[cfg_attr(not(feature = "spec"), allow(dead_code))]
+    pub fn schedule_end_c(&self) -> f64 {
+        schedule_end(self.profile_c, self.t_c)
+    }
+    /// `rho_c` after the schedule (as `Design::steady_rate_c`).
+    #[cfg_attr(not(feature = "spec"), allow(dead_code))]
+    pub fn steady_rate_c(&self) -> f64 {
+        if self.profile_c == "Unbounded" {
+            1.0 / self.t_c
+        } else {
+            0.0
+        }
+    }
+}
+
+/// `t ln 2^61` for an unbounded profile, else `t` (the runtime's `Profile::schedule_end`).
+#[cfg_attr(not(feature = "spec"), allow(dead_code))]
+fn schedule_end(profile: &str, t: f64) -> f64 {
+    if profile == "Unbounded" {
+        t * (61.0 * std::f64::consts::LN_2)
+    } else {
+        t
+    }
 }
 
 /// Everything `expand` needs, already checked.

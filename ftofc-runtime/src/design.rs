@@ -1,6 +1,6 @@
 //! The gains a generated controller runs on, validated once so that `step` never has to check.
 
-use crate::DesignError;
+use crate::{DesignError, Profile};
 
 /// Largest supported relative degree `p`.
 pub const MAX_P: usize = 8;
@@ -69,6 +69,10 @@ pub struct DesignParts<'a> {
     pub du_max: Option<f64>,
     /// Whether the design tool found every check passed.
     pub valid: bool,
+    /// Gain profile of the observer (`observer.profile`).
+    pub observer_profile: Profile,
+    /// Gain profile of the controller (`controller.profile`).
+    pub controller_profile: Profile,
 }
 
 impl DesignParts<'static> {
@@ -95,6 +99,8 @@ impl DesignParts<'static> {
         dt_range: None,
         du_max: None,
         valid: true,
+        observer_profile: Profile::Saturated,
+        controller_profile: Profile::Saturated,
     };
 }
 
@@ -125,6 +131,9 @@ pub struct Design {
     dt_range: [f64; 2],
     du_max: Option<f64>,
     valid: bool,
+    profile_o: Profile,
+    profile_c: Profile,
+    l_steady: [f64; MAX_N],
     em1_o: f64,
     em1_c: f64,
     n_o: u64,
@@ -263,6 +272,15 @@ const fn steps(t: f64, dt: f64) -> u64 {
     k
 }
 
+/// Samples of the `mu` schedule for `profile` (none when fixed).
+const fn schedule_steps(profile: Profile, t: f64, dt: f64) -> u64 {
+    if profile.scheduled() {
+        steps(profile.schedule_end(t), dt)
+    } else {
+        0
+    }
+}
+
 impl Design {
     /// Validates `parts` and refuses a design whose `valid` is `false`.
     ///
@@ -389,11 +407,16 @@ impl Design {
         let dt_range = tri!(crate::limits::dt_range(&parts));
         tri!(crate::limits::du_max(parts.du_max));
         let mut l = [0.0; MAX_N];
+        let mut l_steady = [0.0; MAX_N];
         let mut poly = [[0.0; MAX_COEFFS]; MAX_N];
         let mut a = [0.0; MAX_P - 1];
         let mut i = 0;
         while i < n {
             l[i] = parts.l[i];
+            l_steady[i] = match parts.observer_profile {
+                Profile::Unbounded => parts.gain_polynomials[i][0],
+                Profile::Saturated | Profile::Fixed => parts.l[i],
+            };
             let mut j = 0;
             while j < i + 2 {
                 poly[i][j] = parts.gain_polynomials[i][j];
@@ -424,10 +447,13 @@ impl Design {
             dt_range,
             du_max: parts.du_max,
             valid: parts.valid,
+            profile_o: parts.observer_profile,
+            profile_c: parts.controller_profile,
+            l_steady,
             em1_o: expm1(parts.dt / parts.t_o),
             em1_c: expm1(parts.dt / parts.t_c),
-            n_o: steps(parts.t_o, parts.dt),
-            n_c: steps(parts.t_c, parts.dt),
+            n_o: schedule_steps(parts.observer_profile, parts.t_o, parts.dt),
+            n_c: schedule_steps(parts.controller_profile, parts.t_c, parts.dt),
         })
     }
 
@@ -526,6 +552,33 @@ impl Design {
     /// Number of samples with `k * dt < T_c` (controller `rho_c > 0`).
     pub const fn controller_steps(&self) -> u64 {
         self.n_c
+    }
+    /// Gain profile of the observer.
+    pub const fn observer_profile(&self) -> Profile {
+        self.profile_o
+    }
+    /// Gain profile of the controller.
+    pub const fn controller_profile(&self) -> Profile {
+        self.profile_c
+    }
+    /// The time the observer's `mu_1` recursion ends ([`Profile`]): `T_o`, or `T_o ln 2^61`
+    /// when unbounded.
+    pub const fn observer_schedule_end(&self) -> f64 {
+        self.profile_o.schedule_end(self.t_o)
+    }
+    /// The time the controller's `mu_c` recursion ends: `T_c`, or `T_c ln 2^61` when
+    /// unbounded.
+    pub const fn controller_schedule_end(&self) -> f64 {
+        self.profile_c.schedule_end(self.t_c)
+    }
+    /// The observer gains after the schedule: `L`, or `g(0)` (each polynomial's constant
+    /// coefficient) when unbounded.
+    pub fn steady_gains(&self) -> &[f64] {
+        self.l_steady.get(..self.p + 1).unwrap_or(&[])
+    }
+    /// `rho_c` after the schedule: 0, or `1/T_c` when unbounded.
+    pub const fn steady_rate_c(&self) -> f64 {
+        self.profile_c.steady_rate(self.t_c)
     }
 }
 

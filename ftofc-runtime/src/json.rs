@@ -67,6 +67,15 @@ fn field_error(path: &Path, error: &serde_json::Error) -> DesignError {
 
 /// Parses the text (syntax errors), then reads the typed document from the value (field
 /// errors); the value is kept for the digest, which covers every key, known or not.
+/// The runtime's copy of a document profile (exhaustive: a new variant fails to compile here).
+fn profile(p: ftofc_document::Profile) -> crate::Profile {
+    match p {
+        ftofc_document::Profile::Saturated => crate::Profile::Saturated,
+        ftofc_document::Profile::Unbounded => crate::Profile::Unbounded,
+        ftofc_document::Profile::Fixed => crate::Profile::Fixed,
+    }
+}
+
 fn read(json: &str) -> Result<(DesignReport, Value), DesignError> {
     let value: Value = serde_json::from_str(json).map_err(|e| DesignError::Syntax {
         line: e.line(),
@@ -185,6 +194,8 @@ impl Design {
             dt_range: doc.dt_range,
             du_max: c.du_max,
             valid: doc.valid,
+            observer_profile: profile(o.profile),
+            controller_profile: profile(c.profile),
         };
         check_digest(&doc, &value)?;
         if allow_invalid {

@@ -9,6 +9,7 @@ mod error;
 #[cfg(feature = "std")]
 mod json;
 mod limits;
+mod profile;
 mod step_error;
 
 #[doc(hidden)]
@@ -17,6 +18,7 @@ pub mod __private;
 
 pub use design::{Design, DesignParts, MAX_COEFFS, MAX_N, MAX_P};
 pub use error::DesignError;
+pub use profile::Profile;
 pub use step_error::StepError;
 
 /// Generates the observer/controller for relative degree `p` on a unit struct.

@@ -108,5 +108,6 @@ pub fn convert<F: Float, const K: usize>(
 
 pub use crate::design::{Design, DesignParts};
 pub use crate::DesignError as Error;
+pub use crate::Profile;
 pub use crate::StepError;
 pub use ::core;

@@ -52,6 +52,8 @@ fn design(p: usize, dt_range: Option<[f64; 2]>, du_max: Option<f64>) -> Design {
         dt_range,
         du_max,
         valid: true,
+        observer_profile: base.observer_profile(),
+        controller_profile: base.controller_profile(),
     })
     .expect("limits valid")
 }

@@ -67,7 +67,7 @@ pub use design::{
 pub use error::{Error, Result};
 pub use gains::dense_gains;
 pub use sampled_controller::sliding_band_bound;
-pub use spec::{load_spec, parse_spec, Spec};
+pub use spec::{load_spec, parse_spec, Profile, Spec};
 
 /// The embedded example spec (`specs/example1.toml`), designed when the CLI runs without
 /// arguments.

@@ -102,7 +102,7 @@ pub(super) fn from_design(cx: &Ctx) -> TokenStream {
             #(#guards)*
             ::core::result::Result::Ok(Self {
                 __xh: [0.0; #n],
-                __l: #private::convert::<#f, #n>(design.l(), #l_field, ::core::option::Option::None)?,
+                __l: #private::convert::<#f, #n>(design.steady_gains(), #l_field, ::core::option::Option::None)?,
                 #(#poly_fields: #private::convert::<#f, #poly_lens>(
                     design.gain_polynomial(#poly_idx),
                     #polys_field,
@@ -153,7 +153,7 @@ pub(super) fn inert(cx: &Ctx) -> TokenStream {
                 __a: [0.0; #pv - 1],
                 __dt: 0.0, __k2: 0.0, __theta: 0.0, __inv_phi: 0.0, __b0: 1.0,
                 __inv_b0: 1.0, __u_min: 0.0, __u_max: 0.0, __inv_tc: 0.0,
-                __em1_o: 0.0, __em1_c: 0.0, __inv_to: 0.0, __t_o: 0.0, __t_c: 0.0,
+                __em1_o: 0.0, __em1_c: 0.0, __inv_to: 0.0, __t_o: 0.0, __t_c: 0.0, __rho_sat: 0.0,
                 __dt_min: 0.0, __dt_max: 0.0, __du_max: 0.0, __t_off: 0.0, __slew: false,
                 __q_o: 0.5, __comp_o: 0.0, __q_c: 0.5,
                 __comp_c: 0.0, __k: 0, __n_o: 0, __n_c: 0, __n_o0: 0, __n_c0: 0, __u_last: 0.0,

@@ -52,6 +52,10 @@ pub(super) fn embedded_design(e: &Embedded, p: usize) -> TokenStream {
         }
         None => quote!(::core::option::Option::None),
     };
+    let (profile_o, profile_c) = (
+        quote::format_ident!("{}", e.profile_o),
+        quote::format_ident!("{}", e.profile_c),
+    );
     let track = &e.path;
     let doc = format!(
         "The design of `{}`, verified at compile time by the design library.",
@@ -69,6 +73,8 @@ pub(super) fn embedded_design(e: &Embedded, p: usize) -> TokenStream {
                     t_c: #t_c, w_c: #w_c, a: #a, k2: #k2, theta: #theta, phi: #phi, b0: #b0,
                     u_min: #u_min, u_max: #u_max, dt_range: #dt_range, du_max: #du_max,
                     valid: true,
+                    observer_profile: ::ftofc_runtime::__private::Profile::#profile_o,
+                    controller_profile: ::ftofc_runtime::__private::Profile::#profile_c,
                 },
             ) {
                 ::core::result::Result::Ok(d) => d,

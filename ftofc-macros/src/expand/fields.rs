@@ -39,6 +39,7 @@ pub(super) fn struct_def(cx: &Ctx, item: &syn::ItemStruct) -> TokenStream {
         __inv_to: #f,
         __t_o: #f,
         __t_c: #f,
+        __rho_sat: #f,
         __dt_min: #f,
         __dt_max: #f,
         __du_max: #f,

@@ -120,7 +120,7 @@ fn one_law(cx: &Ctx, coords: Coords) -> TokenStream {
             let rho = if self.__k < self.__n_c {
                 self.__inv_tc * (1.0 - 0.5 / (self.__q_c + 0.5))
             } else {
-                0.0
+                self.__rho_sat
             };
             #destructure_a
             let s = #sigma;
