@@ -415,6 +415,13 @@ fn theta_bound_check(x: &Analysis<'_>, c: &CertificatesReport) -> Check {
         _ => None,
     };
     let (ok, detail) = match sigma_s(x.spec) {
+        _ if x.spec.observer.profile == crate::spec::Profile::Unbounded => (
+            true,
+            format!(
+                "not applicable (information): observer profile unbounded, the gains never settle at L and the bound is a statement about the constant-gain error after T_o (docs/MATH.md section 14); {}",
+                theta.detail
+            ),
+        ),
         Some(_) => (
             theta.verified && theta.passes == Some(true),
             theta.detail.clone(),

@@ -47,7 +47,7 @@ fn run_ctl<C: OutputFeedback>(
     })
 }
 
-fn scenario(spec: &Spec, x0: Option<[f64; 2]>, noise: bool) -> Result<Scenario, Error> {
+pub(super) fn scenario(spec: &Spec, x0: Option<[f64; 2]>, noise: bool) -> Result<Scenario, Error> {
     let mut spec = spec.clone();
     if let Some(pl) = spec.plant.as_mut() {
         if let Some(x) = x0 {

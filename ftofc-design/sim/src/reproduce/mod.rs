@@ -11,6 +11,7 @@
 //! `experiments`.
 
 mod experiments;
+mod fig12;
 mod output;
 mod plot;
 mod tables;
@@ -30,6 +31,14 @@ const EX1: (&str, &str) = (
 const EX1_PRINTED: (&str, &str) = (
     "specs/paper/example1-printed.toml",
     include_str!("../../../../specs/paper/example1-printed.toml"),
+);
+const EX1_UNBOUNDED: (&str, &str) = (
+    "specs/paper/example1-unbounded.toml",
+    include_str!("../../../../specs/paper/example1-unbounded.toml"),
+);
+const EX1_FIXED: (&str, &str) = (
+    "specs/paper/example1-fixed.toml",
+    include_str!("../../../../specs/paper/example1-fixed.toml"),
 );
 const EX2: (&str, &str) = (
     "specs/example2.toml",
@@ -57,6 +66,11 @@ pub fn reproduce() -> Result<Vec<OutputFile>, Error> {
     experiments::noise(&mut r, &ex1)?;
     experiments::example2(&mut r, &load(EX2)?)?;
     experiments::example3(&mut r, &load(EX3)?)?;
+    let (sat, unb, fix) = (load(EX1)?, load(EX1_UNBOUNDED)?, load(EX1_FIXED)?);
+    fig12::profiles(
+        &mut r,
+        [("saturated", &sat), ("unbounded", &unb), ("fixed", &fix)],
+    )?;
     let md = fill(TEMPLATE, &r.values)?;
     r.files.push(("report.md", md.into_bytes()));
     Ok(r.files)

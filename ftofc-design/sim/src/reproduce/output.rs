@@ -6,7 +6,7 @@ use ftofc_design_core::Error;
 use std::fmt::Display;
 
 /// The files `reproduce` writes into its output folder, in the order it writes them.
-pub const OUTPUTS: [&str; 12] = [
+pub const OUTPUTS: [&str; 14] = [
     "fig01-ex1-open-loop-observer.svg",
     "fig02-ex1-states.svg",
     "fig03-ex1-control.svg",
@@ -18,6 +18,8 @@ pub const OUTPUTS: [&str; 12] = [
     "fig09-ex2-torque.svg",
     "fig10-ex3-states.svg",
     "fig11-ex3-zero-dynamics.svg",
+    "fig12-ex1-profiles-states.svg",
+    "fig13-ex1-profiles-control.svg",
     "report.md",
 ];
 
