@@ -5,7 +5,7 @@
 //! added to one of the two lists.
 
 use crate::certificate::{
-    controller_certificate, observer_certificate, sampled_certificate, theta_bound, CertOptions,
+    controller_certificate, observer_certificate, sampled_certificate_on, theta_bound, CertOptions,
 };
 use crate::checks::{bound_check, Bound, BoundCheck, Check, Decision};
 use crate::discretize::{check_euler_range, sampled_periods, Discretization};
@@ -15,8 +15,8 @@ use crate::gains::{dense_gains, derive, gains_from_polynomials, GainDerivation};
 use crate::hint::{euler_hint, hurwitz_hint, theta_hint, CertTarget, Observer, Target};
 use crate::place::{observer_gains, surface_gains, PlacedGains};
 use crate::profile::{
-    beta_exact, beta_printed, beta_printed_q, observer_exponent, rho_max_exact, rho_max_printed,
-    rho_max_printed_q,
+    beta_printed, beta_printed_q, certified_schedule, observer_exponent, rho_max_printed,
+    rho_max_printed_q, Rates,
 };
 use crate::rational::q_int;
 use crate::routh::routh_hurwitz;
@@ -145,7 +145,8 @@ fn analyse(spec: &Spec) -> Result<Analysis<'_>> {
     let a_o = companion_matrix(&l.values, CompanionForm::FirstColumn);
     let ev_o = eigenvalues(a_o.as_ref()).map_err(|e| numeric(spec, format!("A_o Hurwitz: {e}")))?;
     let mult_o = l.char_poly.max_root_multiplicity();
-    let beta_x = Bound::EFactor(q_int(k as i64) / &spec.observer.t.exact);
+    let (obs, ctl) = (Rates(spec.observer.profile), Rates(spec.controller.profile));
+    let beta_x = obs.bound(q_int(k as i64) / &spec.observer.t.exact);
     let remark4 = bound_check(&l.char_poly, &beta_x, &ev_o, mult_o);
     let beta_p = Bound::Rational(beta_printed_q(k, &spec.observer.t.exact));
     let remark4_printed = bound_check(&l.char_poly, &beta_p, &ev_o, mult_o);
@@ -153,7 +154,7 @@ fn analyse(spec: &Spec) -> Result<Analysis<'_>> {
     let ev_c = eigenvalues(c_a.as_ref()).map_err(|e| numeric(spec, format!("A_t Hurwitz: {e}")))?;
     let mult_c = a.char_poly.max_root_multiplicity();
     let corollary1 = (p > 1).then(|| {
-        let rho_x = Bound::EFactor(q_int(1) / &spec.controller.t.exact);
+        let rho_x = ctl.bound(q_int(1) / &spec.controller.t.exact);
         let rho_p = Bound::Rational(rho_max_printed_q(&spec.controller.t.exact));
         (
             bound_check(&a.char_poly, &rho_x, &ev_c, mult_c),
@@ -174,11 +175,11 @@ fn analyse(spec: &Spec) -> Result<Analysis<'_>> {
         mult_o,
         ev_c,
         mult_c,
-        beta_exact: beta_exact(k, t_o),
+        beta_exact: obs.sup(k, t_o),
         beta_printed: beta_printed(k, t_o),
         remark4,
         remark4_printed,
-        rho_exact: rho_max_exact(t_c),
+        rho_exact: ctl.sup(1, t_c),
         rho_printed: rho_max_printed(t_c),
         corollary1,
         derivation,
@@ -258,9 +259,10 @@ fn remark4(x: &Analysis<'_>) -> Option<Check> {
         "Remark 4",
         r.passed(),
         r.annotate(format!(
-            "max Re eig(A_o) = {:.4} {} left of -{bx:.4} (exact beta_o = k e/((1+e) T_o), k = {k}); printed bound -{bp:.4} (k/(2 T_o)) {}",
+            "max Re eig(A_o) = {:.4} {} left of -{bx:.4} (exact beta_o = {}, k = {k}); printed bound -{bp:.4} (k/(2 T_o)) {}",
             r.max_real,
             if r.passed() { "is" } else { "is not" },
+            Rates(x.spec.observer.profile).sup_text("k", "T_o"),
             verdict(&x.remark4_printed)
         )),
     ).with_hint(failed_hint(r, || Target {
@@ -323,9 +325,10 @@ fn corollary1(x: &Analysis<'_>) -> Option<Check> {
         "Corollary 1",
         cor.passed(),
         cor.annotate(format!(
-            "max Re eig(C_a) = {:.4} {} left of -{rx:.4} (exact rho_max = e/((1+e) T_c)); printed bound -{rp:.4} (1/(2 T_c)) {}",
+            "max Re eig(C_a) = {:.4} {} left of -{rx:.4} (exact rho_max = {}); printed bound -{rp:.4} (1/(2 T_c)) {}",
             cor.max_real,
             if cor.passed() { "is" } else { "is not" },
+            Rates(x.spec.controller.profile).sup_text("1", "T_c"),
             verdict(cor_p)
         )),
     ).with_hint(failed_hint(cor, || Target {
@@ -430,12 +433,15 @@ fn certify(x: &Analysis<'_>, opts: &CertOptions) -> CertificatesReport {
         ),
         // At the longest period of `dt_range`: for a fixed `P` the inequality at a step `h`
         // implies it at every shorter one (docs/MATH.md sections 12, 13).
-        sampled: crate::roundoff::with_roundoff(
-            sampled_certificate(&x.coeffs, l, longest_period(x.spec), opts),
-            &x.coeffs,
-            l,
-            x.spec.dt.value,
-        ),
+        sampled: {
+            let (span, polys) = certified_schedule(x.spec.observer.profile, &x.coeffs, l);
+            crate::roundoff::with_roundoff(
+                sampled_certificate_on(span, &polys, l, longest_period(x.spec), opts),
+                &polys,
+                l,
+                x.spec.dt.value,
+            )
+        },
     }
 }
 
@@ -452,7 +458,12 @@ fn theorem1_certificate(x: &Analysis<'_>, c: &CertificatesReport) -> Check {
     let cc = &c.controller;
     let p = x.spec.p as i32;
     let certified = |a: &[f64], t: f64| {
-        controller_certificate(a, rho_max_exact(t), &CertOptions::default()).verified
+        controller_certificate(
+            a,
+            Rates(x.spec.controller.profile).sup(1, t),
+            &CertOptions::default(),
+        )
+        .verified
     };
     let hint = (!cc.verified).then(|| {
         CertTarget {
@@ -480,7 +491,12 @@ fn remark4_certificate(x: &Analysis<'_>, c: &CertificatesReport) -> Check {
     let oc = &c.observer;
     let k = x.k;
     let certified = |l: &[f64], t: f64| {
-        observer_certificate(l, beta_exact(k, t), &CertOptions::default()).verified
+        observer_certificate(
+            l,
+            Rates(x.spec.observer.profile).sup(k, t),
+            &CertOptions::default(),
+        )
+        .verified
     };
     let hint = (!oc.verified).then(|| {
         CertTarget {
@@ -506,6 +522,13 @@ fn theta_bound_check(x: &Analysis<'_>, c: &CertificatesReport) -> Check {
         _ => None,
     };
     let (ok, detail) = match sigma_s(x.spec) {
+        _ if x.spec.observer.profile == crate::spec::Profile::Unbounded => (
+            true,
+            format!(
+                "not applicable (information): observer profile unbounded, the gains never settle at L and the bound is a statement about the constant-gain error after T_o (docs/MATH.md section 14); {}",
+                theta.detail
+            ),
+        ),
         Some(_) => (
             theta.verified && theta.passes == Some(true),
             theta.detail.clone(),
@@ -599,6 +622,7 @@ fn report(
             remark4_exact: x.remark4.passed(),
             gain_polynomials: x.coeffs,
             sigma_s: spec.observer.sigma_s.as_ref().map(|s| s.value),
+            profile: spec.observer.profile,
         },
         controller: ControllerReport {
             t: c.t.value,
@@ -616,6 +640,7 @@ fn report(
             rho_max_exact: x.rho_exact,
             corollary1_printed,
             corollary1,
+            profile: c.profile,
         },
         discretization: DiscretizationReport {
             method: "euler".to_string(),
