@@ -222,8 +222,8 @@ fn a_o_hurwitz(x: &Analysis<'_>) -> Option<Check> {
     let hint = not_hurwitz(&hurwitz, &x.spec.observer.gains).then(|| {
         hurwitz_hint(
             "observer",
-            x.l.values[x.k - 1],
-            x.k,
+            x.l.values[x.l.values.len() - 1],
+            x.l.values.len(),
             x.beta_exact,
             "Remark 4",
         )
