@@ -87,3 +87,51 @@ fn table(cx: &Ctx, t: &toml::map::Map<String, toml::Value>) -> Result<(f64, f64)
     }
     Ok((lo, hi))
 }
+
+#[cfg(test)]
+mod tests {
+    const BASE: &str =
+        "name = \"j\"\np = 2\ndt = 1e-3\nDTR\n[observer]\nT = 1.0\nbandwidth = 3.0\n\
+        [controller]\nT = 1.0\na = [1.0]\nk2 = 1.0\ntheta = 0.5\n[plant]\nmodel = \"chain\"\n\
+        x0 = [1.0, 0.0]\nt_final = 0.1\n[sweep]\n";
+
+    fn jitter(dt_range: &str, line: &str) -> Result<Option<(f64, f64)>, String> {
+        let text = format!("{}{line}\n", BASE.replace("DTR", dt_range));
+        crate::parse_spec(&text, "j.toml")
+            .map(|s| s.sweep.unwrap().dt_jitter)
+            .map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn relative_and_table_forms_give_the_period_range() {
+        let r = "dt_range = [5e-4, 2e-3]";
+        let (lo, hi) = jitter(r, "dt_jitter = 0.25").unwrap().unwrap();
+        assert!((lo - 0.75e-3).abs() < 1e-18 && (hi - 1.25e-3).abs() < 1e-18);
+        assert_eq!(
+            jitter(
+                r,
+                "dt_jitter = { kind = \"uniform\", range = [6e-4, 2e-3] }"
+            ),
+            Ok(Some((6e-4, 2e-3)))
+        );
+        // Zero jitter is none, with or without dt_range.
+        assert_eq!(jitter("", "dt_jitter = 0"), Ok(None));
+        assert_eq!(jitter(r, "dt_jitter = 0.0"), Ok(None));
+        // Without dt_range only dt itself is a valid period.
+        let e = jitter("", "dt_jitter = 0.1").unwrap_err();
+        assert!(
+            e.contains("sweep.dt_jitter") && e.contains("not declared"),
+            "{e}"
+        );
+        let e = jitter(r, "dt_jitter = 0.6").unwrap_err();
+        assert!(e.contains("must lie in dt_range"), "{e}");
+        let e = jitter(r, "dt_jitter = { kind = \"normal\", range = [6e-4, 2e-3] }").unwrap_err();
+        assert!(e.contains("kind = \"uniform\""), "{e}");
+        let e = jitter(
+            r,
+            "dt_jitter = { kind = \"uniform\", range = [2e-3, 6e-4] }",
+        )
+        .unwrap_err();
+        assert!(e.contains("h_lo <= h_hi"), "{e}");
+    }
+}
