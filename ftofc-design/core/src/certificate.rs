@@ -21,6 +21,7 @@ mod observer;
 mod sampled;
 mod sampled_exact;
 mod sampled_hull;
+mod sampled_sdp;
 pub(crate) mod sdp;
 mod search;
 mod types;

@@ -236,9 +236,60 @@ impl DyadicMat {
     /// assert!(!b.is_positive_definite());
     /// ```
     pub fn is_positive_definite(&self) -> bool {
-        if !self.is_symmetric() {
+        // the fast path pays from order 5 on (measured: slower than Bareiss at order 3)
+        self.is_symmetric() && ((self.n > 4 && self.congruence_proves_pd()) || self.bareiss_pd())
+    }
+
+    /// The matrix divided by a positive power of two so that its largest entry is of order 1,
+    /// as `f64`s (a guess for choosing a congruence, never a decision).
+    fn normalized_f64(&self) -> Mat<f64> {
+        use num_traits::ToPrimitive;
+        let n = self.n;
+        let bits = self.m.iter().map(|x| x.bits()).max().unwrap_or(0) as i64;
+        Mat::from_fn(n, n, |i, j| {
+            let x = &self.m[i * n + j];
+            let shift = (x.bits() as i64 - 60).max(0);
+            let top = (x >> (shift as usize)).to_f64().unwrap_or(0.0);
+            top * 2f64.powi((shift - bits).max(-1100) as i32)
+        })
+    }
+
+    /// A sufficient exact test (the fast path of [`Self::is_positive_definite`]): with `C` the
+    /// floating-point Cholesky factor of a scaled copy and `T` the `f64` matrix `C^{-1}`
+    /// (lower triangular with a nonzero diagonal, so invertible), `N = T M T^T` is formed
+    /// exactly; a positive diagonal with strict diagonal dominance proves `N`, hence the
+    /// congruent `M`, positive definite (Gershgorin). `false` means "not proven" only.
+    fn congruence_proves_pd(&self) -> bool {
+        let n = self.n;
+        let Some(c) = super::dense::cholesky(&self.normalized_f64()) else {
+            return false;
+        };
+        let t = super::dense::lower_inverse(&c);
+        if (0..n).any(|i| t[(i, i)] == 0.0) {
             return false;
         }
+        let Some(td) = DyadicMat::from_f64(&t) else {
+            return false;
+        };
+        // the common factor 2^e of M is positive: drop it
+        let m = DyadicMat {
+            n,
+            m: self.m.clone(),
+            e: 0,
+        };
+        let nm = td.mul(&m).mul(&td.transpose());
+        (0..n).all(|i| {
+            let d = &nm.m[i * n + i];
+            let off: BigInt = (0..n)
+                .filter(|&j| j != i)
+                .map(|j| nm.m[i * n + j].abs())
+                .sum();
+            d.is_positive() && *d > off
+        })
+    }
+
+    /// Sylvester's criterion by Bareiss fraction-free elimination (the matrix symmetric).
+    fn bareiss_pd(&self) -> bool {
         let n = self.n;
         // Drop the common power of two of the mantissas (a positive factor).
         let tz = self
@@ -331,6 +382,33 @@ mod tests {
         let s = DyadicMat::from_f64(&from_row_major(&[1.0, 0.5, 0.5, 0.25 + 2f64.powi(-54)], 2))
             .unwrap();
         assert!(s.is_positive_definite());
+    }
+
+    /// The congruence fast path proves well-conditioned positive definite matrices (also huge
+    /// mantissas and graded scales) and never a matrix that is not positive definite; where
+    /// it does not prove, Bareiss decides (both agree with the rational decision, test above).
+    #[test]
+    fn congruence_fast_path_is_sound() {
+        let pd = [4.0, 1.0, 0.5, 1.0, 3.0, 0.25, 0.5, 0.25, 2.0];
+        let d = DyadicMat::from_f64(&from_row_major(&pd, 3)).unwrap();
+        assert!(d.congruence_proves_pd() && d.bareiss_pd());
+        // graded: D A D with D = diag(2^40, 1, 2^-40), entries times a 300-bit integer
+        let g: Vec<f64> = (0..9)
+            .map(|k| pd[k] * 2f64.powi(40 * (2 - (k / 3) as i32 - (k % 3) as i32)))
+            .collect();
+        let mut big = DyadicMat::from_f64(&from_row_major(&g, 3)).unwrap();
+        let f = (BigInt::one() << 300usize) + BigInt::from(12345);
+        big.m.iter_mut().for_each(|x| *x *= &f);
+        assert!(big.congruence_proves_pd() && big.bareiss_pd());
+        // singular and indefinite: never proven
+        let s = DyadicMat::from_f64(&from_row_major(&[1.0, 0.5, 0.5, 0.25], 2)).unwrap();
+        assert!(!s.congruence_proves_pd() && !s.is_positive_definite());
+        let ind = DyadicMat::from_f64(&from_row_major(&[1.0, 2.0, 2.0, 1.0], 2)).unwrap();
+        assert!(!ind.congruence_proves_pd() && !ind.is_positive_definite());
+        // barely indefinite (one ulp below singular): never proven
+        let e = DyadicMat::from_f64(&from_row_major(&[1.0, 0.5, 0.5, 0.25 - 2f64.powi(-55)], 2))
+            .unwrap();
+        assert!(!e.congruence_proves_pd() && !e.is_positive_definite());
     }
 
     #[test]

@@ -10,17 +10,22 @@
 //! (`A_o`'s solution and the trace-normalized average of the vertices' solutions, no SDP); when
 //! none verifies, Clarabel maximizes the margin `t` of
 //! `-(F_v^T P + P F_v) - dt F_v^T P F_v >= t I` over `I <= P <= kappa I` (balanced coordinates,
-//! whitened by the Lyapunov solution of `A_o`). The best `P` is rounded to a dyadic grid and
+//! whitened by the Lyapunov solution of `A_o`), by constraint generation on a few vertices
+//! with a loose tolerance ([`super::sampled_sdp`]), then, if that answer does not verify, in
+//! one solve on every vertex. The best `P` is rounded to a dyadic grid and
 //! re-verified exactly ([`super::sampled_exact`]) for `r` just above `sqrt(1 - 2 dt beta(P))`.
 //! `dt_max`: for each candidate `P`, the largest step it still certifies (a generalized
 //! eigenvalue per vertex), shrunk by 5 % and exactly verified there.
 
 use super::balance;
-use super::dense::{cholesky, identity, lower_inverse, matmul, min_eig, transpose, Mat};
+use super::dense::{cholesky, lower_inverse, matmul, min_eig, transpose, Mat};
 use super::observer::observer_companion;
-use super::sampled_exact::{contracts_on, r_upper, scale_above_identity, scaled_vertices};
+use super::sampled_exact::{
+    contracts_on, r_upper, scale_above_identity, scaled_vertices, ScaledVertex,
+};
 use super::sampled_hull::{gain_vertices, Vertex};
-use super::sdp::{self, Block, LmiProblem};
+use super::sampled_sdp::{max_margin, vertex_term, LOOSE_TOL};
+use super::sdp;
 use super::search::lyap_shifted;
 use super::types::{CertOptions, SampledCertificate, SolverOutcome};
 use super::verify::round_grid;
@@ -68,59 +73,26 @@ impl Frame {
     }
 }
 
-/// `-(F^T E + E F + 2 beta E) - dt F^T E F`.
-fn vertex_term(f: &Mat<f64>, e: &Mat<f64>, beta: f64, dt: f64) -> Mat<f64> {
-    let ft = transpose(f);
-    let fte = matmul(&ft, e);
-    let ef = matmul(e, f);
-    let ftef = matmul(&fte, f);
-    Mat::from_fn(f.nrows(), f.ncols(), |i, j| {
-        -(fte[(i, j)] + ef[(i, j)] + 2.0 * beta * e[(i, j)]) - dt * ftef[(i, j)]
-    })
-}
-
-/// Clarabel: maximize `t` with `I <= P_w <= kappa I` and every vertex block `>= t I`; the
-/// answer as `P_b` (balanced coordinates).
+/// Clarabel: maximize `t` with `I <= P_w <= kappa I` and every vertex block `>= t I`
+/// (constraint generation, [`super::sampled_sdp`]); the answer as `P_b` (balanced coordinates).
 fn sdp_at(
     frame: &Frame,
     dt: f64,
     beta: f64,
     opts: &CertOptions,
+    how: (Option<f64>, bool),
 ) -> (Option<Mat<f64>>, SolverOutcome) {
-    let n = frame.fw.first().map_or(0, |f| f.nrows());
-    let ns = sdp::sym_count(n);
-    let (basis, mut blocks) = sdp::bounded_p_blocks(n, opts.p_bound);
-    for f in &frame.fw {
-        let mut terms: Vec<(usize, Mat<f64>)> = basis
-            .iter()
-            .map(|(v, e)| (*v, vertex_term(f, e, beta, dt)))
-            .collect();
-        terms.push((ns, identity(n, -1.0)));
-        blocks.push(Block {
-            dim: n,
-            f0: Mat::zeros(n, n),
-            terms,
-        });
-    }
-    let mut c = vec![0.0; ns + 1];
-    c[ns] = -1.0;
-    let r = sdp::solve(&LmiProblem {
-        nvar: ns + 1,
-        c,
-        blocks,
-        scalars: vec![(-opts.margin_min, vec![(ns, 1.0)])],
-    });
-    let outcome = r.outcome();
-    let pb = r.answer().map(|x| frame.balanced(&sdp::sym_value(x, n)));
-    (pb, outcome)
+    let (pw, outcome) = max_margin(&frame.fw, dt, beta, opts, how);
+    (pw.map(|pw| frame.balanced(&pw)), outcome)
 }
 
-/// The decay rate `beta(P) = min_v lambda_min(P^{-1/2} M_v P^{-1/2}) / 2` of a balanced `P_b`
-/// at `dt` (`M_v` the vertex block at `beta = 0`): `r^2 = 1 - 2 dt beta` is the smallest
-/// contraction factor `P` certifies (floating point; the exact check decides).
-fn decay_of(frame: &Frame, pb: &Mat<f64>, dt: f64) -> f64 {
+/// Half the smallest eigenvalue of `P^{-1/2} M_v P^{-1/2}` at every vertex, for a balanced
+/// `P_b` at `dt` (`M_v` the vertex block at `beta = 0`); their minimum is the decay rate
+/// `beta(P)`, and `r^2 = 1 - 2 dt beta` is the smallest contraction factor `P` certifies
+/// (floating point; the exact check decides). Empty when `P_b` is not positive definite.
+fn vertex_rates(frame: &Frame, pb: &Mat<f64>, dt: f64) -> Vec<f64> {
     let Some(c) = cholesky(pb) else {
-        return f64::NAN;
+        return Vec::new();
     };
     let ci = lower_inverse(&c);
     let cit = transpose(&ci);
@@ -128,7 +100,22 @@ fn decay_of(frame: &Frame, pb: &Mat<f64>, dt: f64) -> f64 {
         .fb
         .iter()
         .map(|f| 0.5 * min_eig(&matmul(&matmul(&ci, &vertex_term(f, pb, 0.0, dt)), &cit)))
-        .fold(f64::INFINITY, f64::min)
+        .collect()
+}
+
+/// `beta(P)` from [`vertex_rates`] (`NaN` when there are none).
+fn decay(rates: &[f64]) -> f64 {
+    if rates.is_empty() {
+        return f64::NAN;
+    }
+    rates.iter().copied().fold(f64::INFINITY, f64::min)
+}
+
+/// The vertex indices by rate, smallest (the likeliest to fail the exact check) first.
+fn worst_first(rates: &[f64]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..rates.len()).collect();
+    order.sort_by(|a, b| rates[*a].total_cmp(&rates[*b]));
+    order
 }
 
 /// The Lyapunov-equation candidates `P_b` (balanced): for `A_o` (the saturated gains) and the
@@ -199,24 +186,27 @@ struct Verified {
 }
 
 /// Rounds a balanced `P_b`, maps it back exactly, and tries to verify it exactly for `r`
-/// from a few rates just below `beta`.
+/// from a few rates just below `beta` ([`decay`] of its [`vertex_rates`] `rates`), on the
+/// vertices `scaled` at `dt`, worst first.
 fn finish_at(
     frame: &Frame,
     pb: &Mat<f64>,
-    beta: f64,
+    rates: &[f64],
     dt: f64,
-    vx: &[Vertex],
+    scaled: Option<&[ScaledVertex]>,
 ) -> Option<(Mat<f64>, f64)> {
+    let beta = decay(rates);
     if beta.is_nan() || beta <= 0.0 {
         return None;
     }
-    let scaled = scaled_vertices(vx, dt)?;
+    let scaled = scaled?;
+    let order = worst_first(rates);
     for bits in [26, 40, 53] {
         // the matrix verified is exactly the one reported (no exactness of the map needed)
         let q = balance::unmap(&round_grid(pb, bits), &frame.k);
         for f in [1.0 - 1e-6, 0.9, 0.5, 0.1] {
             let r = r_upper(dt, beta * f);
-            if r.is_finite() && r < 1.0 && contracts_on(&q, r, &scaled) {
+            if r.is_finite() && r < 1.0 && contracts_on(&q, r, order.iter().map(|&i| &scaled[i])) {
                 let p = scale_above_identity(&q, min_eig(&q))?;
                 return Some((p, r));
             }
@@ -226,48 +216,64 @@ fn finish_at(
 }
 
 /// Search and exact verification at one `dt` on one enclosure: the Lyapunov candidates
-/// first (best decay rate first), Clarabel (margin at `beta = 0`) when none verifies. Returns
-/// the certificate and the balanced `P_b` it came from.
+/// `lyap` first (best decay rate first), Clarabel (margin at `beta = 0`) when none verifies.
+/// Returns the certificate and the balanced `P_b` it came from.
 fn certify_at(
     frame: &Frame,
+    lyap: &[Mat<f64>],
     vx: &[Vertex],
     dt: f64,
     opts: &CertOptions,
 ) -> Result<(Verified, Mat<f64>), SolverOutcome> {
-    let mut cands: Vec<(f64, Mat<f64>)> = lyapunov_candidates(frame)
-        .into_iter()
-        .map(|pb| (decay_of(frame, &pb, dt), pb))
-        .filter(|(b, _)| *b > 0.0)
+    let scaled = scaled_vertices(vx, dt);
+    let mut cands: Vec<(Vec<f64>, &Mat<f64>)> = lyap
+        .iter()
+        .map(|pb| (vertex_rates(frame, pb, dt), pb))
+        .filter(|(r, _)| decay(r) > 0.0)
         .collect();
-    cands.sort_by(|x, y| y.0.total_cmp(&x.0));
-    for (beta, pb) in &cands {
-        if let Some((p, r)) = finish_at(frame, pb, *beta, dt, vx) {
+    cands.sort_by(|x, y| decay(&y.0).total_cmp(&decay(&x.0)));
+    for (rates, pb) in &cands {
+        if let Some((p, r)) = finish_at(frame, pb, rates, dt, scaled.as_deref()) {
             let solver = sdp::not_run(Some("Lyapunov-equation candidate verified"));
-            return Ok((Verified { p, r, solver }, pb.clone()));
+            return Ok((Verified { p, r, solver }, (*pb).clone()));
         }
     }
-    let (pb, solver) = sdp_at(frame, dt, 0.0, opts);
-    let Some(pb) = pb else {
-        return Err(solver);
-    };
-    match finish_at(frame, &pb, decay_of(frame, &pb, dt), dt, vx) {
-        Some((p, r)) => Ok((Verified { p, r, solver }, pb)),
-        None => Err(SolverOutcome {
-            status: format!("{} (its answer not verified)", solver.status),
-            iterations: solver.iterations,
-        }),
+    // constraint generation with a loose tolerance first; when its answer does not verify
+    // (or it finds none), one solve on every vertex with Clarabel's default tolerances
+    let mut failed = sdp::not_run(None);
+    for how in [(Some(LOOSE_TOL), true), (None, false)] {
+        let (pb, solver) = sdp_at(frame, dt, 0.0, opts, how);
+        let Some(pb) = pb else {
+            failed = solver;
+            continue;
+        };
+        let rates = vertex_rates(frame, &pb, dt);
+        match finish_at(frame, &pb, &rates, dt, scaled.as_deref()) {
+            Some((p, r)) => return Ok((Verified { p, r, solver }, pb)),
+            None => {
+                failed = SolverOutcome {
+                    status: format!("{} (its answer not verified)", solver.status),
+                    iterations: solver.iterations,
+                }
+            }
+        }
     }
+    Err(failed)
 }
 
 /// The largest step with a verified certificate among the candidates' [`dt_limit`]s (the
-/// verified `P_b` and the Lyapunov candidates), shrunk by 5 % and exactly verified there
+/// verified `P_b` and the Lyapunov candidates `lyap`), shrunk by 5 % and exactly verified there
 /// (stepping back to 80 % and 50 % when that fails); at least `dt` when `dt` is certified.
-fn dt_max(frame: &Frame, vx: &[Vertex], dt: f64, certified: Option<&Mat<f64>>) -> Option<f64> {
-    let mut cands = lyapunov_candidates(frame);
-    cands.extend(certified.cloned());
-    let mut best: Option<(f64, Mat<f64>)> = None;
-    for pb in cands {
-        let h = dt_limit(frame, &pb);
+fn dt_max(
+    frame: &Frame,
+    lyap: &[Mat<f64>],
+    vx: &[Vertex],
+    dt: f64,
+    certified: Option<&Mat<f64>>,
+) -> Option<f64> {
+    let mut best: Option<(f64, &Mat<f64>)> = None;
+    for pb in lyap.iter().chain(certified) {
+        let h = dt_limit(frame, pb);
         if h.is_finite() && h > 0.0 && best.as_ref().is_none_or(|b| h > b.0) {
             best = Some((h, pb));
         }
@@ -276,8 +282,12 @@ fn dt_max(frame: &Frame, vx: &[Vertex], dt: f64, certified: Option<&Mat<f64>>) -
     if let Some((h, pb)) = best {
         for f in [0.95, 0.8, 0.5] {
             let cand = h * f;
-            if cand > base && finish_at(frame, &pb, decay_of(frame, &pb, cand), cand, vx).is_some()
-            {
+            if cand <= base {
+                continue;
+            }
+            let rates = vertex_rates(frame, pb, cand);
+            let scaled = scaled_vertices(vx, cand);
+            if finish_at(frame, pb, &rates, cand, scaled.as_deref()).is_some() {
                 return Some(cand);
             }
         }
@@ -325,11 +335,12 @@ pub fn sampled_certificate(
             return out;
         };
         let frame = Frame::new(l, &vx);
+        let lyap = lyapunov_candidates(&frame);
         out.pieces = pieces;
         out.vertices = vx.len();
-        match certify_at(&frame, &vx, dt, opts) {
+        match certify_at(&frame, &lyap, &vx, dt, opts) {
             Ok((v, pb)) => {
-                out.dt_max = dt_max(&frame, &vx, dt, Some(&pb));
+                out.dt_max = dt_max(&frame, &lyap, &vx, dt, Some(&pb));
                 out.detail = format!(
                     "P >= I with A_d^T P A_d <= r^2 P, r = {:.10} (exact check), on {} vertices ({pieces} Bernstein pieces of [x_sat, 1], and L), dt = {dt:e}; dt_max >= {:e}",
                     v.r,
@@ -342,11 +353,11 @@ pub fn sampled_certificate(
                 out.solver = v.solver;
                 return out;
             }
-            Err(s) => last = Some((frame, vx, s)),
+            Err(s) => last = Some((frame, lyap, vx, s)),
         }
     }
-    if let Some((frame, vx, s)) = last {
-        out.dt_max = dt_max(&frame, &vx, dt, None);
+    if let Some((frame, lyap, vx, s)) = last {
+        out.dt_max = dt_max(&frame, &lyap, &vx, dt, None);
         out.solver = s;
         out.detail = format!(
             "no common P with A_d^T P A_d <= r^2 P, r < 1, on {} vertices ({} Bernstein pieces of [x_sat, 1], and L) at dt = {dt:e}: solver status {}",

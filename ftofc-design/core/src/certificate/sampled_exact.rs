@@ -76,7 +76,13 @@ pub(crate) fn above_identity(p: &Mat<f64>) -> bool {
 
 /// `r^2 P - A_v^T P A_v > 0` exactly at every vertex (`r`, `dt` and `P` as given, exact;
 /// `scaled` from [`scaled_vertices`] at that `dt`).
-pub(crate) fn contracts_on(p: &Mat<f64>, r: f64, scaled: &[ScaledVertex]) -> bool {
+/// The vertices are taken in the order given (put the likely failures first: the decision is
+/// the same in any order, a failure is found sooner).
+pub(crate) fn contracts_on<'a>(
+    p: &Mat<f64>,
+    r: f64,
+    scaled: impl IntoIterator<Item = &'a ScaledVertex>,
+) -> bool {
     let Some(pd) = DyadicMat::from_f64(p) else {
         return false;
     };
@@ -86,7 +92,7 @@ pub(crate) fn contracts_on(p: &Mat<f64>, r: f64, scaled: &[ScaledVertex]) -> boo
     let Some(rr) = pd.scale(r).and_then(|m| m.scale(r)) else {
         return false;
     };
-    scaled.iter().all(|v| {
+    scaled.into_iter().all(|v| {
         if v.h.n != pd.n {
             return false;
         }

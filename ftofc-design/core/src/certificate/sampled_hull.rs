@@ -10,9 +10,11 @@
 //! `[x_lo, 1]` (`x_lo` a dyadic rational below `x_sat`, so the enclosure covers a slightly longer
 //! curve), plus `L`.
 
+use super::dyadic::decode;
 use crate::gains::binom;
-use crate::rational::{q_int, to_f64, Q};
+use crate::rational::{to_f64, Q};
 use num_bigint::BigInt;
+use num_integer::Integer;
 use num_traits::{One, Zero};
 
 /// A dyadic rational `x_lo <= 2/(1+e)`: `2/(1+e)` rounded down to a multiple of `2^-20`
@@ -37,33 +39,71 @@ impl Vertex {
     }
 }
 
-/// Coefficients `c'_k` of `q(u) = p(a + h u)` for `p(x) = sum_j c_j x^j` (exact).
-fn shifted(c: &[Q], a: &Q, h: &Q) -> Vec<Q> {
-    let d = c.len();
-    let mut out = vec![Q::zero(); d];
-    for (j, cj) in c.iter().enumerate() {
-        // (a + h u)^j = sum_k C(j, k) a^{j-k} h^k u^k
-        for (k, slot) in out.iter_mut().enumerate().take(j + 1) {
-            let term = cj
-                * q_int(binom(j, k))
-                * num_traits::pow(a.clone(), j - k)
-                * num_traits::pow(h.clone(), k);
-            *slot += term;
-        }
-    }
-    out
+/// `c_j = m_j 2^e` exactly: integer mantissas over one common exponent (every `f64` is a
+/// dyadic rational); `None` for a non-finite entry.
+fn dyadic_coeffs(c: &[f64]) -> Option<(Vec<BigInt>, i64)> {
+    let parts: Vec<(i64, i64)> = c.iter().map(|v| decode(*v)).collect::<Option<_>>()?;
+    let e = parts
+        .iter()
+        .filter(|(m, _)| *m != 0)
+        .map(|(_, e)| *e)
+        .min()
+        .unwrap_or(0);
+    let m = parts
+        .iter()
+        .map(|(m, ei)| {
+            if *m == 0 {
+                BigInt::zero()
+            } else {
+                BigInt::from(*m) << ((ei - e) as usize)
+            }
+        })
+        .collect();
+    Some((m, e))
 }
 
-/// Bernstein coefficients of degree `d` on `[0, 1]` of `q(u) = sum_k c_k u^k` (`c.len() <= d + 1`):
-/// `beta_j = sum_{k <= j} C(j, k) / C(d, k) c_k`.
-fn bernstein(c: &[Q], d: usize) -> Vec<Q> {
+/// The subinterval `[a, a + h]` as integers over one denominator: `a = num / den`,
+/// `h = step / den`.
+struct Piece<'a> {
+    num: &'a BigInt,
+    step: &'a BigInt,
+    den: &'a BigInt,
+}
+
+/// The Bernstein control points of degree `d` on one subinterval of `p(x) = sum_j m_j 2^e x^j`,
+/// exactly, in integer arithmetic: with `x = (A + H u) / D`, `D^deg q(u) = 2^e sum_k N_k u^k`,
+/// `N_k = sum_{j >= k} m_j C(j, k) A^{j-k} H^k D^{deg-j}` (integers), and
+/// `beta_i = sum_{k <= i} C(i, k) / C(d, k) c'_k` over the common denominator
+/// `lcm_k C(d, k)`; one reduction per control point.
+fn control_points(m: &[BigInt], e: i64, piece: &Piece<'_>, d: usize, lcm: &BigInt) -> Vec<Q> {
+    let Some(deg) = m.len().checked_sub(1) else {
+        return vec![Q::zero(); d + 1];
+    };
+    let powers = |x: &BigInt| {
+        let mut v = vec![BigInt::one()];
+        for k in 0..deg {
+            let next = &v[k] * x;
+            v.push(next);
+        }
+        v
+    };
+    let (pa, ph, pd) = (powers(piece.num), powers(piece.step), powers(piece.den));
+    let n: Vec<BigInt> = (0..=deg)
+        .map(|k| {
+            (k..=deg)
+                .map(|j| &m[j] * binom(j, k) * &pa[j - k] * &ph[k] * &pd[deg - j])
+                .sum()
+        })
+        .collect();
+    let weights: Vec<BigInt> = (0..=deg).map(|k| lcm / binom(d, k)).collect();
+    let (up, down) = (e.max(0) as usize, (-e).max(0) as usize);
+    let den = (&pd[deg] * lcm) << down;
     (0..=d)
-        .map(|j| {
-            let mut s = Q::zero();
-            for (k, ck) in c.iter().enumerate().take(j + 1) {
-                s += ck * Q::new(BigInt::from(binom(j, k)), BigInt::from(binom(d, k)));
-            }
-            s
+        .map(|i| {
+            let num: BigInt = (0..=deg.min(i))
+                .map(|k| &n[k] * &weights[k] * binom(i, k))
+                .sum();
+            Q::new(num << up, den.clone())
         })
         .collect()
 }
@@ -72,27 +112,36 @@ fn bernstein(c: &[Q], d: usize) -> Vec<Q> {
 /// subintervals of `[x_lower(), 1]`, then `L` last. `None` for non-finite coefficients or no
 /// pieces.
 pub(crate) fn gain_vertices(coeffs: &[Vec<f64>], l: &[f64], pieces: usize) -> Option<Vec<Vertex>> {
-    let exact: Vec<Vec<Q>> = coeffs
+    let ints: Vec<(Vec<BigInt>, i64)> = coeffs
         .iter()
-        .map(|c| {
-            c.iter()
-                .map(|v| Q::from_float(*v))
-                .collect::<Option<Vec<_>>>()
-        })
+        .map(|c| dyadic_coeffs(c))
         .collect::<Option<_>>()?;
     let lq: Vec<Q> = l.iter().map(|v| Q::from_float(*v)).collect::<Option<_>>()?;
-    if pieces == 0 || exact.len() != l.len() {
+    if pieces == 0 || ints.len() != l.len() {
         return None;
     }
-    let d = exact.iter().map(|c| c.len().saturating_sub(1)).max()?;
+    let d = ints.iter().map(|c| c.0.len().saturating_sub(1)).max()?;
+    let lcm = (0..=d).fold(BigInt::one(), |acc, k| acc.lcm(&BigInt::from(binom(d, k))));
+    // x_lower() = u / 2^20; with den = 2^20 pieces: a_s = (u pieces + s (2^20 - u)) / den
     let lo = x_lower();
-    let h = (Q::one() - &lo) / q_int(pieces as i64);
+    let (u, unit) = (
+        lo.numer() * (BigInt::from(1 << 20) / lo.denom()),
+        BigInt::from(1 << 20),
+    );
+    let pieces_int = BigInt::from(pieces);
+    let step = &unit - &u;
+    let den = &unit * &pieces_int;
     let mut out = Vec::with_capacity(pieces * (d + 1) + 1);
     for s in 0..pieces {
-        let a = &lo + &h * q_int(s as i64);
-        let cps: Vec<Vec<Q>> = exact
+        let num = &u * &pieces_int + &step * BigInt::from(s);
+        let piece = Piece {
+            num: &num,
+            step: &step,
+            den: &den,
+        };
+        let cps: Vec<Vec<Q>> = ints
             .iter()
-            .map(|c| bernstein(&shifted(c, &a, &h), d))
+            .map(|(m, e)| control_points(m, *e, &piece, d, &lcm))
             .collect();
         for j in 0..=d {
             out.push(Vertex::new(cps.iter().map(|b| b[j].clone()).collect()));
@@ -106,6 +155,64 @@ pub(crate) fn gain_vertices(coeffs: &[Vec<f64>], l: &[f64], pieces: usize) -> Op
 mod tests {
     use super::*;
     use crate::gains::horner;
+    use crate::rational::q_int;
+
+    /// Coefficients `c'_k` of `q(u) = p(a + h u)` for `p(x) = sum_j c_j x^j` (exact rationals,
+    /// the reference for the integer form).
+    fn shifted(c: &[Q], a: &Q, h: &Q) -> Vec<Q> {
+        let mut out = vec![Q::zero(); c.len()];
+        for (j, cj) in c.iter().enumerate() {
+            for (k, slot) in out.iter_mut().enumerate().take(j + 1) {
+                *slot += cj
+                    * q_int(binom(j, k))
+                    * num_traits::pow(a.clone(), j - k)
+                    * num_traits::pow(h.clone(), k);
+            }
+        }
+        out
+    }
+
+    /// Bernstein coefficients of degree `d` on `[0, 1]` of `q(u) = sum_k c_k u^k`:
+    /// `beta_j = sum_{k <= j} C(j, k) / C(d, k) c_k` (exact rationals).
+    fn bernstein(c: &[Q], d: usize) -> Vec<Q> {
+        (0..=d)
+            .map(|j| {
+                let mut s = Q::zero();
+                for (k, ck) in c.iter().enumerate().take(j + 1) {
+                    s += ck * Q::new(BigInt::from(binom(j, k)), BigInt::from(binom(d, k)));
+                }
+                s
+            })
+            .collect()
+    }
+
+    /// The integer-arithmetic vertices are exactly the rational-arithmetic control points
+    /// (mixed degrees, a zero coefficient, tiny and huge coefficients, 3 and 4 pieces).
+    #[test]
+    fn integer_vertices_equal_rational_control_points() {
+        let coeffs = vec![
+            vec![10.8, -0.9],
+            vec![37.88, 0.0, 0.36, -1e-9],
+            vec![4.3056e7, -12.024, 1.368],
+        ];
+        let l = [9.0, 26.0, 24.0];
+        for pieces in [3usize, 4] {
+            let v = gain_vertices(&coeffs, &l, pieces).unwrap();
+            let lo = x_lower();
+            let h = (Q::one() - &lo) / q_int(pieces as i64);
+            for s in 0..pieces {
+                let a = &lo + &h * q_int(s as i64);
+                for (i, c) in coeffs.iter().enumerate() {
+                    let cq: Vec<Q> = c.iter().map(|x| Q::from_float(*x).unwrap()).collect();
+                    let b = bernstein(&shifted(&cq, &a, &h), 3);
+                    for (j, bj) in b.iter().enumerate() {
+                        assert_eq!(&v[s * 4 + j].exact[i], bj, "piece {s} gain {i} point {j}");
+                    }
+                }
+            }
+            assert_eq!(v.len(), pieces * 4 + 1);
+        }
+    }
 
     #[test]
     fn x_lower_is_below_x_sat() {

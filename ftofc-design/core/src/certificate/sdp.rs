@@ -106,6 +106,13 @@ pub(crate) fn smat(v: &[f64], n: usize) -> Dense {
 
 /// Solves the problem with Clarabel (quiet, default tolerances).
 pub(crate) fn solve(prob: &LmiProblem) -> SdpResult {
+    solve_with(prob, None)
+}
+
+/// Solves the problem with Clarabel (quiet); `tol` replaces the default `1e-8` of the gap and
+/// feasibility tolerances (a looser one for problems whose answer is only a candidate for an
+/// exact re-check).
+pub(crate) fn solve_with(prob: &LmiProblem, tol: Option<f64>) -> SdpResult {
     let nvar = prob.nvar;
     // Dense column lists, converted to CSC at the end (the problems are small).
     let mut cols: Vec<Vec<(usize, f64)>> = vec![Vec::new(); nvar];
@@ -158,10 +165,15 @@ pub(crate) fn solve(prob: &LmiProblem) -> SdpResult {
     }
     let a = CscMatrix::new(row, nvar, colptr, rowval, nzval);
     let p = CscMatrix::<f64>::zeros((nvar, nvar));
-    let settings = DefaultSettings::<f64> {
+    let mut settings = DefaultSettings::<f64> {
         verbose: false,
         ..DefaultSettings::default()
     };
+    if let Some(tol) = tol {
+        settings.tol_gap_abs = tol;
+        settings.tol_gap_rel = tol;
+        settings.tol_feas = tol;
+    }
     match DefaultSolver::new(&p, &prob.c, &a, &b, &cones, settings) {
         Ok(mut solver) => {
             solver.solve();

@@ -1,0 +1,155 @@
+//! The Clarabel search of the sampled observer certificate (docs/MATH.md section 12) by
+//! constraint generation: maximize the margin `t` of
+//! `-(F_v^T P + P F_v) - dt F_v^T P F_v >= t I` over `I <= P <= kappa I` on a few *active*
+//! vertices, then add the vertices the answer violates (floating point) and solve again. An
+//! answer whose margin on every vertex is within 0.1 % of the active problem's optimum is
+//! (near-)optimal for the full problem too (the full optimum is at most the active one); the
+//! exact re-check on every vertex decides afterwards, as before. An infeasible active problem
+//! proves the full one infeasible (fewer constraints). One solve with 41 PSD blocks of order 9
+//! (p = 8) becomes two solves with 3 and 4 blocks (bench spec).
+
+use super::dense::{identity, matmul, min_eig, transpose, Mat};
+use super::sdp::{self, Block, LmiProblem};
+use super::types::{CertOptions, SolverOutcome};
+
+/// Vertices in the first active set.
+const START: usize = 1;
+/// Vertices added per round (the worst violated).
+const ADD: usize = 1;
+/// Clarabel's gap and feasibility tolerance for the first try (the answer is only a candidate:
+/// an interior point with a looser gap is as good for the exact re-check, and cheaper).
+pub(super) const LOOSE_TOL: f64 = 1e-5;
+/// Relative slack accepted on inactive vertices.
+const SLACK: f64 = 1e-3;
+
+/// `-(F^T E + E F + 2 beta E) - dt F^T E F`.
+pub(super) fn vertex_term(f: &Mat<f64>, e: &Mat<f64>, beta: f64, dt: f64) -> Mat<f64> {
+    let ft = transpose(f);
+    let fte = matmul(&ft, e);
+    let ef = matmul(e, f);
+    let ftef = matmul(&fte, f);
+    Mat::from_fn(f.nrows(), f.ncols(), |i, j| {
+        -(fte[(i, j)] + ef[(i, j)] + 2.0 * beta * e[(i, j)]) - dt * ftef[(i, j)]
+    })
+}
+
+/// One Clarabel solve on the vertex matrices `fw[v]`, `v` in `active`: the answer `P_w`, its
+/// margin `t`, and the outcome.
+fn solve_on(
+    fw: &[Mat<f64>],
+    active: &[usize],
+    dt: f64,
+    beta: f64,
+    opts: &CertOptions,
+    tol: Option<f64>,
+) -> (Option<(Mat<f64>, f64)>, SolverOutcome) {
+    let n = fw.first().map_or(0, |f| f.nrows());
+    let ns = sdp::sym_count(n);
+    let (basis, mut blocks) = sdp::bounded_p_blocks(n, opts.p_bound);
+    for &v in active {
+        let mut terms: Vec<(usize, Mat<f64>)> = basis
+            .iter()
+            .map(|(k, e)| (*k, vertex_term(&fw[v], e, beta, dt)))
+            .collect();
+        terms.push((ns, identity(n, -1.0)));
+        blocks.push(Block {
+            dim: n,
+            f0: Mat::zeros(n, n),
+            terms,
+        });
+    }
+    let mut c = vec![0.0; ns + 1];
+    c[ns] = -1.0;
+    let r = sdp::solve_with(
+        &LmiProblem {
+            nvar: ns + 1,
+            c,
+            blocks,
+            scalars: vec![(-opts.margin_min, vec![(ns, 1.0)])],
+        },
+        tol,
+    );
+    let outcome = r.outcome();
+    let ans = r.answer().map(|x| (sdp::sym_value(x, n), x[ns]));
+    (ans, outcome)
+}
+
+/// Margins `lambda_min` of every vertex block at `P_w` (floating point).
+fn margins(fw: &[Mat<f64>], pw: &Mat<f64>, dt: f64, beta: f64) -> Vec<f64> {
+    fw.iter()
+        .map(|f| min_eig(&vertex_term(f, pw, beta, dt)))
+        .collect()
+}
+
+/// Indices of the `k` smallest values not yet in `taken` (NaN counts as smallest).
+fn worst(values: &[f64], taken: &[usize], k: usize) -> Vec<usize> {
+    let mut idx: Vec<usize> = (0..values.len()).filter(|i| !taken.contains(i)).collect();
+    let key = |i: &usize| {
+        let v = values[*i];
+        if v.is_nan() {
+            f64::NEG_INFINITY
+        } else {
+            v
+        }
+    };
+    idx.sort_by(|a, b| key(a).total_cmp(&key(b)));
+    idx.truncate(k);
+    idx
+}
+
+/// Maximizes the margin over `I <= P_w <= kappa I` and every vertex `fw` by constraint
+/// generation (module doc; one solve on every vertex when `generate` is false), Clarabel's
+/// tolerances `tol` (`None`: its defaults). Returns `P_w` (whitened coordinates) and the
+/// outcome of the last solve, with the iterations of every solve added up.
+pub(super) fn max_margin(
+    fw: &[Mat<f64>],
+    dt: f64,
+    beta: f64,
+    opts: &CertOptions,
+    (tol, generate): (Option<f64>, bool),
+) -> (Option<Mat<f64>>, SolverOutcome) {
+    let n = fw.first().map_or(0, |f| f.nrows());
+    // start from the vertices where the whitening `P_w = I` is worst
+    // the vertex where the whitening `P_w = I` is worst, the two ends of the gain curve and L
+    // (the vertices are ordered along the curve, L last); every vertex without `generate`
+    let mut active = if generate {
+        worst(&margins(fw, &identity(n, 1.0), dt, beta), &[], START)
+    } else {
+        (0..fw.len()).collect()
+    };
+    for v in [0, fw.len().saturating_sub(2), fw.len().saturating_sub(1)] {
+        if v < fw.len() && !active.contains(&v) {
+            active.push(v);
+        }
+    }
+    let mut iterations = 0;
+    loop {
+        let (ans, mut outcome) = solve_on(fw, &active, dt, beta, opts, tol);
+        iterations += outcome.iterations;
+        outcome.iterations = iterations;
+        let Some((pw, t)) = ans else {
+            return (None, outcome);
+        };
+        let m = margins(fw, &pw, dt, beta);
+        let bad: Vec<usize> = worst(&m, &active, ADD)
+            .into_iter()
+            .filter(|&v| m[v].is_nan() || m[v] < t - SLACK * t.abs())
+            .collect();
+        if bad.is_empty() {
+            return (Some(pw), outcome);
+        }
+        active.extend(bad);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn worst_picks_smallest_untaken() {
+        let v = [3.0, f64::NAN, -1.0, 0.5, 2.0];
+        assert_eq!(worst(&v, &[], 2), vec![1, 2]);
+        assert_eq!(worst(&v, &[1, 2], 2), vec![3, 4]);
+    }
+}
