@@ -77,14 +77,7 @@ pub(crate) fn sampled_controller_check(spec: &Spec) -> Check {
         Some(false) => (false, ">="),
         None => (false, "undecided against"),
     };
-    let hint = (!passed).then(|| {
-        let other = a - dt * k2;
-        let k2_max = (2.0 / dt - (other / dt)).max(0.0);
-        format!(
-            "keep {what} < 2: k2 < {k2_max:.4e} at this dt, or dt < {:.4e} for these gains",
-            2.0 * dt / a
-        )
-    });
+    let hint = (!passed).then(|| hint(dt, a, k2, theta, phi, what));
     Check::new(
         "sampled controller",
         passed,
@@ -94,6 +87,42 @@ pub(crate) fn sampled_controller_check(spec: &Spec) -> Check {
         ),
     )
     .with_hint(hint)
+}
+
+/// The hint of a failing `sampled controller` check, `a = max dt (rho_c + k2 + theta/phi)`:
+/// the largest `k2` at this `dt` when one exists (`k2 >= 0`); otherwise, with a boundary layer
+/// whose `theta/phi` alone leaves no room, the smallest `phi` with `k2` kept; and the largest
+/// `dt` for these gains.
+fn hint(dt: f64, a: f64, k2: f64, theta: f64, phi: f64, what: &str) -> String {
+    let layer = if phi > 0.0 { theta / phi } else { 0.0 };
+    let rho = a / dt - k2 - layer;
+    let k2_max = 2.0 / dt - rho - layer;
+    let change = if k2_max > 0.0 {
+        format!("k2 < {} at this dt", sci(k2_max, false))
+    } else if phi > 0.0 && 2.0 / dt - rho - k2 > 0.0 {
+        format!(
+            "phi > {} at this dt and k2 (theta/phi leaves no room for any k2 >= 0)",
+            sci(theta / (2.0 / dt - rho - k2), true)
+        )
+    } else {
+        "no k2 >= 0 at this dt".to_string()
+    };
+    format!(
+        "keep {what} < 2: {change}, or dt < {} for these gains",
+        sci(2.0 * dt / a, false)
+    )
+}
+
+/// `v` to 5 significant digits (`{:.4e}`), rounded up (`up`, for a lower bound) or down, so
+/// the printed bound is on the safe side.
+fn sci(v: f64, up: bool) -> String {
+    let s = format!("{v:.4e}");
+    let printed: f64 = s.parse().unwrap_or(v);
+    if (up && printed < v) || (!up && printed > v) {
+        format!("{:.4e}", v * if up { 1.0 + 1e-4 } else { 1.0 - 1e-4 })
+    } else {
+        s
+    }
 }
 
 /// `a_max` as an `f64` from the exact decision's inputs (tests).
@@ -149,6 +178,22 @@ mod tests {
         // theta/phi = 25/1e-3 = 25000; dt = 1e-4: a = 2.5 + ... >= 2
         assert!(!sampled_controller_check(&spec("1e-4", "2.0", "1e-3")).passed);
         assert!(sampled_controller_check(&spec("1e-4", "2.0", "0.1")).passed);
+    }
+
+    /// theta/phi = 25/1e-3 = 25000 > 2/dt = 20000: no k2 helps; the hinted phi (with k2 = 2)
+    /// passes and 1 % less fails, by fresh checks.
+    #[test]
+    fn phi_hint_when_the_layer_leaves_no_room() {
+        let bad = sampled_controller_check(&spec("1e-4", "2.0", "1e-3"));
+        let h = bad.hint.expect("a hint");
+        let at = h.find("phi > ").expect(&h) + "phi > ".len();
+        let phi: f64 = h[at..].split_whitespace().next().unwrap().parse().unwrap();
+        // rho_c + k2 < 2/dt - 25/phi: phi > 25 / (20000 - 2 - 0.1462...) = 1.2502e-3
+        let exact = 25.0 / (2e4 - 2.0 - 0.146_211_7);
+        assert!(phi >= exact && phi - exact < 2e-7, "{h}");
+        let down = format!("{:e}", phi * 0.99);
+        assert!(sampled_controller_check(&spec("1e-4", "2.0", &format!("{phi:e}"))).passed);
+        assert!(!sampled_controller_check(&spec("1e-4", "2.0", &down)).passed);
     }
 
     #[test]
