@@ -9,7 +9,7 @@
 //! (p = 8) becomes two solves with 3 and 4 blocks (bench spec).
 
 use super::dense::{identity, matmul, min_eig, transpose, Mat};
-use super::sdp::{self, Block, LmiProblem};
+use super::sdp::{self, LmiProblem};
 use super::types::{CertOptions, SolverOutcome};
 
 /// Vertices in the first active set.
@@ -47,16 +47,11 @@ fn solve_on(
     let ns = sdp::sym_count(n);
     let (basis, mut blocks) = sdp::bounded_p_blocks(n, opts.p_bound);
     for &v in active {
-        let mut terms: Vec<(usize, Mat<f64>)> = basis
+        let terms = basis
             .iter()
             .map(|(k, e)| (*k, vertex_term(&fw[v], e, beta, dt)))
             .collect();
-        terms.push((ns, identity(n, -1.0)));
-        blocks.push(Block {
-            dim: n,
-            f0: Mat::zeros(n, n),
-            terms,
-        });
+        blocks.push(sdp::margin_block(n, terms, ns));
     }
     let mut c = vec![0.0; ns + 1];
     c[ns] = -1.0;

@@ -211,6 +211,18 @@ pub(crate) fn sym_basis(i: usize, j: usize, n: usize) -> Dense {
     m
 }
 
+/// The block `sum_k P_k F_k - t I >= 0` of a margin-maximising SDP (the `n x n` LMI of one
+/// vertex or one end of a range, `t` the variable `margin`): `terms` the `(P variable, F_k)`
+/// pairs, to which the margin's `-I` is appended.
+pub(crate) fn margin_block(n: usize, mut terms: Vec<(usize, Dense)>, margin: usize) -> Block {
+    terms.push((margin, super::dense::identity(n, -1.0)));
+    Block {
+        dim: n,
+        f0: Mat::zeros(n, n),
+        terms,
+    }
+}
+
 /// The basis of the symmetric `n x n` matrix variable `P` (variable index, basis matrix) and
 /// the two blocks `P - I >= 0` and `p_bound I - P >= 0` that every certificate SDP starts from.
 pub(crate) fn bounded_p_blocks(n: usize, p_bound: f64) -> (Vec<(usize, Dense)>, Vec<Block>) {

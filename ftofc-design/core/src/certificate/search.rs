@@ -24,7 +24,7 @@
 
 use super::dense::{cholesky, cond_bound, identity, lower_inverse, matmul, transpose, Mat};
 use super::lyapeq;
-use super::sdp::{self, Block, LmiProblem};
+use super::sdp::{self, LmiProblem};
 use super::types::{CertOptions, CertSearch, SolverOutcome};
 use super::verify::{finish, Balanced, Ineq};
 
@@ -130,16 +130,11 @@ fn sdp_candidate(
     let (basis, mut blocks) = sdp::bounded_p_blocks(n, opts.p_bound);
     for (ab, s) in &mats {
         let abt = transpose(ab);
-        let mut terms: Vec<(usize, Mat<f64>)> = basis
+        let terms = basis
             .iter()
             .map(|(v, e)| (*v, lyap_term(ab, &abt, e, *s)))
             .collect();
-        terms.push((tvar, identity(n, -1.0)));
-        blocks.push(Block {
-            dim: n,
-            f0: Mat::zeros(n, n),
-            terms,
-        });
+        blocks.push(sdp::margin_block(n, terms, tvar));
     }
     let mut c = vec![0.0; ns + 1];
     c[tvar] = -1.0;
