@@ -99,8 +99,9 @@ enum Command {
         /// Run gains that fail a design check (they are reported, and the run goes ahead).
         #[arg(long)]
         allow_invalid: bool,
-        /// Also replay the run's y and u into the `float = f32` generated observer and print its
-        /// deviation from the f64 observer beside the round-off bound (docs/MATH.md section 12).
+        /// Also run the `float = f32` generated observer beside the f64 controller on the same
+        /// y and u and print its deviation from the f64 observer beside the round-off bound
+        /// (docs/MATH.md section 12).
         #[arg(long, value_name = "TYPE", value_parser = ["f64", "f32"], default_value = "f64")]
         float: String,
     },

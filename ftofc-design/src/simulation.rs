@@ -60,6 +60,9 @@ pub(crate) fn cmd_simulate(
         return Ok(code);
     }
     sc.config.tol = tol;
+    if float32 {
+        sc.config.shadow_f32 = Some(sc.report.controller.b0);
+    }
     // without a CSV, rows are recorded only for the sliding-band measurement (at most ~200k)
     let steps = (sc.config.t_final / sc.config.dt).max(1.0) as usize;
     sc.config.record_every = if csv.is_some() {
@@ -93,11 +96,8 @@ pub(crate) fn cmd_simulate(
     )?;
     write!(w, "{}", render_metrics(&r.metrics))?;
     writeln!(w, "{}", band_line(&sc, &r.trajectory))?;
-    if float32 {
-        match crate::float32::f32_line(&sc, &origin, &r.trajectory) {
-            Ok(line) => writeln!(w, "{line}")?,
-            Err(e) => return Ok(fail(&e)),
-        }
+    if let Some(d) = &r.drift {
+        writeln!(w, "{}", crate::float32::f32_line(&sc, d))?;
     }
     write!(w, "{}", ftofc_sim::render_summary(&r.summary))?;
     if let Some(path) = csv {

@@ -385,3 +385,40 @@ fn sweep_gain_factor_scales_the_plants_true_gain() {
     assert_eq!(gain(Some(1.0)), 1.5);
     assert_eq!(gain(Some(2.0)), 3.0);
 }
+
+/// `--float f32`: the `f32` observer runs beside the run, so its line counts every sample
+/// (`t_final / dt`), the measured drift is positive and within the printed bound, and it does
+/// not depend on what is recorded (`--every`, `--csv`): nothing is re-run or replayed.
+#[test]
+fn float_f32_measures_beside_the_run_whatever_is_recorded() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(root().join("specs/example1.toml")).unwrap();
+    let short = base.replace("t_final = 10.0", "t_final = 0.5");
+    assert_ne!(short, base, "example1.toml's t_final moved");
+    let spec = write(dir.path(), "short.toml", &short);
+    let spec = spec.to_str().unwrap();
+    let line = |args: &[&str]| {
+        let o = run(&[&["simulate", spec, "--float", "f32"], args].concat());
+        let (out, err) = text(&o);
+        assert_eq!(o.status.code(), Some(0), "{err}");
+        out.lines()
+            .find(|l| l.starts_with("f32 deviation"))
+            .unwrap_or_else(|| panic!("no f32 line in {out}"))
+            .to_string()
+    };
+    let plain = line(&[]);
+    let csv_path = dir.path().join("run.csv");
+    let sparse = line(&["--every", "7", "--csv", csv_path.to_str().unwrap()]);
+    assert_eq!(plain, sparse);
+    assert!(plain.contains(", 5000 samples,"), "{plain}");
+    let num = |key: &str| -> f64 {
+        let tail = plain.split(key).nth(1).unwrap_or_else(|| panic!("{plain}"));
+        let v: String = tail
+            .chars()
+            .take_while(|c| c.is_ascii_digit() || "+-.e".contains(*c))
+            .collect();
+        v.parse().unwrap()
+    };
+    let (measured, bound) = (num("measured "), num("(bound "));
+    assert!(measured > 0.0 && measured <= bound, "{plain}");
+}

@@ -107,6 +107,11 @@ pub struct SimConfig {
     pub reference: Option<ReferenceSignal>,
     /// Per-sample period draw (default none: every period is `dt`). Closed loop only.
     pub jitter: Option<PeriodJitter>,
+    /// `Some(b0)`: also run the `float = f32` generated observer beside the generated
+    /// controller on the same `y` and `u` and report its drift ([`SimResult::drift`]; `b0` the
+    /// design's input gain, for the magnitude `|b0 u|`). Only the generated controllers of
+    /// [`simulate_generated`](crate::generated::simulate_generated) have one (default `None`).
+    pub shadow_f32: Option<f64>,
 }
 
 /// Largest accepted number of steps (guards against `t_final / dt` typos).
@@ -131,6 +136,7 @@ impl SimConfig {
             observer_start: ObserverStart::Zero,
             reference: None,
             jitter: None,
+            shadow_f32: None,
         }
     }
 
@@ -175,6 +181,8 @@ pub struct SimResult {
     pub summary: Summary,
     /// `(min h_k, max h_k)` of a jittered run ([`SimConfig::jitter`]); `None` for a fixed `dt`.
     pub periods: Option<(f64, f64)>,
+    /// What the `f32` observer beside the run measured ([`SimConfig::shadow_f32`]).
+    pub drift: Option<crate::shadow::Drift>,
 }
 
 /// Runs `plant` in closed loop with `controller` from `x0` (calls `controller.reset()` first).
@@ -493,6 +501,7 @@ where
         metrics,
         summary: summ.finish(),
         periods: clock.periods(),
+        drift: None,
     })
 }
 

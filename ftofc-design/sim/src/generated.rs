@@ -6,9 +6,10 @@
 //! the boundary. [`simulate_generated`] picks the concrete type (and plant) once per run, so the
 //! harness loop calls the generated `step` directly, without a per-sample `match` on `p`.
 
+use crate::shadow::Shadow;
 use crate::{
     simulate, Chain, DisturbanceSpec, OutputFeedback, Plant, SimConfig, SimError, SimResult,
-    StateObserver,
+    StateObserver, MAX_ORDER,
 };
 use ftofc_design_core::spec::ObserverStart;
 use ftofc_runtime::{ftofc, Design, DesignError};
@@ -190,7 +191,14 @@ macro_rules! generated {
             ) -> Result<Result<SimResult, SimError>, DesignError> {
                 let mut ctl = ClosedLoop::<C>::new(design, plant.nominal_gain())?
                     .with_start(config.observer_start);
-                Ok(simulate(plant, &mut ctl, disturbance, x0, config))
+                if let Some(b0) = config.shadow_f32 {
+                    ctl.shadow = Some(Box::new(Shadow::new(design, b0)?));
+                }
+                let mut r = simulate(plant, &mut ctl, disturbance, x0, config);
+                if let (Ok(r), Some(s)) = (&mut r, &ctl.shadow) {
+                    r.drift = Some(s.finish());
+                }
+                Ok(r)
             }
             let chain = (plant as &dyn Any).downcast_ref::<Chain>();
             match design.p() {
@@ -233,6 +241,8 @@ pub struct ClosedLoop<C = Controller> {
     start: ObserverStart,
     /// A measured start is due at the next sample.
     pending: bool,
+    /// The `f32` observer beside the controller ([`SimConfig::shadow_f32`]).
+    shadow: Option<Box<Shadow>>,
 }
 
 impl<C: Generated> ClosedLoop<C> {
@@ -246,6 +256,7 @@ impl<C: Generated> ClosedLoop<C> {
             b_plant,
             start: ObserverStart::Zero,
             pending: false,
+            shadow: None,
         })
     }
 
@@ -269,7 +280,23 @@ impl<C: Generated> ClosedLoop<C> {
         if self.pending {
             self.pending = false;
             self.ctl.reset_to(y);
+            if let Some(s) = &mut self.shadow {
+                s.reset_to(y);
+            }
         }
+    }
+
+    /// The harness's normalised control for the generated physical `u` of the sample `y`
+    /// (period `h` when it varies), after the `f32` shadow, if any, observed the same sample.
+    #[inline]
+    fn finish(&mut self, y: f64, u: f64, h: Option<f64>) -> f64 {
+        if let Some(s) = &mut self.shadow {
+            let mut xh = [0.0; MAX_ORDER];
+            let n = self.ctl.p() + 1;
+            self.ctl.estimates_into(&mut xh[..n]);
+            s.push(y, u, h, &xh[..n]);
+        }
+        self.normalised(u)
     }
 
     /// The harness's normalised control for the generated physical `u`.
@@ -289,7 +316,7 @@ impl<C: Generated> OutputFeedback for ClosedLoop<C> {
     fn step(&mut self, y: f64) -> f64 {
         self.start(y);
         let u = self.ctl.step(y);
-        self.normalised(u)
+        self.finish(y, u, None)
     }
     /// The generated `step_trajectory`: the observer on the raw `y`, the reference's
     /// derivatives in the law.
@@ -297,21 +324,21 @@ impl<C: Generated> OutputFeedback for ClosedLoop<C> {
     fn step_trajectory(&mut self, y: f64, _y_err: f64, r: &[f64]) -> f64 {
         self.start(y);
         let u = self.ctl.step_trajectory(y, r);
-        self.normalised(u)
+        self.finish(y, u, None)
     }
     /// The generated `step_with_period`.
     #[inline]
     fn step_with_period(&mut self, y: f64, h: f64) -> f64 {
         self.start(y);
         let u = self.ctl.with_period(y, None, h);
-        self.normalised(u)
+        self.finish(y, u, Some(h))
     }
     /// The generated `step_trajectory_with_period`.
     #[inline]
     fn step_trajectory_with_period(&mut self, y: f64, _y_err: f64, r: &[f64], h: f64) -> f64 {
         self.start(y);
         let u = self.ctl.with_period(y, Some(r), h);
-        self.normalised(u)
+        self.finish(y, u, Some(h))
     }
     fn plant_coordinates(&self) -> bool {
         true
@@ -322,6 +349,9 @@ impl<C: Generated> OutputFeedback for ClosedLoop<C> {
     }
     fn reset(&mut self) {
         self.ctl.reset();
+        if let Some(s) = &mut self.shadow {
+            s.reset();
+        }
         self.pending = self.start == ObserverStart::Measured;
     }
 }
