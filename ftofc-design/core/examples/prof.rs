@@ -2,7 +2,8 @@
 //! `cargo run --release -p ftofc-design-core --example prof`. Numbers in docs/PERFORMANCE.md.
 //! `... --example prof -- design N [P or long]` runs only the benchmark's design (p = 8 unless P is
 //! given; `long`: 15-digit decimals) N times, e.g. under
-//! `valgrind --tool=callgrind` for deterministic instruction counts.
+//! `valgrind --tool=callgrind` for deterministic instruction counts; `... -- full N [P]` the same
+//! with every certificate (the default options).
 
 use std::time::Instant;
 
@@ -55,7 +56,8 @@ fn main() {
     }
     // `prof design N`: only the benchmark's p = 8 design, N times (for callgrind or perf).
     let args: Vec<String> = std::env::args().collect();
-    if args.get(1).map(String::as_str) == Some("design") {
+    let mode = args.get(1).map(String::as_str);
+    if mode == Some("design") || mode == Some("full") {
         let runs: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(100);
         // `prof design N long`: T and the controller bandwidth with 15 significant digits
         // (the BigInt fallbacks).
@@ -68,7 +70,11 @@ fn main() {
                 .replace("bandwidth = 1.5", "bandwidth = 23.45678901234");
         }
         let spec = ftofc_design_core::parse_spec(&text, "bench").unwrap();
-        let opts = ftofc_design_core::DesignOptions::checks_only();
+        let opts = if mode == Some("full") {
+            ftofc_design_core::DesignOptions::default()
+        } else {
+            ftofc_design_core::DesignOptions::checks_only()
+        };
         let t = Instant::now();
         for _ in 0..runs {
             std::hint::black_box(ftofc_design_core::design_with(&spec, &opts).unwrap());

@@ -180,3 +180,21 @@ fn design_report_names_the_check() {
         .unwrap();
     assert!(euler.detail.starts_with("information"));
 }
+
+/// `profile = "fixed"`: the gains are `L` at every time, so the enclosure is the single vertex
+/// `L`; its certificate is the one of the constant-gain system: `P` contracts `I + dt A_o` by
+/// `r` (nalgebra, independently), and the saturated enclosure of the constant polynomials
+/// `g = L` (every control point `L`) re-verifies the same `P` and `r` exactly.
+#[test]
+fn fixed_profile_is_certified_on_the_single_vertex_l() {
+    let rep = design_file(&root().join("specs/paper/example1-fixed.toml")).unwrap();
+    let sc = &rep.certificates.as_ref().unwrap().sampled;
+    assert!(sc.verified, "{}", sc.detail);
+    assert_eq!(sc.vertices, 1);
+    let (p, r, l) = (sc.p.clone().unwrap(), sc.r.unwrap(), &rep.observer.l);
+    let n = l.len();
+    let pm = DMatrix::from_fn(n, n, |i, j| p[i][j]);
+    assert!(p_norm_sq(&pm, l, rep.dt) <= r * r);
+    let constant: Vec<Vec<f64>> = l.iter().map(|v| vec![*v]).collect();
+    assert!(verify_sampled(&p, r, &constant, l, rep.dt, 4));
+}

@@ -33,7 +33,7 @@ use super::verify::round_grid;
 use crate::eig::to_rows;
 
 /// Subinterval counts tried for the enclosure, coarse first.
-const PIECES: [usize; 2] = [4, 16];
+static PIECES: [usize; 2] = [4, 16];
 
 /// The coordinates the SDP is posed in: balanced (`D = diag(2^k)`) and whitened by the
 /// Cholesky factor `L` of the Lyapunov solution for `A_o` (`F_w = L^T F_b L^{-T}`).
@@ -341,7 +341,7 @@ pub(crate) fn sampled_certificate_on(
         return out;
     }
     let mut last = None;
-    for pieces in PIECES {
+    for &pieces in span.pieces(&PIECES) {
         let Some(vx) = gain_vertices(span, coeffs, l, pieces) else {
             out.detail = "gain polynomials or L not finite".into();
             return out;
@@ -354,10 +354,9 @@ pub(crate) fn sampled_certificate_on(
             Ok((v, pb)) => {
                 out.dt_max = dt_max(&frame, &lyap, &vx, dt, Some(&pb));
                 out.detail = format!(
-                    "P >= I with A_d^T P A_d <= r^2 P, r = {:.10} (exact check), on {} vertices ({pieces} Bernstein pieces of {}), dt = {dt:e}; dt_max >= {:e}",
+                    "P >= I with A_d^T P A_d <= r^2 P, r = {:.10} (exact check), on {}, dt = {dt:e}; dt_max >= {:e}",
                     v.r,
-                    vx.len(),
-                    span.text(),
+                    span.text(pieces, vx.len()),
                     out.dt_max.unwrap_or(dt)
                 );
                 out.p = Some(to_rows(v.p.as_ref()));
@@ -373,8 +372,9 @@ pub(crate) fn sampled_certificate_on(
         out.dt_max = dt_max(&frame, &lyap, &vx, dt, None);
         out.solver = s;
         out.detail = format!(
-            "no common P with A_d^T P A_d <= r^2 P, r < 1, on {} vertices ({} Bernstein pieces of {}) at dt = {dt:e}: solver status {}",
-            out.vertices, out.pieces, span.text(), out.solver.status
+            "no common P with A_d^T P A_d <= r^2 P, r < 1, on {} at dt = {dt:e}: solver status {}",
+            span.text(out.pieces, out.vertices),
+            out.solver.status
         );
     }
     out

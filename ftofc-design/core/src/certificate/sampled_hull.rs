@@ -30,8 +30,7 @@ pub(crate) fn x_lower() -> Q {
 pub(crate) enum Span {
     /// `x in [x_lo, 1]` and `L` (the saturated profile).
     Saturated,
-    /// As [`Span::Saturated`], for the fixed profile's constant polynomials `g = L`: every
-    /// vertex is `L`.
+    /// The fixed profile: `g = L` at every time, so the enclosure is the single vertex `L`.
     Fixed,
     /// `x in [0, 1]`, no `L` (the unbounded profile: `x = 1/mu_1 -> 0`, `L` is never used).
     Unbounded,
@@ -46,12 +45,28 @@ impl Span {
         }
     }
 
-    /// The enclosure as the detail text names it.
-    pub(crate) fn text(self) -> &'static str {
+    /// The enclosure as the detail text names it: `vertices` vertices from `pieces`
+    /// subintervals.
+    pub(crate) fn text(self, pieces: usize, vertices: usize) -> String {
         match self {
-            Span::Saturated => "[x_sat, 1], and L",
-            Span::Fixed => "the constants g = L, and L: profile fixed",
-            Span::Unbounded => "[0, 1]: profile unbounded",
+            Span::Saturated => {
+                format!("{vertices} vertices ({pieces} Bernstein pieces of [x_sat, 1], and L)")
+            }
+            Span::Fixed => "the single vertex L (profile fixed: g = L at every time)".into(),
+            Span::Unbounded => {
+                format!(
+                    "{vertices} vertices ({pieces} Bernstein pieces of [0, 1]: profile unbounded)"
+                )
+            }
+        }
+    }
+
+    /// The subinterval counts tried, coarse first (one for [`Span::Fixed`], whose enclosure
+    /// does not depend on them).
+    pub(crate) fn pieces(self, tried: &'static [usize]) -> &'static [usize] {
+        match self {
+            Span::Fixed => &tried[..1],
+            Span::Saturated | Span::Unbounded => tried,
         }
     }
 }
@@ -140,8 +155,9 @@ fn control_points(m: &[BigInt], e: i64, piece: &Piece<'_>, d: usize, lcm: &BigIn
 }
 
 /// The vertices: the Bernstein control points of the gain curve on `pieces` equal
-/// subintervals of `[span.lower(), 1]`, then `L` last (not for [`Span::Unbounded`]). `None`
-/// for non-finite coefficients or no pieces.
+/// subintervals of `[span.lower(), 1]`, then `L` last (not for [`Span::Unbounded`]); for
+/// [`Span::Fixed`] `L` alone (the gains are `L` at every time, so every control point would be
+/// `L`: the same polytope, one vertex). `None` for non-finite coefficients or no pieces.
 pub(crate) fn gain_vertices(
     span: Span,
     coeffs: &[Vec<f64>],
@@ -155,6 +171,9 @@ pub(crate) fn gain_vertices(
     let lq: Vec<Q> = l.iter().map(|v| Q::from_float(*v)).collect::<Option<_>>()?;
     if pieces == 0 || ints.len() != l.len() {
         return None;
+    }
+    if span == Span::Fixed {
+        return Some(vec![Vertex::new(lq)]);
     }
     let d = ints.iter().map(|c| c.0.len().saturating_sub(1)).max()?;
     let lcm = (0..=d).fold(BigInt::one(), |acc, k| acc.lcm(&BigInt::from(binom(d, k))));
