@@ -5,15 +5,11 @@
 set -euo pipefail
 N=${1:-200000}
 cd "$(dirname "$0")/.."
+# shellcheck source=scripts/lib/callgrind.sh
+. scripts/lib/callgrind.sh
 # No `spec` feature: the bench needs no compile-time design, so the design library is not built.
 cargo build --release -q -p ftofc-runtime --no-default-features --example callgrind_step --example step_probe
 BIN="${CARGO_TARGET_DIR:-target}/release/examples/callgrind_step"
-ir() {
-  local out; out=$(mktemp)
-  valgrind --tool=callgrind --callgrind-out-file="$out" "$BIN" "$1" "$2" >/dev/null 2>&1
-  callgrind_annotate "$out" 2>/dev/null | awk '/PROGRAM TOTALS/ {gsub(",", "", $1); print $1}'
-  rm -f "$out"
-}
 # No panic path in the generated step: the release machine code of `Gen2::step`, `Gen4::step`
 # (p = 1, 2, 4, 8, f32; out-of-line copies in examples/step_probe.rs) contains no call or jump into a panic function (the
 # optimizer keeps every reachable panic as such a call).
@@ -36,6 +32,5 @@ rm -f "$dis"
 [ "$found" -ge 5 ] || { echo "step symbols not found" >&2; exit 1; }
 printf '%-10s %12s\n' variant "Ir/step"
 for v in gen2 scalar2 nalgebra2 gen4 scalar4 nalgebra4; do
-  base=$(ir "$v" 0); full=$(ir "$v" "$N")
-  awk -v v="$v" -v a="$base" -v b="$full" -v n="$N" 'BEGIN { printf "%-10s %12.1f\n", v, (b - a) / n }'
+  printf '%-10s %12s\n' "$v" "$(per_step "$BIN" "$v" "$N")"
 done

@@ -10,19 +10,14 @@ set -euo pipefail
 N=${1:-200000}
 ONLY=${2:-.}
 cd "$(dirname "$0")/.."
+# shellcheck source=scripts/lib/callgrind.sh
+. scripts/lib/callgrind.sh
 command -v valgrind >/dev/null || { echo "valgrind not installed (apt-get install -y valgrind)" >&2; exit 2; }
 # No `spec` feature: the designs are built from parts, so the design library is not built.
 cargo build --release -q -p ftofc-runtime --no-default-features --example callgrind_setpoint
 BIN="${CARGO_TARGET_DIR:-target}/release/examples/callgrind_setpoint"
-ir() {
-  local out; out=$(mktemp)
-  valgrind --tool=callgrind --callgrind-out-file="$out" "$BIN" "$1" "$2" >/dev/null 2>&1
-  callgrind_annotate "$out" 2>/dev/null | awk '/PROGRAM TOTALS/ {gsub(",", "", $1); print $1}'
-  rm -f "$out"
-}
 echo "valgrind $(valgrind --version | sed 's/valgrind-//'), N = $N, $(rustc --version)"
 printf '| %s | %s |\n|---|---|\n' variant "Ir/step"
 "$BIN" list | grep -E -- "$ONLY" | while IFS= read -r v; do
-  base=$(ir "$v" 0); full=$(ir "$v" "$N")
-  awk -v v="$v" -v a="$base" -v b="$full" -v n="$N" 'BEGIN { printf "| %s | %.1f |\n", v, (b - a) / n }'
+  printf '| %s | %s |\n' "$v" "$(per_step "$BIN" "$v" "$N")"
 done

@@ -330,6 +330,10 @@ pub fn noise_warning(r: &DesignReport) -> Option<String> {
 }
 
 #[cfg(test)]
+#[path = "../tests/support/text.rs"]
+mod text;
+
+#[cfg(test)]
 mod tests {
     use super::*;
     use crate::{design, parse_spec};
@@ -348,14 +352,7 @@ mod tests {
         r.checks.iter().find(|c| c.name == name).unwrap()
     }
 
-    /// The number after `key` in `text`.
-    fn after(text: &str, key: &str) -> f64 {
-        let rest = &text[text.find(key).unwrap_or_else(|| panic!("{key} in {text}")) + key.len()..];
-        let end = rest
-            .find(|c: char| !(c.is_ascii_digit() || ".e-".contains(c)))
-            .unwrap_or(rest.len());
-        rest[..end].parse().unwrap()
-    }
+    use super::text::after;
 
     /// Remark 4 with all poles at -1 and T_o = 1 (k = 3): the exact bound is
     /// 3 e/(1+e) = 2.1932, so the bandwidth must exceed 2.1932 (hint 2.20) and T_o must exceed

@@ -7,14 +7,9 @@ fn check<'a>(r: &'a DesignReport, name: &str) -> &'a Check {
     r.checks.iter().find(|c| c.name == name).unwrap()
 }
 
-/// The number right after `key` in `text`.
-fn after(text: &str, key: &str) -> f64 {
-    let rest = &text[text.find(key).unwrap_or_else(|| panic!("{key} in {text}")) + key.len()..];
-    let end = rest
-        .find(|c: char| !(c.is_ascii_digit() || c == '.'))
-        .unwrap_or(rest.len());
-    rest[..end].parse().unwrap()
-}
+#[path = "support/text.rs"]
+mod text;
+use text::after;
 
 #[test]
 fn remark4_certificate_hint_values_verify() {

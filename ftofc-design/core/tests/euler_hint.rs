@@ -19,14 +19,9 @@ fn passes(text: &str) -> bool {
     euler(&design_str_with(text, "e.toml", &DesignOptions::checks_only()).unwrap()).passed
 }
 
-/// The number right after `key` in `text`.
-fn after(text: &str, key: &str) -> f64 {
-    let rest = &text[text.find(key).unwrap_or_else(|| panic!("{key} in {text}")) + key.len()..];
-    let end = rest
-        .find(|c: char| !(c.is_ascii_digit() || ".e-".contains(c)))
-        .unwrap_or(rest.len());
-    rest[..end].parse().unwrap()
-}
+#[path = "support/text.rs"]
+mod text;
+use text::after;
 
 #[test]
 fn the_hinted_bandwidth_and_dt_pass_and_one_digit_more_fails() {
