@@ -24,6 +24,7 @@ mod sampled_hull;
 mod sampled_sdp;
 pub(crate) mod sdp;
 mod search;
+mod small;
 mod types;
 mod verify;
 

@@ -25,9 +25,10 @@ use super::sampled_exact::{
 };
 pub(crate) use super::sampled_hull::Span;
 use super::sampled_hull::{gain_vertices, Vertex};
-use super::sampled_sdp::{max_margin, vertex_term, LOOSE_TOL};
+use super::sampled_sdp::{max_margin, LOOSE_TOL};
 use super::sdp;
 use super::search::lyap_shifted;
+use super::small::Small;
 use super::types::{CertOptions, SampledCertificate, SolverOutcome};
 use super::verify::round_grid;
 use crate::eig::to_rows;
@@ -44,6 +45,8 @@ struct Frame {
     fw: Vec<Mat<f64>>,
     /// The balanced vertex matrices `F_b`.
     fb: Vec<Mat<f64>>,
+    /// The same on the stack, for the per-vertex heuristics (`None` beyond order 9).
+    fs: Option<Vec<Small>>,
 }
 
 impl Frame {
@@ -62,7 +65,14 @@ impl Frame {
                 None => f.clone(),
             })
             .collect();
-        Self { k, chol, fw, fb }
+        let fs = fb.iter().map(Small::from_mat).collect();
+        Self {
+            k,
+            chol,
+            fw,
+            fb,
+            fs,
+        }
     }
 
     /// `P_b = L P_w L^T`.
@@ -92,15 +102,22 @@ fn sdp_at(
 /// `beta(P)`, and `r^2 = 1 - 2 dt beta` is the smallest contraction factor `P` certifies
 /// (floating point; the exact check decides). Empty when `P_b` is not positive definite.
 fn vertex_rates(frame: &Frame, pb: &Mat<f64>, dt: f64) -> Vec<f64> {
-    let Some(c) = cholesky(pb) else {
+    let (Some(fs), Some(p)) = (&frame.fs, Small::from_mat(pb)) else {
         return Vec::new();
     };
-    let ci = lower_inverse(&c);
-    let cit = transpose(&ci);
-    frame
-        .fb
-        .iter()
-        .map(|f| 0.5 * min_eig(&matmul(&matmul(&ci, &vertex_term(f, pb, 0.0, dt)), &cit)))
+    let Some(c) = p.cholesky() else {
+        return Vec::new();
+    };
+    let ci = c.lower_inverse();
+    let cit = ci.t();
+    fs.iter()
+        .map(|f| {
+            0.5 * ci
+                .mul(&f.vertex_term(&p, 0.0, dt))
+                .mul(&cit)
+                .sym_extremes()
+                .0
+        })
         .collect()
 }
 
@@ -161,17 +178,17 @@ fn lyapunov_candidates(frame: &Frame) -> Vec<Mat<f64>> {
 /// `min_v 1 / lambda_max(K_v^{-1/2} F_v^T P F_v K_v^{-1/2})`, `K_v = -(F_v^T P + P F_v)`, the
 /// largest `dt` with `K_v - dt F_v^T P F_v > 0`; 0 when some `K_v` is not positive definite.
 fn dt_limit(frame: &Frame, pb: &Mat<f64>) -> f64 {
-    let n = pb.nrows();
+    let (Some(fs), Some(p)) = (&frame.fs, Small::from_mat(pb)) else {
+        return 0.0;
+    };
     let mut best = f64::INFINITY;
-    for f in &frame.fb {
-        let k = vertex_term(f, pb, 0.0, 0.0);
-        let Some(c) = cholesky(&k) else {
+    for f in fs {
+        let Some(c) = f.vertex_term(&p, 0.0, 0.0).cholesky() else {
             return 0.0;
         };
-        let ci = lower_inverse(&c);
-        let ftpf = matmul(&matmul(&transpose(f), pb), f);
-        let g = matmul(&matmul(&ci, &ftpf), &transpose(&ci));
-        let lam = super::dense::max_eig(&Mat::from_fn(n, n, |i, j| g[(i, j)]));
+        let ci = c.lower_inverse();
+        let ftpf = f.t().mul(&p).mul(f);
+        let lam = ci.mul(&ftpf).mul(&ci.t()).sym_extremes().1;
         if lam > 0.0 {
             best = best.min(1.0 / lam);
         }

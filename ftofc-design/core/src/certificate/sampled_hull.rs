@@ -155,7 +155,9 @@ fn control_points(m: &[BigInt], e: i64, piece: &Piece<'_>, d: usize, lcm: &BigIn
 }
 
 /// The vertices: the Bernstein control points of the gain curve on `pieces` equal
-/// subintervals of `[span.lower(), 1]`, then `L` last (not for [`Span::Unbounded`]); for
+/// subintervals of `[span.lower(), 1]` (`pieces d + 1` points for degree `d`: adjacent pieces
+/// share their end point, `g` at the break, listed once; point `j` of piece `s` is vertex
+/// `s d + j`), then `L` last (not for [`Span::Unbounded`]); for
 /// [`Span::Fixed`] `L` alone (the gains are `L` at every time, so every control point would be
 /// `L`: the same polytope, one vertex). `None` for non-finite coefficients or no pieces.
 pub(crate) fn gain_vertices(
@@ -187,7 +189,7 @@ pub(crate) fn gain_vertices(
     let pieces_int = BigInt::from(pieces);
     let step = &unit - &u;
     let den = &unit * &pieces_int;
-    let mut out = Vec::with_capacity(pieces * (d + 1) + 1);
+    let mut out = Vec::with_capacity(pieces * d + 2);
     for s in 0..pieces {
         let num = &u * &pieces_int + &step * BigInt::from(s);
         let piece = Piece {
@@ -199,7 +201,9 @@ pub(crate) fn gain_vertices(
             .iter()
             .map(|(m, e)| control_points(m, *e, &piece, d, &lcm))
             .collect();
-        for j in 0..=d {
+        // the first control point of a piece is the curve at its left end, the last control
+        // point of the piece before (the same rational): listed once
+        for j in usize::from(s > 0)..=d {
             out.push(Vertex::new(cps.iter().map(|b| b[j].clone()).collect()));
         }
     }
@@ -264,11 +268,11 @@ mod tests {
                     let cq: Vec<Q> = c.iter().map(|x| Q::from_float(*x).unwrap()).collect();
                     let b = bernstein(&shifted(&cq, &a, &h), 3);
                     for (j, bj) in b.iter().enumerate() {
-                        assert_eq!(&v[s * 4 + j].exact[i], bj, "piece {s} gain {i} point {j}");
+                        assert_eq!(&v[s * 3 + j].exact[i], bj, "piece {s} gain {i} point {j}");
                     }
                 }
             }
-            assert_eq!(v.len(), pieces * 4 + 1);
+            assert_eq!(v.len(), pieces * 3 + 2);
         }
     }
 
@@ -309,7 +313,7 @@ mod tests {
     fn vertices_count_and_end_points() {
         let coeffs = vec![vec![10.8, -0.9], vec![37.88, -6.66, 0.36]];
         let v = gain_vertices(Span::Saturated, &coeffs, &[9.0, 26.0], 3).unwrap();
-        assert_eq!(v.len(), 3 * 3 + 1);
+        assert_eq!(v.len(), 3 * 2 + 2);
         assert_eq!(v[v.len() - 1].approx, vec![9.0, 26.0]);
         // the last control point of the last piece is g(1)
         let g1 = &v[v.len() - 2].approx;

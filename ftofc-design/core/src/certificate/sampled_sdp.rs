@@ -8,8 +8,9 @@
 //! proves the full one infeasible (fewer constraints). One solve with 41 PSD blocks of order 9
 //! (p = 8) becomes two solves with 3 and 4 blocks (bench spec).
 
-use super::dense::{identity, matmul, min_eig, transpose, Mat};
+use super::dense::{identity, min_eig, Mat};
 use super::sdp::{self, LmiProblem};
+use super::small::Small;
 use super::types::{CertOptions, SolverOutcome};
 
 /// Vertices in the first active set.
@@ -22,15 +23,13 @@ pub(super) const LOOSE_TOL: f64 = 1e-5;
 /// Relative slack accepted on inactive vertices.
 const SLACK: f64 = 1e-3;
 
-/// `-(F^T E + E F + 2 beta E) - dt F^T E F`.
+/// `-(F^T E + E F + 2 beta E) - dt F^T E F` ([`Small::vertex_term`]; `NaN`s beyond order
+/// [`MAX_N`](super::small::MAX_N), which no design reaches).
 pub(super) fn vertex_term(f: &Mat<f64>, e: &Mat<f64>, beta: f64, dt: f64) -> Mat<f64> {
-    let ft = transpose(f);
-    let fte = matmul(&ft, e);
-    let ef = matmul(e, f);
-    let ftef = matmul(&fte, f);
-    Mat::from_fn(f.nrows(), f.ncols(), |i, j| {
-        -(fte[(i, j)] + ef[(i, j)] + 2.0 * beta * e[(i, j)]) - dt * ftef[(i, j)]
-    })
+    match (Small::from_mat(f), Small::from_mat(e)) {
+        (Some(f), Some(e)) => f.vertex_term(&e, beta, dt).to_mat(),
+        _ => Mat::from_fn(f.nrows(), f.ncols(), |_, _| f64::NAN),
+    }
 }
 
 /// One Clarabel solve on the vertex matrices `fw[v]`, `v` in `active`: the answer `P_w`, its
