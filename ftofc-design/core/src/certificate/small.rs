@@ -154,9 +154,9 @@ impl Small {
         let a = &mut a.a;
         for _ in 0..60 {
             let (mut off, mut all) = (0.0, 0.0);
-            for i in 0..n {
-                for j in 0..n {
-                    let s = a[i][j] * a[i][j];
+            for (i, row) in a.iter().enumerate().take(n) {
+                for (j, v) in row.iter().enumerate().take(n) {
+                    let s = v * v;
                     all += s;
                     if i != j {
                         off += s;
@@ -192,10 +192,12 @@ impl Small {
                         row[p] = c * kp - s * kq;
                         row[q] = s * kp + c * kq;
                     }
-                    for k in 0..n {
-                        let (pk, qk) = (a[p][k], a[q][k]);
-                        a[p][k] = c * pk - s * qk;
-                        a[q][k] = s * pk + c * qk;
+                    // rows p < q
+                    let (top, bottom) = a.split_at_mut(q);
+                    for (x, y) in top[p].iter_mut().zip(bottom[0].iter_mut()).take(n) {
+                        let (pk, qk) = (*x, *y);
+                        *x = c * pk - s * qk;
+                        *y = s * pk + c * qk;
                     }
                 }
             }
