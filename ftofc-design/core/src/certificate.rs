@@ -21,6 +21,7 @@ mod observer;
 mod sampled;
 mod sampled_exact;
 mod sampled_hull;
+mod sampled_phases;
 mod sampled_sdp;
 pub(crate) mod sdp;
 mod search;
@@ -52,7 +53,7 @@ pub use controller::{controller_certificate, verify_controller};
 #[cfg(feature = "internals")]
 pub use observer::{observer_certificate, verify_observer};
 #[cfg(feature = "internals")]
-pub use sampled::{sampled_certificate, verify_sampled};
+pub use sampled::{sampled_certificate, verify_sampled, verify_two_phase};
 #[cfg(feature = "internals")]
 pub use theta::{error_functional, theta_bound, ThetaBound};
 #[cfg(feature = "internals")]
@@ -66,7 +67,7 @@ pub(crate) use observer::verified_at;
 #[cfg(not(feature = "internals"))]
 pub(crate) use observer::{observer_certificate, verified_at, verify_observer};
 #[cfg(not(feature = "internals"))]
-pub(crate) use sampled::sampled_certificate;
+pub(crate) use sampled::{sampled_certificate, verify_two_phase};
 pub(crate) use sampled::{sampled_certificate_on, verify_sampled_on, Span};
 #[cfg(not(feature = "internals"))]
 pub(crate) use theta::theta_bound;

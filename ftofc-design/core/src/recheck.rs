@@ -27,7 +27,8 @@
 
 use crate::certificate::{
     controller_certificate, sampled_certificate_on, theta_bound, upper_f64, verified_at,
-    verify_controller, verify_observer, verify_sampled_on, CertOptions, CertSearch,
+    verify_controller, verify_observer, verify_sampled_on, verify_two_phase, CertOptions,
+    CertSearch, Span,
 };
 use crate::design::design_with_certificates;
 use crate::error::{Error, Result};
@@ -271,8 +272,11 @@ fn reverify_sampled(
     let mut out = s.clone();
     out.dt_max = sampled_certificate_on(span, coeffs, l, s.dt, opts).dt_max;
     if s.verified {
-        let ok = match (&s.p, s.r) {
-            (Some(p), Some(r)) => verify_sampled_on(span, p, r, coeffs, l, s.dt, s.pieces),
+        let ok = match (&s.p, s.r, &s.saturated) {
+            (Some(p), Some(r), None) => verify_sampled_on(span, p, r, coeffs, l, s.dt, s.pieces),
+            (Some(p), Some(r), Some(sat)) => {
+                span == Span::Saturated && verify_two_phase((p, r), sat, coeffs, l, s.dt, s.pieces)
+            }
             _ => false,
         };
         if !ok {

@@ -136,7 +136,8 @@ fn coefficient(p: &[Vec<f64>], one_minus_r: f64, omega: &[f64], u: f64, my: f64)
 /// `(0, dt]`.
 fn contraction(sc: &SampledCertificate, h: f64) -> Option<(&[Vec<f64>], f64)> {
     let (p, r) = (sc.p.as_ref()?, sc.r?);
-    if !(sc.verified && h > 0.0 && h <= sc.dt && r < 1.0) {
+    // a two-phase certificate has no single contraction: not covered (docs/MATH.md section 12)
+    if !(sc.verified && sc.saturated.is_none() && h > 0.0 && h <= sc.dt && r < 1.0) {
         return None;
     }
     let one_minus_r = if h == sc.dt {

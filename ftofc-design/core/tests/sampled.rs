@@ -3,7 +3,9 @@
 //! here, by their own Horner loop), the saturated gains added, and `A_d^T P A_d <= r^2 P` is
 //! tested at every one with nalgebra's Cholesky and symmetric eigenvalues.
 
-use ftofc_design_core::certificate::{sampled_certificate, verify_sampled, CertOptions};
+use ftofc_design_core::certificate::{
+    sampled_certificate, verify_sampled, verify_two_phase, CertOptions,
+};
 use ftofc_design_core::{design_file, design_str};
 use nalgebra::{DMatrix, SymmetricEigen};
 use std::path::Path;
@@ -197,4 +199,70 @@ fn fixed_profile_is_certified_on_the_single_vertex_l() {
     assert!(p_norm_sq(&pm, l, rep.dt) <= r * r);
     let constant: Vec<Vec<f64>> = l.iter().map(|v| vec![*v]).collect();
     assert!(verify_sampled(&p, r, &constant, l, rep.dt, 4));
+}
+
+/// A `p = 6`, `m = 2` chain (the golden variant `var-p6-m2`): the jump of the gains at
+/// saturation is so large that no common quadratic Lyapunov function exists for the gain curve
+/// and `L`. Independent evidence (nalgebra): `F(x_sat) - F_L` has rank one, and
+/// `F(x_sat) F_L` has a negative real eigenvalue, which rules a common `P` out (Shorten and
+/// Narendra). The two-phase certificate is verified: its curve `P` contracts densely sampled
+/// schedule matrices, `P_sat` contracts `I + dt A_L`, `P_sat <= kappa P`, and the exact
+/// re-check rejects half the jump or a smaller `r_sat`.
+#[test]
+fn large_saturation_jump_gets_a_two_phase_certificate() {
+    let spec = "name = \"p6m2\"\np = 6\nm = 2\ndt = 1e-4\n[observer]\nT = 1.0\nbandwidth = 10\n\
+        sigma_S = 0.5\n[controller]\nT = 2.0\nbandwidth = 2.0\nk2 = 1.5\ntheta = 30.0\nphi = 0.01\n";
+    let rep = design_str(spec, "p6m2.toml").unwrap();
+    let (coeffs, l, dt) = (&rep.observer.gain_polynomials, &rep.observer.l, rep.dt);
+    let n = l.len();
+    let g_at = |x: f64| -> Vec<f64> {
+        coeffs
+            .iter()
+            .map(|c| c.iter().rev().fold(0.0, |acc, v| acc * x + v))
+            .collect()
+    };
+    let x_sat = 2.0 / (1.0 + std::f64::consts::E);
+    let prod = companion(&g_at(x_sat)) * companion(l);
+    let negative_real = prod
+        .complex_eigenvalues()
+        .iter()
+        .any(|z| z.re < 0.0 && z.im.abs() < 1e-9 * z.norm());
+    assert!(
+        negative_real,
+        "F(x_sat) F_L has no negative real eigenvalue"
+    );
+
+    let sc = &rep.certificates.as_ref().unwrap().sampled;
+    assert!(sc.verified, "{}", sc.detail);
+    let sat = sc.saturated.as_ref().expect("a two-phase certificate");
+    let (p, r) = (sc.p.clone().unwrap(), sc.r.unwrap());
+    let pm = DMatrix::from_fn(n, n, |i, j| p[i][j]);
+    let ps = DMatrix::from_fn(n, n, |i, j| sat.p[i][j]);
+    for s in 0..2_000 {
+        let x = x_sat + (1.0 - x_sat) * s as f64 / 1_999.0;
+        assert!(p_norm_sq(&pm, &g_at(x), dt) <= r * r, "x = {x}");
+    }
+    assert!(p_norm_sq(&ps, l, dt) <= sat.r * sat.r);
+    let li = pm.clone().cholesky().unwrap().l().try_inverse().unwrap();
+    let m = &li * &ps * li.transpose();
+    assert!(
+        SymmetricEigen::new((&m + m.transpose()) * 0.5)
+            .eigenvalues
+            .max()
+            <= sat.jump
+    );
+    assert!(verify_two_phase((&p, r), sat, coeffs, l, dt, sc.pieces));
+    let mut half = sat.clone();
+    half.jump *= 0.5;
+    assert!(!verify_two_phase((&p, r), &half, coeffs, l, dt, sc.pieces));
+    let mut faster = sat.clone();
+    faster.r = 1.0 - 2.0 * (1.0 - sat.r);
+    assert!(!verify_two_phase(
+        (&p, r),
+        &faster,
+        coeffs,
+        l,
+        dt,
+        sc.pieces
+    ));
 }

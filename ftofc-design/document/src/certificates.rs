@@ -129,6 +129,11 @@ pub struct SampledCertificate {
     pub vertices: usize,
     /// True when the exact re-check at `dt` passed with `r < 1`.
     pub verified: bool,
+    /// The saturated phase of a two-phase certificate (docs/MATH.md section 12), present when
+    /// no common `P` was found for the gain curve and `L` together: then `P`, `r` are for the
+    /// gain curve only, this phase for `g = L`, with the one-time factor at saturation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub saturated: Option<SaturatedPhase>,
     /// The a-priori round-off bound of the generated observer derived from `P` and `r`
     /// (docs/MATH.md section 12); absent when the certificate is not verified.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -139,6 +144,22 @@ pub struct SampledCertificate {
     pub solver: SolverOutcome,
     /// One line for the report.
     pub detail: String,
+}
+
+/// The saturated phase of a two-phase sampled certificate: `P_sat >= I` and `r_sat < 1` with
+/// `A_L^T P_sat A_L <= r_sat^2 P_sat` for `A_L = I + dt (A - L c^T)`, and `P_sat <= kappa P`
+/// (the gain curve's `P`), all exactly verified: `V = e^T P e` contracts by `r^2` per step on
+/// the curve, `e^T P_sat e <= kappa e^T P e` at the switch, then contracts by `r_sat^2`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SaturatedPhase {
+    /// `P_sat` in the observer's error coordinates (row by row).
+    #[serde(rename = "P")]
+    pub p: Vec<Vec<f64>>,
+    /// Exactly verified contraction factor per step in the `P_sat`-norm (`< 1`).
+    pub r: f64,
+    /// `kappa` with `P_sat <= kappa P` exactly: `V` grows by at most this factor, once.
+    pub jump: f64,
 }
 
 /// How far the generated observer's state can drift from the same recursion in exact

@@ -50,7 +50,7 @@ impl Kind {
 
 /// Every field: the dotted path (array indices left out, so `checks.name` is the `name` of any
 /// check) and its [`Kind`].
-pub const FIELDS: [(&str, Kind); 100] = [
+pub const FIELDS: [(&str, Kind); 104] = [
     ("name", Kind::String),
     ("p", Kind::Count),
     ("m", Kind::Count),
@@ -141,6 +141,10 @@ pub const FIELDS: [(&str, Kind); 100] = [
     ("certificates.sampled.pieces", Kind::Count),
     ("certificates.sampled.vertices", Kind::Count),
     ("certificates.sampled.verified", Kind::Bool),
+    ("certificates.sampled.saturated", Kind::Object),
+    ("certificates.sampled.saturated.P", Kind::Rows),
+    ("certificates.sampled.saturated.r", Kind::Number),
+    ("certificates.sampled.saturated.jump", Kind::Number),
     ("certificates.sampled.roundoff", Kind::Object),
     ("certificates.sampled.roundoff.f32", Kind::Number),
     ("certificates.sampled.roundoff.f64", Kind::Number),

@@ -100,6 +100,11 @@ fn full() -> DesignReport {
                 pieces: 4,
                 vertices: 17,
                 verified: true,
+                saturated: Some(SaturatedPhase {
+                    p: vec![vec![3.0]],
+                    r: 0.98,
+                    jump: 4.5,
+                }),
                 roundoff: Some(Roundoff {
                     single: 1e-5,
                     double: 1e-14,

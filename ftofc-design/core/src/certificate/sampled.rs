@@ -34,11 +34,11 @@ use super::verify::round_grid;
 use crate::eig::to_rows;
 
 /// Subinterval counts tried for the enclosure, coarse first.
-static PIECES: [usize; 2] = [4, 16];
+pub(super) static PIECES: [usize; 2] = [4, 16];
 
 /// The coordinates the SDP is posed in: balanced (`D = diag(2^k)`) and whitened by the
 /// Cholesky factor `L` of the Lyapunov solution for `A_o` (`F_w = L^T F_b L^{-T}`).
-struct Frame {
+pub(super) struct Frame {
     k: Vec<i32>,
     chol: Option<Mat<f64>>,
     /// The balanced and whitened vertex matrices `F_w`.
@@ -50,7 +50,7 @@ struct Frame {
 }
 
 impl Frame {
-    fn new(l: &[f64], vertices: &[Vertex]) -> Self {
+    pub(super) fn new(l: &[f64], vertices: &[Vertex]) -> Self {
         let ao = observer_companion(l);
         let k = balance::balance(&ao);
         let chol = lyap_shifted(&balance::apply(&ao, &k), 0.0).map(|(_, c)| c);
@@ -140,7 +140,7 @@ fn worst_first(rates: &[f64]) -> Vec<usize> {
 /// average of the vertices' solutions, each normalized by its trace (a convex combination of
 /// Lyapunov solutions is often a common one), unshifted and shifted by half the decay rate of
 /// `A_o` (more robust to the gain variation). Cheap: no SDP.
-fn lyapunov_candidates(frame: &Frame) -> Vec<Mat<f64>> {
+pub(super) fn lyapunov_candidates(frame: &Frame) -> Vec<Mat<f64>> {
     let n = frame.fb.first().map_or(0, |f| f.nrows());
     let norm = |p: Mat<f64>| {
         let tr: f64 = (0..n).map(|i| p[(i, i)]).sum();
@@ -197,10 +197,10 @@ fn dt_limit(frame: &Frame, pb: &Mat<f64>) -> f64 {
 }
 
 /// A verified certificate at one `dt`.
-struct Verified {
-    p: Mat<f64>,
-    r: f64,
-    solver: SolverOutcome,
+pub(super) struct Verified {
+    pub(super) p: Mat<f64>,
+    pub(super) r: f64,
+    pub(super) solver: SolverOutcome,
 }
 
 /// Rounds a balanced `P_b`, maps it back exactly, and tries to verify it exactly for `r`
@@ -236,7 +236,7 @@ fn finish_at(
 /// Search and exact verification at one `dt` on one enclosure: the Lyapunov candidates
 /// `lyap` first (best decay rate first), Clarabel (margin at `beta = 0`) when none verifies.
 /// Returns the certificate and the balanced `P_b` it came from.
-fn certify_at(
+pub(super) fn certify_at(
     frame: &Frame,
     lyap: &[Mat<f64>],
     vx: &[Vertex],
@@ -282,7 +282,7 @@ fn certify_at(
 /// The largest step with a verified certificate among the candidates' [`dt_limit`]s (the
 /// verified `P_b` and the Lyapunov candidates `lyap`), shrunk by 5 % and exactly verified there
 /// (stepping back to 80 % and 50 % when that fails); at least `dt` when `dt` is certified.
-fn dt_max(
+pub(super) fn dt_max(
     frame: &Frame,
     lyap: &[Mat<f64>],
     vx: &[Vertex],
@@ -394,6 +394,45 @@ pub(crate) fn sampled_certificate_on(
             out.solver.status
         );
     }
+    if span == Span::Saturated {
+        if let Some(two) = super::sampled_phases::two_phase(coeffs, l, dt, opts) {
+            return two_phase_report(out, two);
+        }
+    }
+    out
+}
+
+/// `out` (the failed common-`P` search) replaced by the verified two-phase certificate.
+fn two_phase_report(
+    mut out: SampledCertificate,
+    two: super::sampled_phases::TwoPhase,
+) -> SampledCertificate {
+    let (c, s) = (&two.curve, &two.saturated);
+    out.dt_max = match (c.dt_max, s.dt_max) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        _ => None,
+    };
+    out.pieces = two.pieces;
+    out.vertices = c.vertices + 1;
+    out.detail = format!(
+        "two phases (no common P for the gain curve and L): P >= I with A_d^T P A_d <= r^2 P, r = {:.10}, on the gain curve ({} vertices, {} Bernstein pieces of [x_sat, 1]); P_sat >= I on L, r_sat = {:.10}; P_sat <= kappa P, kappa = {:.6e} (V grows by at most kappa once, at saturation); exact checks, dt = {:e}; dt_max >= {:e}",
+        c.r,
+        c.vertices,
+        two.pieces,
+        s.r,
+        two.jump,
+        out.dt,
+        out.dt_max.unwrap_or(out.dt)
+    );
+    out.p = Some(to_rows(c.p.as_ref()));
+    out.r = Some(c.r);
+    out.saturated = Some(ftofc_document::SaturatedPhase {
+        p: to_rows(s.p.as_ref()),
+        r: s.r,
+        jump: two.jump,
+    });
+    out.verified = true;
+    out.solver = c.solver.clone();
     out
 }
 
@@ -440,6 +479,38 @@ pub(crate) fn verify_sampled_on(
     };
     super::sampled_exact::above_identity(&pm)
         && scaled_vertices(&vx, dt).is_some_and(|s| contracts_on(&pm, r, &s))
+}
+
+/// Re-verifies a reported two-phase certificate exactly (docs/MATH.md section 12): `P`, `r`
+/// on the gain curve's enclosure with `pieces` subintervals (without `L`), `P_sat`, `r_sat`
+/// on `L`, both `>= I`, and `P_sat <= kappa P` (`sat.jump`).
+pub fn verify_two_phase(
+    (p, r): (&[Vec<f64>], f64),
+    sat: &ftofc_document::SaturatedPhase,
+    coeffs: &[Vec<f64>],
+    l: &[f64],
+    dt: f64,
+    pieces: usize,
+) -> bool {
+    let n = l.len();
+    let square = |m: &[Vec<f64>]| m.len() == n && m.iter().all(|row| row.len() == n);
+    if !(square(p) && square(&sat.p)) || r.is_nan() || r >= 1.0 || sat.r.is_nan() || sat.r >= 1.0 {
+        return false;
+    }
+    let pm = Mat::from_fn(n, n, |i, j| p[i][j]);
+    let ps = Mat::from_fn(n, n, |i, j| sat.p[i][j]);
+    let Some(mut vx) = gain_vertices(Span::Saturated, coeffs, l, pieces) else {
+        return false;
+    };
+    let Some(lv) = vx.pop() else {
+        return false;
+    };
+    use super::sampled_exact::{above_identity, dominates};
+    above_identity(&pm)
+        && above_identity(&ps)
+        && scaled_vertices(&vx, dt).is_some_and(|s| contracts_on(&pm, r, &s))
+        && scaled_vertices(&[lv], dt).is_some_and(|s| contracts_on(&ps, sat.r, &s))
+        && dominates(&pm, &ps, sat.jump)
 }
 
 const METHOD: &str = "Bernstein enclosure of the gain polynomials on [x_lo, 1] (x_lo a dyadic \

@@ -74,6 +74,20 @@ pub(crate) fn above_identity(p: &Mat<f64>) -> bool {
         .is_some_and(|m| m.is_positive_definite())
 }
 
+/// `kappa P - Q > 0` exactly (`kappa` a positive `f64`): `e^T Q e < kappa e^T P e` for every
+/// `e != 0`, the switch of a two-phase certificate.
+pub(crate) fn dominates(p: &Mat<f64>, q: &Mat<f64>, kappa: f64) -> bool {
+    if !(kappa > 0.0 && kappa.is_finite()) {
+        return false;
+    }
+    let (Some(pd), Some(qd)) = (DyadicMat::from_f64(p), DyadicMat::from_f64(q)) else {
+        return false;
+    };
+    pd.scale(kappa)
+        .and_then(|m| m.add_scaled(-1.0, &qd))
+        .is_some_and(|m| m.is_positive_definite())
+}
+
 /// `r^2 P - A_v^T P A_v > 0` exactly at every vertex (`r`, `dt` and `P` as given, exact;
 /// `scaled` from [`scaled_vertices`] at that `dt`).
 /// The vertices are taken in the order given (put the likely failures first: the decision is

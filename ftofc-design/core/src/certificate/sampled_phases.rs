@@ -1,0 +1,99 @@
+//! The two-phase sampled observer certificate (docs/MATH.md section 12), tried when no common
+//! `P` is found for the gain curve and `L` together. A common `P` cannot exist when the jump
+//! of the gains at saturation, from `g(x_sat)` to `L`, is too large: `F(x_sat) - F_L` has rank
+//! one, and a pair of Hurwitz matrices differing by rank one has a common quadratic Lyapunov
+//! function only if `F(x_sat) F_L` has no negative real eigenvalue (Shorten and Narendra);
+//! then no enclosure and no step helps. The schedule is used once in order, though: the gains
+//! follow the curve until `T_o` and are `L` after it. So the certificate is
+//! - `P >= I`, `r < 1` with `A_d^T P A_d <= r^2 P` on the gain curve's enclosure (without `L`),
+//! - `P_sat >= I`, `r_sat < 1` with the same for the single matrix `A_L`,
+//! - `P_sat <= kappa P` (the switch: `V` grows at most by `kappa`, once),
+//!
+//! each exactly verified, and `dt_max` is the smaller of the two phases' (each `P` verified at
+//! a step certifies every shorter one: `||A_d(h)||_P` is convex in `h` and 1 at `h = 0`).
+
+use super::dense::Mat;
+use super::dyadic::ceil_bits;
+use super::sampled::{certify_at, dt_max, lyapunov_candidates, Frame, PIECES};
+use super::sampled_exact::dominates;
+use super::sampled_hull::{gain_vertices, Span, Vertex};
+use super::small::Small;
+use super::types::{CertOptions, SolverOutcome};
+
+/// One exactly verified phase.
+pub(super) struct Phase {
+    pub p: Mat<f64>,
+    pub r: f64,
+    pub dt_max: Option<f64>,
+    pub solver: SolverOutcome,
+    pub vertices: usize,
+}
+
+/// A verified two-phase certificate.
+pub(super) struct TwoPhase {
+    pub curve: Phase,
+    pub saturated: Phase,
+    /// `kappa` with `P_sat <= kappa P` exactly.
+    pub jump: f64,
+    /// Bernstein pieces of the curve's enclosure.
+    pub pieces: usize,
+}
+
+/// The certificate search of [`super::sampled`] on the vertices `vx` alone.
+fn certify_phase(l: &[f64], vx: &[Vertex], dt: f64, opts: &CertOptions) -> Option<Phase> {
+    let frame = Frame::new(l, vx);
+    let lyap = lyapunov_candidates(&frame);
+    let (v, pb) = certify_at(&frame, &lyap, vx, dt, opts).ok()?;
+    Some(Phase {
+        dt_max: dt_max(&frame, &lyap, vx, dt, Some(&pb)),
+        p: v.p,
+        r: v.r,
+        solver: v.solver,
+        vertices: vx.len(),
+    })
+}
+
+/// The smallest `kappa` tried (from `lambda_max(P^{-1} Q)`, rounded up to 24 bits) with
+/// `kappa P - Q > 0` exactly.
+fn jump(p: &Mat<f64>, q: &Mat<f64>) -> Option<f64> {
+    let c = Small::from_mat(p)?.cholesky()?;
+    let ci = c.lower_inverse();
+    let lam = ci.mul(&Small::from_mat(q)?).mul(&ci.t()).sym_extremes().1;
+    if !(lam.is_finite() && lam > 0.0) {
+        return None;
+    }
+    [1.0 + 1e-9, 1.001, 1.1, 2.0]
+        .into_iter()
+        .map(|f| ceil_bits(lam * f, 24))
+        .find(|&k| dominates(p, q, k))
+}
+
+/// The two-phase certificate for the gain polynomials `coeffs` and `L` at `dt`, or `None`
+/// when a phase or the switch is not verified.
+pub(super) fn two_phase(
+    coeffs: &[Vec<f64>],
+    l: &[f64],
+    dt: f64,
+    opts: &CertOptions,
+) -> Option<TwoPhase> {
+    let mut saturated: Option<Phase> = None;
+    for &pieces in &PIECES {
+        let mut vx = gain_vertices(Span::Saturated, coeffs, l, pieces)?;
+        let lv = vx.pop()?; // L is last
+        let Some(curve) = certify_phase(l, &vx, dt, opts) else {
+            continue;
+        };
+        if saturated.is_none() {
+            saturated = Some(certify_phase(l, &[lv], dt, opts)?);
+        }
+        let sat = saturated?;
+        let jump = jump(&curve.p, &sat.p)?;
+        return Some(TwoPhase {
+            curve,
+            saturated: sat,
+            jump,
+            pieces,
+        });
+    }
+    None
+}
