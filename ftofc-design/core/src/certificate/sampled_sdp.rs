@@ -19,7 +19,7 @@ const START: usize = 1;
 const ADD: usize = 1;
 /// Clarabel's gap and feasibility tolerance for the first try (the answer is only a candidate:
 /// an interior point with a looser gap is as good for the exact re-check, and cheaper).
-pub(super) const LOOSE_TOL: f64 = 1e-5;
+pub(super) const LOOSE_TOL: f64 = 1e-4;
 /// Relative slack accepted on inactive vertices.
 const SLACK: f64 = 1e-3;
 
