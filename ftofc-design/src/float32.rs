@@ -19,16 +19,8 @@ pub(crate) fn f32_line(sc: &Scenario, d: &Drift) -> String {
         };
         Some(at(U_F32)? + at(U_F64)?)
     });
-    let two_phase = r
-        .certificates
-        .as_ref()
-        .is_some_and(|c| c.sampled.verified && c.sampled.saturated.is_some());
     let bound = match bound {
         Some(b) => format!("bound {b:.3e}"),
-        None if two_phase => {
-            "no bound: the round-off bound needs one common P, the certificate has two phases"
-                .to_string()
-        }
         None => "no bound: the sampled observer certificate is not verified".to_string(),
     };
     format!(

@@ -111,10 +111,8 @@ fn inf_factor(p: &[Vec<f64>]) -> f64 {
     (m.sqrt() * (1.0 + 1e-6)).min(1.0)
 }
 
-/// The bound on `|d|_inf` for unit round-off `u`:
-/// `max_i sqrt((P^{-1})_ii) (u |y| sqrt(P_11) + sqrt(omega^T |P| omega) / (1 - r_h))`
-/// (`my` the largest `|y|`: the start `reset_to(y_0)` rounds `y_0`).
-fn coefficient(p: &[Vec<f64>], one_minus_r: f64, omega: &[f64], u: f64, my: f64) -> f64 {
+/// `sqrt(omega^T |P| omega)`: the `P`-norm bound of a per-step error in the box `|w_i| <= omega_i`.
+fn box_norm(p: &[Vec<f64>], omega: &[f64]) -> f64 {
     let quad: f64 = p
         .iter()
         .zip(omega)
@@ -126,8 +124,35 @@ fn coefficient(p: &[Vec<f64>], one_minus_r: f64, omega: &[f64], u: f64, my: f64)
                 .sum::<f64>()
         })
         .sum();
+    quad.sqrt()
+}
+
+/// The `P`-norm bound `u |y| sqrt(P_11) + sqrt(omega^T |P| omega) / (1 - r_h)` on the drift
+/// (`my` the largest `|y|`: the start `reset_to(y_0)` rounds `y_0`).
+fn p_norm_bound(p: &[Vec<f64>], one_minus_r: f64, omega: &[f64], u: f64, my: f64) -> f64 {
     let p11 = p.first().and_then(|r| r.first()).copied().unwrap_or(0.0);
-    SAFETY * inf_factor(p) * (u * my * p11.abs().sqrt() + quad.sqrt() / one_minus_r)
+    u * my * p11.abs().sqrt() + box_norm(p, omega) / one_minus_r
+}
+
+/// The bound on `|d|_inf` for unit round-off `u`:
+/// `max_i sqrt((P^{-1})_ii) (u |y| sqrt(P_11) + sqrt(omega^T |P| omega) / (1 - r_h))`.
+fn coefficient(p: &[Vec<f64>], one_minus_r: f64, omega: &[f64], u: f64, my: f64) -> f64 {
+    SAFETY * inf_factor(p) * p_norm_bound(p, one_minus_r, omega, u, my)
+}
+
+/// [`coefficient`] for a two-phase certificate: `B_1` as there in the curve's `P`-norm; after
+/// the switch `||d||_{P_sat} <= sqrt(kappa) B_1 + sqrt(omega^T |P_sat| omega) / (1 - r_sat,h)`
+/// (`e^T P_sat e <= kappa e^T P e`); the larger component bound of the two phases.
+fn coefficient_two_phase(
+    (p, one_minus_r): (&[Vec<f64>], f64),
+    (ps, one_minus_rs, kappa): (&[Vec<f64>], f64, f64),
+    omega: &[f64],
+    u: f64,
+    my: f64,
+) -> f64 {
+    let b1 = p_norm_bound(p, one_minus_r, omega, u, my);
+    let b2 = kappa.sqrt() * b1 + box_norm(ps, omega) / one_minus_rs;
+    SAFETY * (inf_factor(p) * b1).max(inf_factor(ps) * b2)
 }
 
 /// `1 - r_h` at the step `h` (at most the certificate's `dt`): the same `P` certifies the decay
@@ -136,17 +161,20 @@ fn coefficient(p: &[Vec<f64>], one_minus_r: f64, omega: &[f64], u: f64, my: f64)
 /// `(0, dt]`.
 fn contraction(sc: &SampledCertificate, h: f64) -> Option<(&[Vec<f64>], f64)> {
     let (p, r) = (sc.p.as_ref()?, sc.r?);
-    // a two-phase certificate has no single contraction: not covered (docs/MATH.md section 12)
-    if !(sc.verified && sc.saturated.is_none() && h > 0.0 && h <= sc.dt && r < 1.0) {
+    if !(sc.verified && h > 0.0 && h <= sc.dt && r < 1.0) {
         return None;
     }
-    let one_minus_r = if h == sc.dt {
+    Some((p, one_minus_r_at(r, sc.dt, h)))
+}
+
+/// `1 - r_h` for a factor `r` certified at `dt` (see [`contraction`]).
+fn one_minus_r_at(r: f64, dt: f64, h: f64) -> f64 {
+    if h == dt {
         1.0 - r
     } else {
-        let beta = (1.0 - r * r) / (2.0 * sc.dt);
+        let beta = (1.0 - r * r) / (2.0 * dt);
         1.0 - (1.0 - 2.0 * h * beta).sqrt()
-    };
-    Some((p, one_minus_r))
+    }
 }
 
 /// The bound on `max_k |xih_float,k - xih_exact,k|_inf` of the generated observer stepping at
@@ -170,7 +198,17 @@ pub fn drift_bound(
         return None;
     }
     let w = omega(coeffs, l, h, u, mags);
-    Some(coefficient(p, one_minus_r, &w, u, mags[n])).filter(|k| k.is_finite())
+    let k = match &sc.saturated {
+        None => coefficient(p, one_minus_r, &w, u, mags[n]),
+        Some(sat) => {
+            if sat.p.len() != n || !(sat.r < 1.0) {
+                return None;
+            }
+            let sat_phase = (&sat.p[..], one_minus_r_at(sat.r, sc.dt, h), sat.jump);
+            coefficient_two_phase((p, one_minus_r), sat_phase, &w, u, mags[n])
+        }
+    };
+    Some(k).filter(|k| k.is_finite())
 }
 
 /// The round-off coefficients `K` (`f32` and `f64`) of the generated observer stepping at `h`
@@ -201,11 +239,18 @@ pub fn roundoff_bound(
     let single = drift_bound(sc, coeffs, l, h, U_F32, &ones)?;
     let double = drift_bound(sc, coeffs, l, h, U_F64, &ones)?;
     let one_minus_r = contraction(sc, h)?.1;
+    let phases = sc.saturated.as_ref().map_or(String::new(), |s| {
+        format!(
+            " on the gain curve, then 1 - r_sat = {:.3e} after the switch (kappa = {:.3e})",
+            one_minus_r_at(s.r, sc.dt, h),
+            s.jump
+        )
+    });
     Some(Roundoff {
         single,
         double,
         detail: format!(
-            "|xih_float - xih_exact|_inf <= K S when every |xih_i|, |y|, |b0 u| of the run is <= S: K = {single:.3e} (f32), {double:.3e} (f64), at dt = {h:e} with 1 - r = {one_minus_r:.3e}; a derived a-priori bound (forward error of the generated update and gain schedule as an input to the certified contraction, computed in f64 times {SAFETY}), not an exact re-check"
+            "|xih_float - xih_exact|_inf <= K S when every |xih_i|, |y|, |b0 u| of the run is <= S: K = {single:.3e} (f32), {double:.3e} (f64), at dt = {h:e} with 1 - r = {one_minus_r:.3e}{phases}; a derived a-priori bound (forward error of the generated update and gain schedule as an input to the certified contraction, computed in f64 times {SAFETY}), not an exact re-check"
         ),
     })
 }
@@ -293,6 +338,32 @@ mod tests {
         assert!(at(&sc, 0.2).is_none());
         sc.verified = false;
         assert!(at(&sc, 0.1).is_none());
+    }
+
+    /// Two phases by hand (n = 1): `P = 1`, `r = 0.8`; `P_sat = 4`, `r_sat = 0.5`, `kappa = 9`:
+    /// `B_1 = u + w / 0.2`, `B_2 = 3 B_1 + 2 w / 0.5`, bound `1.001 max(B_1, B_2 / 2)` (the
+    /// component factor of `P_sat = 4` is `1/2`, raised by `1e-6`).
+    #[test]
+    fn two_phases_by_hand() {
+        let sc = SampledCertificate {
+            p: Some(vec![vec![1.0]]),
+            r: Some(0.8),
+            dt: 0.1,
+            verified: true,
+            saturated: Some(ftofc_document::SaturatedPhase {
+                p: vec![vec![4.0]],
+                r: 0.5,
+                jump: 9.0,
+            }),
+            ..SampledCertificate::default()
+        };
+        let c = [vec![1.0, 0.0]];
+        let w = omega(&c, &[1.0], 0.1, U_F32, &[1.0; 3])[0];
+        let b1 = U_F32 + w / 0.2;
+        let b2 = 3.0 * b1 + 2.0 * w / 0.5;
+        let want = 1.001 * b1.max(0.5 * (1.0 + 1e-6) * b2);
+        let got = roundoff_bound(&sc, &c, &[1.0], 0.1).unwrap().single;
+        assert!((got - want).abs() <= 1e-12 * want, "{got} {want}");
     }
 
     /// `max_i sqrt((P^{-1})_ii)` against inverses by hand.
