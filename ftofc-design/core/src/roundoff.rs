@@ -201,7 +201,7 @@ pub fn drift_bound(
     let k = match &sc.saturated {
         None => coefficient(p, one_minus_r, &w, u, mags[n]),
         Some(sat) => {
-            if sat.p.len() != n || !(sat.r < 1.0) {
+            if sat.p.len() != n || sat.r.is_nan() || sat.r >= 1.0 {
                 return None;
             }
             let sat_phase = (&sat.p[..], one_minus_r_at(sat.r, sc.dt, h), sat.jump);
