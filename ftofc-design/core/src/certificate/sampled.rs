@@ -473,12 +473,19 @@ pub(crate) fn verify_sampled_on(
     if p.len() != n || p.iter().any(|row| row.len() != n) || r.is_nan() || r >= 1.0 {
         return false;
     }
-    let pm = Mat::from_fn(n, n, |i, j| p[i][j]);
     let Some(vx) = gain_vertices(span, coeffs, l, pieces) else {
         return false;
     };
+    contracts_exactly(p, r, &vx, dt)
+}
+
+/// `P - I > 0` and `r^2 P - A_v^T P A_v > 0` exactly on every vertex of `vx` at `dt` (`p` of
+/// the vertices' order, checked by the callers).
+fn contracts_exactly(p: &[Vec<f64>], r: f64, vx: &[Vertex], dt: f64) -> bool {
+    let n = p.len();
+    let pm = Mat::from_fn(n, n, |i, j| p[i][j]);
     super::sampled_exact::above_identity(&pm)
-        && scaled_vertices(&vx, dt).is_some_and(|s| contracts_on(&pm, r, &s))
+        && scaled_vertices(vx, dt).is_some_and(|s| contracts_on(&pm, r, &s))
 }
 
 /// Re-verifies a reported two-phase certificate exactly (docs/MATH.md section 12): `P`, `r`
@@ -497,20 +504,17 @@ pub fn verify_two_phase(
     if !(square(p) && square(&sat.p)) || r.is_nan() || r >= 1.0 || sat.r.is_nan() || sat.r >= 1.0 {
         return false;
     }
-    let pm = Mat::from_fn(n, n, |i, j| p[i][j]);
-    let ps = Mat::from_fn(n, n, |i, j| sat.p[i][j]);
     let Some(mut vx) = gain_vertices(Span::Saturated, coeffs, l, pieces) else {
         return false;
     };
     let Some(lv) = vx.pop() else {
         return false;
     };
-    use super::sampled_exact::{above_identity, dominates};
-    above_identity(&pm)
-        && above_identity(&ps)
-        && scaled_vertices(&vx, dt).is_some_and(|s| contracts_on(&pm, r, &s))
-        && scaled_vertices(&[lv], dt).is_some_and(|s| contracts_on(&ps, sat.r, &s))
-        && dominates(&pm, &ps, sat.jump)
+    let pm = Mat::from_fn(n, n, |i, j| p[i][j]);
+    let ps = Mat::from_fn(n, n, |i, j| sat.p[i][j]);
+    contracts_exactly(p, r, &vx, dt)
+        && contracts_exactly(&sat.p, sat.r, &[lv], dt)
+        && super::sampled_exact::dominates(&pm, &ps, sat.jump)
 }
 
 const METHOD: &str = "Bernstein enclosure of the gain polynomials on [x_lo, 1] (x_lo a dyadic \
