@@ -382,7 +382,16 @@ pub(crate) fn sampled_certificate_on(
                 out.solver = v.solver;
                 return out;
             }
-            Err(s) => last = Some((frame, lyap, vx, s)),
+            Err(s) => {
+                // no common P can exist (rank-one jump at saturation): a finer enclosure
+                // cannot help, go to the two phases
+                let hopeless =
+                    span == Span::Saturated && super::sampled_phases::jump_excludes_common(&vx);
+                last = Some((frame, lyap, vx, s));
+                if hopeless {
+                    break;
+                }
+            }
         }
     }
     if let Some((frame, lyap, vx, s)) = last {

@@ -14,6 +14,7 @@
 
 use super::dense::Mat;
 use super::dyadic::ceil_bits;
+use super::observer::observer_companion;
 use super::sampled::{certify_at, dt_max, lyapunov_candidates, Frame, PIECES};
 use super::sampled_exact::dominates;
 use super::sampled_hull::{gain_vertices, Span, Vertex};
@@ -68,6 +69,47 @@ fn jump(p: &Mat<f64>, q: &Mat<f64>) -> Option<f64> {
         .find(|&k| dominates(p, q, k))
 }
 
+/// Whether `A - g c^T` is Hurwitz (floating eigenvalues) at the break points of the curve's
+/// enclosure: vertex `s d` of `vx` (`pieces d + 1` points) is the curve itself at the left end
+/// of piece `s`. Only decides whether the search is worth running.
+fn curve_points_hurwitz(vx: &[Vertex], pieces: usize) -> bool {
+    let d = vx.len().saturating_sub(1) / pieces.max(1);
+    vx.iter()
+        .step_by(d.max(1))
+        .all(|v| hurwitz(&observer_companion(&v.approx)))
+}
+
+/// `m` Hurwitz by its floating eigenvalues (`false` when they cannot be computed).
+fn hurwitz(m: &Mat<f64>) -> bool {
+    match m.eigenvalues() {
+        Ok(ev) => ev.iter().all(|z| z.re < 0.0),
+        Err(_) => false,
+    }
+}
+
+/// Whether the Shorten-Narendra condition (module doc) rules a common `P` out for the curve's
+/// first point `g(x_lo)` (`vx[0]`, `x_lo` just below `x_sat`) and `L` (last in `vx`): both
+/// Hurwitz and `F(x_lo) F_L` with a negative real eigenvalue (floating point; it only decides
+/// that the finer common search is skipped).
+pub(super) fn jump_excludes_common(vx: &[Vertex]) -> bool {
+    let (Some(first), Some(last)) = (vx.first(), vx.last()) else {
+        return false;
+    };
+    let (a, b) = (
+        observer_companion(&first.approx),
+        observer_companion(&last.approx),
+    );
+    if !(hurwitz(&a) && hurwitz(&b)) {
+        return false;
+    }
+    match super::dense::matmul(&a, &b).eigenvalues() {
+        Ok(ev) => ev
+            .iter()
+            .any(|z| z.re < 0.0 && z.im.abs() <= 1e-9 * z.re.abs()),
+        Err(_) => false,
+    }
+}
+
 /// The two-phase certificate for the gain polynomials `coeffs` and `L` at `dt`, or `None`
 /// when a phase or the switch is not verified.
 pub(super) fn two_phase(
@@ -80,6 +122,10 @@ pub(super) fn two_phase(
     for &pieces in &PIECES {
         let mut vx = gain_vertices(Span::Saturated, coeffs, l, pieces)?;
         let lv = vx.pop()?; // L is last
+        if !curve_points_hurwitz(&vx, pieces) {
+            // a frozen matrix of the curve itself is not Hurwitz: no common P for the curve
+            return None;
+        }
         let Some(curve) = certify_phase(l, &vx, dt, opts) else {
             continue;
         };
