@@ -478,14 +478,18 @@ pub(crate) fn verify_sampled_on(
     dt: f64,
     pieces: usize,
 ) -> bool {
-    let n = l.len();
-    if p.len() != n || p.iter().any(|row| row.len() != n) || r.is_nan() || r >= 1.0 {
+    if !well_formed(p, r, l.len()) {
         return false;
     }
     let Some(vx) = gain_vertices(span, coeffs, l, pieces) else {
         return false;
     };
     contracts_exactly(p, r, &vx, dt)
+}
+
+/// A reported `P` of order `n` (every row of length `n`) and `r < 1` (not NaN).
+fn well_formed(p: &[Vec<f64>], r: f64, n: usize) -> bool {
+    p.len() == n && p.iter().all(|row| row.len() == n) && !r.is_nan() && r < 1.0
 }
 
 /// `P - I > 0` and `r^2 P - A_v^T P A_v > 0` exactly on every vertex of `vx` at `dt` (`p` of
@@ -509,8 +513,7 @@ pub fn verify_two_phase(
     pieces: usize,
 ) -> bool {
     let n = l.len();
-    let square = |m: &[Vec<f64>]| m.len() == n && m.iter().all(|row| row.len() == n);
-    if !(square(p) && square(&sat.p)) || r.is_nan() || r >= 1.0 || sat.r.is_nan() || sat.r >= 1.0 {
+    if !(well_formed(p, r, n) && well_formed(&sat.p, sat.r, n)) {
         return false;
     }
     let Some(mut vx) = gain_vertices(Span::Saturated, coeffs, l, pieces) else {

@@ -118,7 +118,6 @@ pub(super) fn two_phase(
     dt: f64,
     opts: &CertOptions,
 ) -> Option<TwoPhase> {
-    let mut saturated: Option<Phase> = None;
     for &pieces in &PIECES {
         let mut vx = gain_vertices(Span::Saturated, coeffs, l, pieces)?;
         let lv = vx.pop()?; // L is last
@@ -129,10 +128,8 @@ pub(super) fn two_phase(
         let Some(curve) = certify_phase(l, &vx, dt, opts) else {
             continue;
         };
-        if saturated.is_none() {
-            saturated = Some(certify_phase(l, &[lv], dt, opts)?);
-        }
-        let sat = saturated?;
+        // the first verified curve is the answer: L and the switch are decided once
+        let sat = certify_phase(l, &[lv], dt, opts)?;
         let jump = jump(&curve.p, &sat.p)?;
         return Some(TwoPhase {
             curve,
