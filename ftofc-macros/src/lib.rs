@@ -15,6 +15,8 @@ mod converted;
 mod expand;
 #[cfg(feature = "spec")]
 mod spec;
+#[cfg(all(test, feature = "spec"))]
+mod spec_errors;
 mod valid;
 
 /// Generates the observer/controller on a unit struct.

@@ -5,7 +5,9 @@
 //! guard against an unbounded iteration, not a speed assertion) and keep the error contract:
 //! `Ok`, or an error of the bad-input class (exit code 2) whose `Invalid` form names a field.
 //! The committed seeds in `tests/fuzz-seeds/` (specs that used to spin forever) are replayed
-//! first.
+//! first, and those in `tests/fuzz-seeds/slow/` (valid specs that once took minutes).
+//! The generated cases are the same on every run (a fixed proptest seed, so a CI failure is
+//! reproducible); `PROPTEST_RNG_SEED=<u64>` draws others.
 
 use ftofc_design_core::{design, parse_spec, Error};
 use proptest::prelude::*;
@@ -106,8 +108,9 @@ prop_compose! {
     }
 }
 
-fn seeds() -> Vec<(String, String)> {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fuzz-seeds");
+/// The `.toml` seeds in `tests/fuzz-seeds/` + `sub` (path, text), sorted.
+fn seeds(sub: &str) -> Vec<(String, String)> {
+    let dir = format!("{}/../../tests/fuzz-seeds{sub}", env!("CARGO_MANIFEST_DIR"));
     let mut out: Vec<(String, String)> = std::fs::read_dir(dir)
         .expect("tests/fuzz-seeds exists")
         .map(|e| e.unwrap().path())
@@ -125,7 +128,7 @@ fn seeds() -> Vec<(String, String)> {
 
 #[test]
 fn committed_seeds_terminate_with_a_named_error_or_a_report() {
-    let seeds = seeds();
+    let seeds = seeds("");
     assert!(seeds.len() >= 10, "{} seeds", seeds.len());
     for (path, text) in seeds {
         let outcome = run_case(text);
@@ -134,8 +137,28 @@ fn committed_seeds_terminate_with_a_named_error_or_a_report() {
     }
 }
 
+#[test]
+fn slow_seeds_terminate_with_a_verdict() {
+    let seeds = seeds("/slow");
+    assert!(seeds.len() >= 3, "{} seeds", seeds.len());
+    for (path, text) in seeds {
+        // In range, so a report; each fails some check (Remark 4 or Corollary 1 among them).
+        assert_eq!(run_case(text), "check failed", "{path}");
+    }
+}
+
+/// Proptest's configuration with `cases` cases and a fixed seed unless `PROPTEST_RNG_SEED`
+/// names one.
+fn config(cases: u32) -> ProptestConfig {
+    let mut c = ProptestConfig::with_cases(cases);
+    if matches!(c.rng_seed, proptest::test_runner::RngSeed::Random) {
+        c.rng_seed = proptest::test_runner::RngSeed::Fixed(0x5eed_f70f);
+    }
+    c
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    #![proptest_config(config(64))]
 
     #[test]
     fn any_spec_terminates_and_keeps_the_error_contract(text in spec_text()) {

@@ -91,9 +91,9 @@ fn sdp_at(
     dt: f64,
     beta: f64,
     opts: &CertOptions,
-    how: (Option<f64>, bool),
+    tol: Option<f64>,
 ) -> (Option<Mat<f64>>, SolverOutcome) {
-    let (pw, outcome) = max_margin(&frame.fw, dt, beta, opts, how);
+    let (pw, outcome) = max_margin(&frame.fw, dt, beta, opts, tol);
     (pw.map(|pw| frame.balanced(&pw)), outcome)
 }
 
@@ -257,12 +257,18 @@ pub(super) fn certify_at(
         }
     }
     // constraint generation with a loose tolerance first; when its answer does not verify
-    // (or it finds none), one solve on every vertex with Clarabel's default tolerances
+    // (or it finds none), again with Clarabel's default tolerances. An active problem Clarabel
+    // proves infeasible (its infeasibility tolerance is not loosened) ends the search: the full
+    // problem has more constraints.
     let mut failed = sdp::not_run(None);
-    for how in [(Some(LOOSE_TOL), true), (None, false)] {
-        let (pb, solver) = sdp_at(frame, dt, 0.0, opts, how);
+    for tol in [Some(LOOSE_TOL), None] {
+        let (pb, solver) = sdp_at(frame, dt, 0.0, opts, tol);
         let Some(pb) = pb else {
+            let proven = sdp::proven_infeasible(&solver);
             failed = solver;
+            if proven {
+                break;
+            }
             continue;
         };
         let rates = vertex_rates(frame, &pb, dt);

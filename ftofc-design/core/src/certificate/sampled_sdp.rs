@@ -15,8 +15,10 @@ use super::types::{CertOptions, SolverOutcome};
 
 /// Vertices in the first active set.
 const START: usize = 1;
-/// Vertices added per round (the worst violated).
-const ADD: usize = 1;
+/// Rounds that add one vertex (the worst violated); later rounds add as many as are active
+/// (the worst violated), so a search ends after at most `ONE_BY_ONE + log2(vertices)` more
+/// solves.
+const ONE_BY_ONE: usize = 4;
 /// Clarabel's gap and feasibility tolerance for the first try (the answer is only a candidate:
 /// an interior point with a looser gap is as good for the exact re-check, and cheaper).
 pub(super) const LOOSE_TOL: f64 = 1e-4;
@@ -92,31 +94,27 @@ fn worst(values: &[f64], taken: &[usize], k: usize) -> Vec<usize> {
 }
 
 /// Maximizes the margin over `I <= P_w <= kappa I` and every vertex `fw` by constraint
-/// generation (module doc; one solve on every vertex when `generate` is false), Clarabel's
-/// tolerances `tol` (`None`: its defaults). Returns `P_w` (whitened coordinates) and the
-/// outcome of the last solve, with the iterations of every solve added up.
+/// generation (module doc), Clarabel's tolerances `tol` (`None`: its defaults). Returns `P_w`
+/// (whitened coordinates) and the outcome of the last solve, with the iterations of every
+/// solve added up.
 pub(super) fn max_margin(
     fw: &[Mat<f64>],
     dt: f64,
     beta: f64,
     opts: &CertOptions,
-    (tol, generate): (Option<f64>, bool),
+    tol: Option<f64>,
 ) -> (Option<Mat<f64>>, SolverOutcome) {
     let n = fw.first().map_or(0, |f| f.nrows());
-    // start from the vertices where the whitening `P_w = I` is worst
     // the vertex where the whitening `P_w = I` is worst, the two ends of the gain curve and L
-    // (the vertices are ordered along the curve, L last); every vertex without `generate`
-    let mut active = if generate {
-        worst(&margins(fw, &identity(n, 1.0), dt, beta), &[], START)
-    } else {
-        (0..fw.len()).collect()
-    };
+    // (the vertices are ordered along the curve, L last)
+    let mut active = worst(&margins(fw, &identity(n, 1.0), dt, beta), &[], START);
     for v in [0, fw.len().saturating_sub(2), fw.len().saturating_sub(1)] {
         if v < fw.len() && !active.contains(&v) {
             active.push(v);
         }
     }
     let mut iterations = 0;
+    let mut round = 0;
     loop {
         let (ans, mut outcome) = solve_on(fw, &active, dt, beta, opts, tol);
         iterations += outcome.iterations;
@@ -125,7 +123,8 @@ pub(super) fn max_margin(
             return (None, outcome);
         };
         let m = margins(fw, &pw, dt, beta);
-        let bad: Vec<usize> = worst(&m, &active, ADD)
+        let add = if round < ONE_BY_ONE { 1 } else { active.len() };
+        let bad: Vec<usize> = worst(&m, &active, add)
             .into_iter()
             .filter(|&v| m[v].is_nan() || m[v] < t - SLACK * t.abs())
             .collect();
@@ -133,6 +132,7 @@ pub(super) fn max_margin(
             return (Some(pw), outcome);
         }
         active.extend(bad);
+        round += 1;
     }
 }
 

@@ -61,6 +61,12 @@ impl SdpResult {
     }
 }
 
+/// Whether `o` records a problem Clarabel proved primal infeasible (a certificate of
+/// infeasibility, not a stall).
+pub(crate) fn proven_infeasible(o: &SolverOutcome) -> bool {
+    o.status == format!("{:?}", SolverStatus::PrimalInfeasible)
+}
+
 /// The report's solver entry when Clarabel was not run: `not run`, or `not run (why)`.
 pub(crate) fn not_run(why: Option<&str>) -> SolverOutcome {
     SolverOutcome {

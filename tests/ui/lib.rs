@@ -1,0 +1,1 @@
+//! trybuild ui tests of `#[ftofc]` live in this package's `tests/` folder.
