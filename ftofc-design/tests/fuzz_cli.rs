@@ -6,6 +6,8 @@
 
 mod common;
 use proptest::prelude::*;
+#[path = "../core/tests/support/fixed_seed.rs"]
+mod fixed_seed;
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -67,18 +69,8 @@ fn extreme() -> impl Strategy<Value = String> {
     ]
 }
 
-/// Proptest's configuration with `cases` cases and a fixed seed unless `PROPTEST_RNG_SEED`
-/// names one (a CI failure is then reproducible).
-fn config(cases: u32) -> ProptestConfig {
-    let mut c = ProptestConfig::with_cases(cases);
-    if matches!(c.rng_seed, proptest::test_runner::RngSeed::Random) {
-        c.rng_seed = proptest::test_runner::RngSeed::Fixed(0x5eed_f70f);
-    }
-    c
-}
-
 proptest! {
-    #![proptest_config(config(8))]
+    #![proptest_config(fixed_seed::config(8))]
 
     #[test]
     fn generated_specs_keep_the_exit_contract(

@@ -246,11 +246,22 @@ pub fn roundoff_bound(
             s.jump
         )
     });
+    // K >= 1 allows a drift as large as the states themselves: say so, for each type
+    let useless: Vec<&str> = [(single, "f32"), (double, "f64")]
+        .iter()
+        .filter(|(k, _)| *k >= 1.0)
+        .map(|(_, t)| *t)
+        .collect();
+    let warning = match useless.as_slice() {
+        [] => String::new(),
+        ["f32"] => "; K >= 1 for f32: no useful guarantee in f32 (the bound does not exclude a drift as large as the states: measure it with simulate --float f32, or generate with float = f64)".into(),
+        _ => "; K >= 1 for f32 and f64: no useful round-off guarantee in either type (the bound does not exclude a drift as large as the states)".into(),
+    };
     Some(Roundoff {
         single,
         double,
         detail: format!(
-            "|xih_float - xih_exact|_inf <= K S when every |xih_i|, |y|, |b0 u| of the run is <= S: K = {single:.3e} (f32), {double:.3e} (f64), at dt = {h:e} with 1 - r = {one_minus_r:.3e}{phases}; a derived a-priori bound (forward error of the generated update and gain schedule as an input to the certified contraction, computed in f64 times {SAFETY}), not an exact re-check"
+            "|xih_float - xih_exact|_inf <= K S when every |xih_i|, |y|, |b0 u| of the run is <= S: K = {single:.3e} (f32), {double:.3e} (f64), at dt = {h:e} with 1 - r = {one_minus_r:.3e}{phases}; a derived a-priori bound (forward error of the generated update and gain schedule as an input to the certified contraction, computed in f64 times {SAFETY}), not an exact re-check{warning}"
         ),
     })
 }
@@ -364,6 +375,33 @@ mod tests {
         let want = 1.001 * b1.max(0.5 * (1.0 + 1e-6) * b2);
         let got = roundoff_bound(&sc, &c, &[1.0], 0.1).unwrap().single;
         assert!((got - want).abs() <= 1e-12 * want, "{got} {want}");
+    }
+
+    /// `K = 1.001 (u + w / (1 - r))` for `n = 1`, `P = 1`: at `1 - r = w / 2` it is about 2 in
+    /// `f32` (the detail says the bound is useless there) and far below 1 in `f64`.
+    #[test]
+    fn a_useless_f32_bound_is_named() {
+        let c = [vec![1.0, 0.0]];
+        let w = omega(&c, &[1.0], 0.1, U_F32, &[1.0; 3])[0];
+        let at = |r| {
+            let sc = SampledCertificate {
+                p: Some(vec![vec![1.0]]),
+                r: Some(r),
+                dt: 0.1,
+                verified: true,
+                ..SampledCertificate::default()
+            };
+            roundoff_bound(&sc, &c, &[1.0], 0.1).unwrap()
+        };
+        let tight = at(1.0 - 0.5 * w);
+        assert!(
+            tight.single > 1.9 && tight.double < 1e-6,
+            "{}",
+            tight.single
+        );
+        assert!(tight.detail.contains("K >= 1 for f32: no useful guarantee"));
+        let loose = at(0.8);
+        assert!(loose.single < 1e-4 && !loose.detail.contains("K >= 1"));
     }
 
     /// `max_i sqrt((P^{-1})_ii)` against inverses by hand.

@@ -11,6 +11,8 @@
 
 use ftofc_design_core::{design, parse_spec, Error};
 use proptest::prelude::*;
+#[path = "support/fixed_seed.rs"]
+mod fixed_seed;
 use std::sync::mpsc;
 use std::time::Duration;
 
@@ -147,18 +149,8 @@ fn slow_seeds_terminate_with_a_verdict() {
     }
 }
 
-/// Proptest's configuration with `cases` cases and a fixed seed unless `PROPTEST_RNG_SEED`
-/// names one.
-fn config(cases: u32) -> ProptestConfig {
-    let mut c = ProptestConfig::with_cases(cases);
-    if matches!(c.rng_seed, proptest::test_runner::RngSeed::Random) {
-        c.rng_seed = proptest::test_runner::RngSeed::Fixed(0x5eed_f70f);
-    }
-    c
-}
-
 proptest! {
-    #![proptest_config(config(64))]
+    #![proptest_config(fixed_seed::config(64))]
 
     #[test]
     fn any_spec_terminates_and_keeps_the_error_contract(text in spec_text()) {

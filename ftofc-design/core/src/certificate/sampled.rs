@@ -109,15 +109,8 @@ fn vertex_rates(frame: &Frame, pb: &Mat<f64>, dt: f64) -> Vec<f64> {
         return Vec::new();
     };
     let ci = c.lower_inverse();
-    let cit = ci.t();
     fs.iter()
-        .map(|f| {
-            0.5 * ci
-                .mul(&f.vertex_term(&p, 0.0, dt))
-                .mul(&cit)
-                .sym_extremes()
-                .0
-        })
+        .map(|f| 0.5 * ci.whitened_extremes(&f.vertex_term(&p, 0.0, dt)).0)
         .collect()
 }
 
@@ -188,7 +181,7 @@ fn dt_limit(frame: &Frame, pb: &Mat<f64>) -> f64 {
         };
         let ci = c.lower_inverse();
         let ftpf = f.t().mul(&p).mul(f);
-        let lam = ci.mul(&ftpf).mul(&ci.t()).sym_extremes().1;
+        let lam = ci.whitened_extremes(&ftpf).1;
         if lam > 0.0 {
             best = best.min(1.0 / lam);
         }

@@ -59,7 +59,7 @@ fn certify_phase(l: &[f64], vx: &[Vertex], dt: f64, opts: &CertOptions) -> Optio
 fn jump(p: &Mat<f64>, q: &Mat<f64>) -> Option<f64> {
     let c = Small::from_mat(p)?.cholesky()?;
     let ci = c.lower_inverse();
-    let lam = ci.mul(&Small::from_mat(q)?).mul(&ci.t()).sym_extremes().1;
+    let lam = ci.whitened_extremes(&Small::from_mat(q)?).1;
     if !(lam.is_finite() && lam > 0.0) {
         return None;
     }

@@ -138,6 +138,12 @@ impl Small {
         w
     }
 
+    /// `(lambda_min, lambda_max)` of `X` relative to `P = C C^T`, i.e. of `C^{-1} X C^{-T}`,
+    /// with `self = C^{-1}` ([`Small::lower_inverse`] of `P`'s Cholesky factor).
+    pub(crate) fn whitened_extremes(&self, x: &Small) -> (f64, f64) {
+        self.mul(x).mul(&self.t()).sym_extremes()
+    }
+
     /// `(lambda_min, lambda_max)` of the symmetric part by cyclic Jacobi rotations; `NaN`s
     /// for a non-finite matrix.
     pub(crate) fn sym_extremes(&self) -> (f64, f64) {
