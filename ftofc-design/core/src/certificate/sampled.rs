@@ -11,8 +11,9 @@
 //! none verifies, Clarabel maximizes the margin `t` of
 //! `-(F_v^T P + P F_v) - dt F_v^T P F_v >= t I` over `I <= P <= kappa I` (balanced coordinates,
 //! whitened by the Lyapunov solution of `A_o`), by constraint generation on a few vertices
-//! with a loose tolerance ([`super::sampled_sdp`]), then, if that answer does not verify, in
-//! one solve on every vertex. The best `P` is rounded to a dyadic grid and
+//! with a loose tolerance ([`super::sampled_sdp`]), then, if that answer does not verify (and
+//! Clarabel did not prove the active set infeasible), again with its default tolerances. The
+//! best `P` is rounded to a dyadic grid and
 //! re-verified exactly ([`super::sampled_exact`]) for `r` just above `sqrt(1 - 2 dt beta(P))`.
 //! `dt_max`: for each candidate `P`, the largest step it still certifies (a generalized
 //! eigenvalue per vertex), shrunk by 5 % and exactly verified there.
