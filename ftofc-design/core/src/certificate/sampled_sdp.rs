@@ -140,6 +140,54 @@ pub(super) fn max_margin(
 mod tests {
     use super::*;
 
+    /// 48 vertices `F_v = -I + 0.6 (cos t_v N_1 + sin t_v N_2) + 0.9 u_v w_v^T` (`N_1`, `N_2`
+    /// nilpotent, `u_v`, `w_v` turning with `t_v`, so the vertices pull `P` different ways; the
+    /// search takes 6 solves, the last one after a doubling round): the constraint-generation
+    /// answer has, on every vertex, a margin within the slack of one solve on all 48 (an
+    /// independent solve), and a vertex set with an unstable `F` ends in a proven
+    /// infeasibility.
+    #[test]
+    fn generation_matches_the_full_solve_and_stops_on_infeasibility() {
+        let n1 = Mat::from_fn(3, 3, |i, j| if j == i + 1 { 1.0 } else { 0.0 });
+        let n2 = Mat::from_fn(3, 3, |i, j| if i == j + 1 { 1.0 } else { 0.0 });
+        let fw: Vec<Mat<f64>> = (0..48)
+            .map(|v| {
+                let t = v as f64 * std::f64::consts::TAU / 48.0;
+                let (c, s) = (t.cos(), t.sin());
+                let u = [c, s * 0.6, s * 0.8];
+                let w = [-s, c * 0.6, c * 0.8];
+                Mat::from_fn(3, 3, |i, j| {
+                    let d = if i == j { -1.0 } else { 0.0 };
+                    d + 0.6 * (c * n1[(i, j)] + s * n2[(i, j)]) + 0.9 * u[i] * w[j]
+                })
+            })
+            .collect();
+        let (dt, opts) = (1e-3, CertOptions::default());
+        let (pw, outcome) = max_margin(&fw, dt, 0.0, &opts, None);
+        let pw = pw.expect("a common P exists");
+        let all: Vec<usize> = (0..fw.len()).collect();
+        let (full, _) = solve_on(&fw, &all, dt, 0.0, &opts, None);
+        let (_, t_full) = full.expect("the full problem is feasible");
+        let got = margins(&fw, &pw, dt, 0.0)
+            .into_iter()
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            t_full > 0.0 && got >= t_full * (1.0 - 3.0 * SLACK),
+            "{got} vs {t_full}"
+        );
+        assert!(outcome.iterations > 0);
+        // one unstable vertex: no P >= I makes its block positive
+        let mut bad = fw.clone();
+        bad[17] = Mat::from_fn(3, 3, |i, j| if i == j { 0.5 } else { 0.0 });
+        let (none, outcome) = max_margin(&bad, dt, 0.0, &opts, Some(LOOSE_TOL));
+        assert!(none.is_none());
+        assert!(
+            super::super::sdp::proven_infeasible(&outcome),
+            "{}",
+            outcome.status
+        );
+    }
+
     #[test]
     fn worst_picks_smallest_untaken() {
         let v = [3.0, f64::NAN, -1.0, 0.5, 2.0];
