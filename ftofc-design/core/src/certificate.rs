@@ -23,6 +23,7 @@ mod sampled_exact;
 mod sampled_hull;
 mod sampled_phases;
 mod sampled_sdp;
+mod sampled_search;
 pub(crate) mod sdp;
 mod search;
 mod small;

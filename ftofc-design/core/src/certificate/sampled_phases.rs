@@ -15,9 +15,9 @@
 use super::dense::Mat;
 use super::dyadic::ceil_bits;
 use super::observer::observer_companion;
-use super::sampled::{certify_at, dt_max, lyapunov_candidates, Frame, PIECES};
 use super::sampled_exact::dominates;
 use super::sampled_hull::{gain_vertices, Span, Vertex};
+use super::sampled_search::{certify_at, dt_max, lyapunov_candidates, Frame, PIECES};
 use super::small::Small;
 use super::types::{CertOptions, SolverOutcome};
 
