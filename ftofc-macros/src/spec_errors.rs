@@ -26,8 +26,8 @@ const SPECS: &str = "../specs";
 
 #[test]
 fn a_missing_file_is_named_with_the_lookup_rule() {
-    let (msg, spanned) = error_of(r#"p = 2, spec = "../specs/does-not-exist.toml""#);
-    assert_eq!(msg, "spec file `../specs/does-not-exist.toml` not found (paths are relative to CARGO_MANIFEST_DIR)");
+    let (msg, spanned) = error_of(&format!(r#"p = 2, spec = "{SPECS}/does-not-exist.toml""#));
+    assert_eq!(msg, format!("spec file `{SPECS}/does-not-exist.toml` not found (paths are relative to CARGO_MANIFEST_DIR)"));
     assert!(spanned);
 }
 
@@ -38,14 +38,10 @@ fn a_design_that_fails_its_checks_is_refused_naming_them() {
     ));
     // The paper's printed gains L = (0.5, 25, 5) fail Remark 4 (docs/MATH.md): beta_o =
     // 3 e / ((1 + e) 5) = 0.4386 and max Re eig(A_o) = -0.1498.
-    let start = format!(
-        "design `{SPECS}/paper/example1-printed.toml` fails its checks, refusing to generate code: Remark 4: max Re eig(A_o) = -0.1498 is not left of -0.4386"
+    let want = format!(
+        "design `{SPECS}/paper/example1-printed.toml` fails its checks, refusing to generate code: Remark 4: max Re eig(A_o) = -0.1498 is not left of -0.4386 (exact beta_o = k e/((1+e) T_o), k = 3); printed bound -0.3000 (k/(2 T_o)) fails; Remark 4 certificate: no certificate with I <= P <= 1e6 I (balanced coordinates) at beta_o = 0.4386: solver status PrimalInfeasible"
     );
-    assert!(msg.starts_with(&start), "{msg}");
-    assert!(
-        msg.contains("; Remark 4 certificate: no certificate"),
-        "{msg}"
-    );
+    assert_eq!(msg, want);
     assert!(spanned);
 }
 
@@ -75,13 +71,10 @@ fn an_invalid_spec_file_shows_the_parse_error() {
         "name = \"broken\"\np = 2\nm = 0\ndt = 1e-4\n\n[controller]\nT = 5.0\na = [1.0]\nk2 = 2.0\ntheta = 25.0\n",
     );
     let (msg, spanned) = error_of(&format!(r#"p = 2, spec = "{path}""#));
-    assert!(
-        msg.starts_with(&format!(
-            "spec `{path}` is invalid: {path}: TOML parse error at line 1, column 1"
-        )),
-        "{msg}"
+    let want = format!(
+        "spec `{path}` is invalid: {path}: TOML parse error at line 1, column 1\n    |\n  1 | name = \"broken\"\n    | ^^^^^^^^^^^^^^^\n  missing field `observer`"
     );
-    assert!(msg.ends_with("missing field `observer`"), "{msg:?}");
+    assert_eq!(msg, want);
     assert!(spanned);
 }
 

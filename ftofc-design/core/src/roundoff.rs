@@ -246,16 +246,14 @@ pub fn roundoff_bound(
             s.jump
         )
     });
-    // K >= 1 allows a drift as large as the states themselves: say so, for each type
-    let useless: Vec<&str> = [(single, "f32"), (double, "f64")]
-        .iter()
-        .filter(|(k, _)| *k >= 1.0)
-        .map(|(_, t)| *t)
-        .collect();
-    let warning = match useless.as_slice() {
-        [] => String::new(),
-        ["f32"] => "; K >= 1 for f32: no useful guarantee in f32 (the bound does not exclude a drift as large as the states: measure it with simulate --float f32, or generate with float = f64)".into(),
-        _ => "; K >= 1 for f32 and f64: no useful round-off guarantee in either type (the bound does not exclude a drift as large as the states)".into(),
+    // K >= 1 allows a drift as large as the states themselves: say so (the f32 bound is the
+    // larger one, its unit round-off being 2^29 times f64's)
+    let warning = if double >= 1.0 {
+        "; K >= 1 for f32 and f64: no useful round-off guarantee in either type (the bound does not exclude a drift as large as the states)"
+    } else if single >= 1.0 {
+        "; K >= 1 for f32: no useful guarantee in f32 (the bound does not exclude a drift as large as the states: measure it with simulate --float f32, or generate with float = f64)"
+    } else {
+        ""
     };
     Some(Roundoff {
         single,
