@@ -22,6 +22,7 @@ mod sampled;
 mod sampled_exact;
 mod sampled_hull;
 mod sampled_phases;
+mod sampled_rounded;
 mod sampled_sdp;
 mod sampled_search;
 pub(crate) mod sdp;
@@ -29,6 +30,7 @@ mod search;
 mod small;
 mod types;
 mod verify;
+mod wide;
 
 #[cfg(feature = "internals")]
 pub mod balance;

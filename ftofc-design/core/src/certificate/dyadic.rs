@@ -99,6 +99,59 @@ pub fn ceil_bits(x: f64, bits: u32) -> f64 {
     }
 }
 
+/// An exact dyadic scalar `m 2^e` (the scalar side conditions of the fast certificate test).
+#[derive(Clone, Debug)]
+pub(crate) struct Dy {
+    m: BigInt,
+    e: i64,
+}
+
+impl Dy {
+    /// The exact value of a finite `f64`.
+    pub(crate) fn from_f64(x: f64) -> Option<Dy> {
+        decode(x).map(|(m, e)| Dy {
+            m: BigInt::from(m),
+            e,
+        })
+    }
+
+    /// `m 2^e` from integer parts.
+    pub(crate) fn new(m: BigInt, e: i64) -> Dy {
+        Dy { m, e }
+    }
+
+    /// `self * o`.
+    pub(crate) fn mul(&self, o: &Dy) -> Dy {
+        Dy {
+            m: &self.m * &o.m,
+            e: self.e + o.e,
+        }
+    }
+
+    /// `self + o`.
+    pub(crate) fn add(&self, o: &Dy) -> Dy {
+        let e = self.e.min(o.e);
+        Dy {
+            m: (&self.m << ((self.e - e) as usize)) + (&o.m << ((o.e - e) as usize)),
+            e,
+        }
+    }
+
+    /// `self >= o`.
+    pub(crate) fn ge(&self, o: &Dy) -> bool {
+        !self.add(&Dy { m: -&o.m, e: o.e }).m.is_negative()
+    }
+
+    /// Nearest-ish `f64` (a guess, never a decision).
+    pub(crate) fn to_f64(&self) -> f64 {
+        use num_traits::ToPrimitive;
+        let shift = (self.m.bits() as i64 - 60).max(0);
+        let top = (&self.m >> (shift as usize)).to_f64().unwrap_or(0.0);
+        let e = (self.e + shift).clamp(-2200, 2200) as i32;
+        top * 2f64.powi(e / 2) * 2f64.powi(e - e / 2)
+    }
+}
+
 impl DyadicMat {
     /// From `(mantissa, exponent)` entries, row-major; the common exponent is the smallest one.
     pub fn from_parts(n: usize, parts: Vec<(BigInt, i64)>) -> Self {

@@ -21,7 +21,7 @@
 //! two phases ([`super::sampled_phases`]) and re-verifies reported certificates.
 
 use super::dense::Mat;
-use super::sampled_exact::{contracts_on, scaled_vertices};
+use super::sampled_exact::contracts_on;
 pub(crate) use super::sampled_hull::Span;
 use super::sampled_hull::{gain_vertices, Vertex};
 use super::sampled_search::{certify_at, dt_max, lyapunov_candidates, Frame, PIECES};
@@ -213,8 +213,19 @@ fn well_formed(p: &[Vec<f64>], r: f64, n: usize) -> bool {
 fn contracts_exactly(p: &[Vec<f64>], r: f64, vx: &[Vertex], dt: f64) -> bool {
     let n = p.len();
     let pm = Mat::from_fn(n, n, |i, j| p[i][j]);
+    // balanced like the search (any exponents are sound; these keep the numbers short)
+    let k = vx.last().map_or(vec![0; n], |v| {
+        super::balance::balance(&super::observer::observer_companion(&v.approx))
+    });
+    let rounded = super::sampled_rounded::round_vertices(vx, &k);
     super::sampled_exact::above_identity(&pm)
-        && scaled_vertices(vx, dt).is_some_and(|s| contracts_on(&pm, r, &s))
+        && contracts_on(
+            &pm,
+            (r, dt),
+            &k,
+            vx.iter().zip(rounded.iter().map(Option::as_ref)),
+            true,
+        )
 }
 
 /// Re-verifies a reported two-phase certificate exactly (docs/MATH.md section 12): `P`, `r`

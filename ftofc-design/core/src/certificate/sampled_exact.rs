@@ -3,10 +3,13 @@
 //! decide `P - I > 0` and `r^2 P - A_v^T P A_v > 0`, `A_v = I + dt (A - g_v c^T)`, in exact
 //! arithmetic. With `D_v` the common denominator of `g_v`, `H_v = D_v A_v` has dyadic entries
 //! (`dt` is an `f64`), and the inequality is checked as `D_v^2 r^2 P - H_v^T P H_v > 0` on
-//! integer matrices with one power-of-two factor ([`super::dyadic`]).
+//! integer matrices with one power-of-two factor ([`super::dyadic`]). A faster sufficient test
+//! on rounded vertices ([`super::sampled_rounded`]) goes first; this one decides where it does
+//! not prove.
 
 use super::dyadic::{decode, DyadicMat};
 use super::sampled_hull::Vertex;
+use super::sampled_rounded::{balanced_p, fast_contracts, rate_for, Rounded};
 use crate::rational::Q;
 use faer::Mat;
 use num_bigint::BigInt;
@@ -22,7 +25,7 @@ pub(crate) struct ScaledVertex {
 /// `D_v A_v` as an exact dyadic matrix and `D_v` (the least common denominator of `g_v`),
 /// in integer arithmetic only: with `dt = m 2^e` and `D_v g_i = N_i` (integers), the entries
 /// are `D_v` on the diagonal, `m D_v 2^e` above it and `-m N_i 2^e` in the first column.
-fn scaled_euler_matrix(g: &[Q], dt: f64) -> Option<ScaledVertex> {
+pub(crate) fn scaled_vertex(g: &[Q], dt: f64) -> Option<ScaledVertex> {
     let n = g.len();
     let (m, e) = decode(dt)?;
     let den = g.iter().fold(BigInt::one(), |acc, x| acc.lcm(x.denom()));
@@ -53,14 +56,6 @@ fn scaled_euler_matrix(g: &[Q], dt: f64) -> Option<ScaledVertex> {
     })
 }
 
-/// The vertices scaled for [`contracts_on`] at step `dt` (computed once per step).
-pub(crate) fn scaled_vertices(vertices: &[Vertex], dt: f64) -> Option<Vec<ScaledVertex>> {
-    vertices
-        .iter()
-        .map(|v| scaled_euler_matrix(&v.exact, dt))
-        .collect()
-}
-
 /// `P - I > 0` exactly.
 pub(crate) fn above_identity(p: &Mat<f64>) -> bool {
     let n = p.nrows();
@@ -88,36 +83,54 @@ pub(crate) fn dominates(p: &Mat<f64>, q: &Mat<f64>, kappa: f64) -> bool {
         .is_some_and(|m| m.is_positive_definite())
 }
 
-/// `r^2 P - A_v^T P A_v > 0` exactly at every vertex (`r`, `dt` and `P` as given, exact;
-/// `scaled` from [`scaled_vertices`] at that `dt`).
-/// The vertices are taken in the order given (put the likely failures first: the decision is
-/// the same in any order, a failure is found sooner).
-pub(crate) fn contracts_on<'a>(
-    p: &Mat<f64>,
-    r: f64,
-    scaled: impl IntoIterator<Item = &'a ScaledVertex>,
-) -> bool {
+/// `r^2 P - A_v^T P A_v > 0` exactly at one vertex scaled by [`scaled_vertex`] at the step
+/// (the slow, deciding test).
+pub(crate) fn contracts_slow(p: &Mat<f64>, r: f64, v: &ScaledVertex) -> bool {
     let Some(pd) = DyadicMat::from_f64(p) else {
         return false;
     };
-    if decode(r).is_none() || r <= 0.0 {
+    if decode(r).is_none() || r <= 0.0 || v.h.n != pd.n {
         return false;
     }
     let Some(rr) = pd.scale(r).and_then(|m| m.scale(r)) else {
         return false;
     };
-    scaled.into_iter().all(|v| {
-        if v.h.n != pd.n {
-            return false;
-        }
-        let lhs = DyadicMat {
-            n: rr.n,
-            m: rr.m.iter().map(|x| x * &v.d2).collect(),
-            e: rr.e,
+    let lhs = DyadicMat {
+        n: rr.n,
+        m: rr.m.iter().map(|x| x * &v.d2).collect(),
+        e: rr.e,
+    };
+    let hph = v.h.transpose().mul(&pd.mul(&v.h));
+    lhs.add_scaled(-1.0, &hph)
+        .is_some_and(|m| m.is_positive_definite())
+}
+
+/// `r^2 P - A_v^T P A_v > 0` exactly at every vertex (`r`, `dt` and `P` as given, exact), for
+/// `P >= I` exactly (the callers' precondition: [`above_identity`] or
+/// [`scale_above_identity`]); each vertex with its rounded form for the fast test (`k` the
+/// balancing exponents it was rounded with), the slow test where that does not prove (only
+/// when `decide`; without it `false` means "not proven by the fast test", for a search that
+/// has other candidates to try).
+/// The vertices are taken in the order given (put the likely failures first: the decision is
+/// the same in any order, a failure is found sooner).
+pub(crate) fn contracts_on<'a>(
+    p: &Mat<f64>,
+    (r, dt): (f64, f64),
+    k: &[i32],
+    vertices: impl IntoIterator<Item = (&'a Vertex, Option<&'a Rounded>)>,
+    decide: bool,
+) -> bool {
+    if decode(r).is_none() || r <= 0.0 {
+        return false;
+    }
+    let pb = balanced_p(p, k);
+    let beta = rate_for(r, dt);
+    vertices.into_iter().all(|(v, rounded)| {
+        let fast = match (&pb, rounded, beta) {
+            (Some(pb), Some(rv), Some(b)) => fast_contracts(pb, rv, b, dt),
+            _ => false,
         };
-        let hph = v.h.transpose().mul(&pd.mul(&v.h));
-        lhs.add_scaled(-1.0, &hph)
-            .is_some_and(|m| m.is_positive_definite())
+        fast || decide && scaled_vertex(&v.exact, dt).is_some_and(|s| contracts_slow(p, r, &s))
     })
 }
 
@@ -167,10 +180,26 @@ mod tests {
     #[test]
     fn scalar_contraction_is_decided_exactly() {
         let p = Mat::from_fn(1, 1, |_, _| 2.0);
-        let v = scaled_vertices(&[vertex(&[3.0])], 0.25).unwrap();
+        let v = [vertex(&[3.0])];
+        // the combined test (fast, then slow) and the slow one alone agree
+        let on = |r: f64, v: &[Vertex], dt: f64| {
+            let rounded = super::super::sampled_rounded::round_vertices(v, &[0]);
+            let both = contracts_on(
+                &p,
+                (r, dt),
+                &[0],
+                v.iter().zip(rounded.iter().map(Option::as_ref)),
+                true,
+            );
+            let slow = v
+                .iter()
+                .all(|x| contracts_slow(&p, r, &scaled_vertex(&x.exact, dt).unwrap()));
+            assert_eq!(both, slow, "r = {r}");
+            both
+        };
         // |1 - 0.25 * 3| = 0.25
-        assert!(contracts_on(&p, 0.25 + 1e-12, &v));
-        assert!(!contracts_on(&p, 0.25, &v));
+        assert!(on(0.25 + 1e-12, &v, 0.25));
+        assert!(!on(0.25, &v, 0.25));
         assert!(above_identity(&p));
         assert!(!above_identity(&Mat::from_fn(1, 1, |_, _| 1.0)));
         // a rational vertex g = 1/3: 1 - dt/3 with dt = 0.75 is exactly 0.75
@@ -178,9 +207,8 @@ mod tests {
             exact: vec![Q::new(BigInt::from(1), BigInt::from(3))],
             approx: vec![1.0 / 3.0],
         };
-        let third = scaled_vertices(&[third], 0.75).unwrap();
-        assert!(contracts_on(&p, 0.75 + 1e-12, &third));
-        assert!(!contracts_on(&p, 0.75, &third));
+        assert!(on(0.75 + 1e-12, &[third.clone()], 0.75));
+        assert!(!on(0.75, &[third], 0.75));
     }
 
     #[test]

@@ -8,10 +8,9 @@
 use super::balance;
 use super::dense::{cholesky, lower_inverse, matmul, min_eig, transpose, Mat};
 use super::observer::observer_companion;
-use super::sampled_exact::{
-    contracts_on, r_upper, scale_above_identity, scaled_vertices, ScaledVertex,
-};
+use super::sampled_exact::{contracts_on, r_upper, scale_above_identity};
 use super::sampled_hull::Vertex;
+use super::sampled_rounded::{round_vertices, Rounded};
 use super::sampled_sdp::{max_margin, LOOSE_TOL};
 use super::sdp;
 use super::search::lyap_shifted;
@@ -33,6 +32,8 @@ pub(super) struct Frame {
     fb: Vec<Mat<f64>>,
     /// The same on the stack, for the per-vertex heuristics (`None` beyond order 9).
     fs: Option<Vec<Small>>,
+    /// The vertices rounded for the fast exact test (balanced by `k`).
+    rounded: Vec<Option<Rounded>>,
 }
 
 impl Frame {
@@ -52,12 +53,14 @@ impl Frame {
             })
             .collect();
         let fs = fb.iter().map(Small::from_mat).collect();
+        let rounded = round_vertices(vertices, &k);
         Self {
             k,
             chol,
             fw,
             fb,
             fs,
+            rounded,
         }
     }
 
@@ -182,30 +185,35 @@ pub(super) struct Verified {
     pub(super) solver: SolverOutcome,
 }
 
-/// Rounds a balanced `P_b`, maps it back exactly, and tries to verify it exactly for `r`
-/// from a few rates just below `beta` ([`decay`] of its [`vertex_rates`] `rates`), on the
-/// vertices `scaled` at `dt`, worst first.
+/// Rounds a balanced `P_b`, maps it back exactly, scales it exactly above `I`, and tries to
+/// verify it exactly for `r` from a few rates just below `beta` ([`decay`] of its
+/// [`vertex_rates`] `rates`), on the vertices `vx` at `dt`, worst first.
 fn finish_at(
     frame: &Frame,
     pb: &Mat<f64>,
     rates: &[f64],
     dt: f64,
-    scaled: Option<&[ScaledVertex]>,
+    vx: &[Vertex],
 ) -> Option<(Mat<f64>, f64)> {
     let beta = decay(rates);
-    if beta.is_nan() || beta <= 0.0 {
+    if beta.is_nan() || beta <= 0.0 || vx.len() != frame.rounded.len() {
         return None;
     }
-    let scaled = scaled?;
     let order = worst_first(rates);
-    for bits in [26, 40, 53] {
-        // the matrix verified is exactly the one reported (no exactness of the map needed)
-        let q = balance::unmap(&round_grid(pb, bits), &frame.k);
-        for f in [1.0 - 1e-6, 0.9, 0.5, 0.1] {
-            let r = r_upper(dt, beta * f);
-            if r.is_finite() && r < 1.0 && contracts_on(&q, r, order.iter().map(|&i| &scaled[i])) {
-                let p = scale_above_identity(&q, min_eig(&q))?;
-                return Some((p, r));
+    // the fast sufficient test alone first, then with the deciding slow test behind it
+    for decide in [false, true] {
+        for bits in [26, 40, 53] {
+            // the matrix verified is exactly the one reported (no exactness of the map
+            // needed); the inequality is homogeneous in P, so a power-of-two scale changes
+            // nothing
+            let q = balance::unmap(&round_grid(pb, bits), &frame.k);
+            let p = scale_above_identity(&q, min_eig(&q))?;
+            for f in [1.0 - 1e-6, 0.9, 0.5, 0.1] {
+                let r = r_upper(dt, beta * f);
+                let worst = order.iter().map(|&i| (&vx[i], frame.rounded[i].as_ref()));
+                if r.is_finite() && r < 1.0 && contracts_on(&p, (r, dt), &frame.k, worst, decide) {
+                    return Some((p, r));
+                }
             }
         }
     }
@@ -222,7 +230,6 @@ pub(super) fn certify_at(
     dt: f64,
     opts: &CertOptions,
 ) -> Result<(Verified, Mat<f64>), SolverOutcome> {
-    let scaled = scaled_vertices(vx, dt);
     let mut cands: Vec<(Vec<f64>, &Mat<f64>)> = lyap
         .iter()
         .map(|pb| (vertex_rates(frame, pb, dt), pb))
@@ -230,7 +237,7 @@ pub(super) fn certify_at(
         .collect();
     cands.sort_by(|x, y| decay(&y.0).total_cmp(&decay(&x.0)));
     for (rates, pb) in &cands {
-        if let Some((p, r)) = finish_at(frame, pb, rates, dt, scaled.as_deref()) {
+        if let Some((p, r)) = finish_at(frame, pb, rates, dt, vx) {
             let solver = sdp::not_run(Some("Lyapunov-equation candidate verified"));
             return Ok((Verified { p, r, solver }, (*pb).clone()));
         }
@@ -251,7 +258,7 @@ pub(super) fn certify_at(
             continue;
         };
         let rates = vertex_rates(frame, &pb, dt);
-        match finish_at(frame, &pb, &rates, dt, scaled.as_deref()) {
+        match finish_at(frame, &pb, &rates, dt, vx) {
             Some((p, r)) => return Ok((Verified { p, r, solver }, pb)),
             None => {
                 failed = SolverOutcome {
@@ -289,8 +296,7 @@ pub(super) fn dt_max(
                 continue;
             }
             let rates = vertex_rates(frame, pb, cand);
-            let scaled = scaled_vertices(vx, cand);
-            if finish_at(frame, pb, &rates, cand, scaled.as_deref()).is_some() {
+            if finish_at(frame, pb, &rates, cand, vx).is_some() {
                 return Some(cand);
             }
         }

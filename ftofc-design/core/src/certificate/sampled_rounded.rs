@@ -1,0 +1,283 @@
+//! The fast exact test of a sampled observer certificate at one vertex (docs/MATH.md section
+//! 12, "Rounded vertices"): a *sufficient* condition for `r^2 P - A_v^T P A_v > 0`, decided in
+//! exact arithmetic on short numbers. The vertex gains are exact rationals with long
+//! denominators (hundreds of bits); here they are rounded to a dyadic grid, the step to 12
+//! significant bits upwards, and the rounding is paid for by a larger decay rate:
+//!
+//! with `F = A - g c^T`, `N(F, h, b) = -2 b P - (F^T P + P F) - h F^T P F` and
+//! `rho = 1 - 2 dt b`, the identity `rho P - A_d^T P A_d = dt N(F, dt, b)` holds for
+//! `A_d = I + dt F`; `N` decreases in `h` (`F^T P F >= 0`), so `N(F, dt_hat, b) > 0` with
+//! `dt_hat >= dt` suffices; and for `g = g_hat + delta` with `w^2 >= delta^T P delta` and `P >= I`,
+//! `N(F, h, b) >= N(F_hat, h, b + w + h w^2 / 2)` once the right side is positive definite.
+//! Everything is evaluated in the balanced coordinates `D^{-1} F D`, `D P D`
+//! (`D = diag(2^k_i)`, a congruence: same decision, far fewer bits).
+
+use super::dyadic::{ceil_bits, decode, Dy};
+use super::sampled_hull::Vertex;
+use super::wide::WideMat;
+use crate::rational::Q;
+use faer::Mat;
+use num_bigint::BigInt;
+use num_traits::Signed;
+
+/// Significant bits of the grid the balanced gains are rounded to (relative to the largest).
+const GRID_BITS: i32 = 48;
+/// Significant bits of the step `dt_hat >= dt` and of the bound `W`.
+const SHORT_BITS: u32 = 12;
+/// Significant bits of the decay rate the rounded vertex is checked at.
+const RATE_BITS: u32 = 24;
+
+/// One vertex rounded for the fast test: the balanced, rounded `F_hat_b = D^{-1} F_hat D`
+/// and `u2 >= sum_i (h_i - h_hat_i)^2` (exact), `h = D^{-1} g 2^{k_1}` the balanced gains.
+pub(crate) struct Rounded {
+    fb: WideMat,
+    u2: f64,
+}
+
+/// `x 2^s` exactly as an `f64`, or `None` when that would overflow or lose bits.
+fn shifted(x: f64, s: i32) -> Option<f64> {
+    let y = x * 2f64.powi(s);
+    (y.is_finite() && y * 2f64.powi(-s) == x).then_some(y)
+}
+
+/// `|q - x| <= b` exactly for dyadic `x`, `b` (integer arithmetic, no gcd): with
+/// `q = N / D`, `x = m_x 2^{e_x}`, `b = m_b 2^{e_b}` and `s = max(0, -min(e_x, e_b))`,
+/// `|N 2^s - m_x D 2^{e_x + s}| <= m_b D 2^{e_b + s}`.
+fn within(q: &Q, x: f64, b: f64) -> bool {
+    let (Some((mx, ex)), Some((mb, eb))) = (decode(x), decode(b)) else {
+        return false;
+    };
+    let s = (-ex.min(eb)).max(0);
+    let (n, d) = (q.numer(), q.denom());
+    let lhs = (n << s as usize) - ((BigInt::from(mx) * d) << (ex + s) as usize);
+    lhs.abs() <= (BigInt::from(mb) * d) << (eb + s) as usize
+}
+
+/// Rounds one vertex (`None` when a value is not representable; the slow test decides then).
+fn round_vertex(v: &Vertex, k: &[i32]) -> Option<Rounded> {
+    let n = v.approx.len();
+    if k.len() != n || n == 0 || v.exact.len() != n {
+        return None;
+    }
+    let h: Vec<f64> = (0..n)
+        .map(|i| shifted(v.approx[i], k[0] - k[i]))
+        .collect::<Option<_>>()?;
+    let big = h.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let unit = 2f64.powi(if big > 0.0 {
+        big.log2().ceil() as i32 - GRID_BITS
+    } else {
+        -1000
+    });
+    if unit == 0.0 || !unit.is_finite() {
+        return None;
+    }
+    let hh: Vec<f64> = h.iter().map(|x| (x / unit).round() * unit).collect();
+    // |h_i - h_hat_i| <= 2 unit exactly, i.e. |g_i - g_hat_i| <= 2 unit 2^{k_i - k_1}
+    let ok = (0..n).all(|i| {
+        match (
+            shifted(hh[i], k[i] - k[0]),
+            shifted(2.0 * unit, k[i] - k[0]),
+        ) {
+            (Some(gh), Some(bound)) => within(&v.exact[i], gh, bound),
+            _ => false,
+        }
+    });
+    if !ok {
+        return None;
+    }
+    let mut parts = Vec::with_capacity(n * n);
+    for i in 0..n {
+        for j in 0..n {
+            let x = if j == 0 {
+                -hh[i]
+            } else if j == i + 1 {
+                2f64.powi(k[j] - k[i])
+            } else {
+                0.0
+            };
+            parts.push(decode(x)?);
+        }
+    }
+    // sum_i (2 unit)^2 = 4 n unit^2 (exact: n times a power of two)
+    let u2 = 4.0 * n as f64 * unit * unit;
+    (u2 > 0.0 && u2.is_finite()).then_some(())?;
+    Some(Rounded {
+        fb: wide_from(n, &parts)?,
+        u2,
+    })
+}
+
+/// A [`WideMat`] from `(mantissa, exponent)` entries (common exponent the smallest).
+fn wide_from(n: usize, parts: &[(i64, i64)]) -> Option<WideMat> {
+    let e = parts
+        .iter()
+        .filter(|p| p.0 != 0)
+        .map(|p| p.1)
+        .min()
+        .unwrap_or(0);
+    let m: Vec<BigInt> = parts
+        .iter()
+        .map(|&(m, pe)| {
+            if m == 0 {
+                BigInt::from(0)
+            } else {
+                BigInt::from(m) << (pe - e) as usize
+            }
+        })
+        .collect();
+    WideMat::from_parts(n, &m, e)
+}
+
+/// The vertices rounded for [`fast_contracts`] (independent of the step and of `P`).
+pub(crate) fn round_vertices(vertices: &[Vertex], k: &[i32]) -> Vec<Option<Rounded>> {
+    vertices.iter().map(|v| round_vertex(v, k)).collect()
+}
+
+/// `P` in balanced coordinates, `D P D` (exact), and its trace.
+pub(crate) struct BalancedP {
+    pb: WideMat,
+    trace: Dy,
+    k0: i32,
+}
+
+/// `D P D` for `P` (an exact `f64` matrix), `None` for a non-finite entry or one too long.
+pub(crate) fn balanced_p(p: &Mat<f64>, k: &[i32]) -> Option<BalancedP> {
+    let n = p.nrows();
+    if k.len() != n || p.ncols() != n || n == 0 {
+        return None;
+    }
+    let parts = (0..n * n)
+        .map(|x| {
+            let (i, j) = (x / n, x % n);
+            decode(p[(i, j)]).map(|(m, e)| (m, e + (k[i] + k[j]) as i64))
+        })
+        .collect::<Option<Vec<_>>>()?;
+    let trace = (0..n)
+        .map(|i| Dy::new(BigInt::from(parts[i * n + i].0), parts[i * n + i].1))
+        .fold(Dy::new(BigInt::from(0), 0), |a, b| a.add(&b));
+    Some(BalancedP {
+        pb: wide_from(n, &parts)?,
+        trace,
+        k0: k[0],
+    })
+}
+
+/// The sufficient exact test (module doc): `true` proves `rho P - A_d^T P A_d > 0` at the true
+/// vertex for `rho = 1 - 2 dt beta`, where `P >= I` exactly (the caller's precondition) and
+/// `pb` is `D P D`. `false` means "not proven" only.
+pub(crate) fn fast_contracts(pb: &BalancedP, v: &Rounded, beta: f64, dt: f64) -> bool {
+    if !(beta >= 0.0 && dt > 0.0) {
+        return false;
+    }
+    let dth = ceil_bits(dt, SHORT_BITS);
+    // W^2 >= 2^{-2 k_1} tr(D P D) u2 >= delta^T P delta, W short, checked exactly
+    let (Some(u2), Some(dtq), Some(bq)) =
+        (Dy::from_f64(v.u2), Dy::from_f64(dth), Dy::from_f64(beta))
+    else {
+        return false;
+    };
+    let w2 = pb
+        .trace
+        .mul(&u2)
+        .mul(&Dy::new(BigInt::from(1), -2 * pb.k0 as i64));
+    let w = ceil_bits(w2.to_f64().sqrt() * (1.0 + 1e-9), SHORT_BITS);
+    let Some(wq) = Dy::from_f64(w).filter(|wq| wq.mul(wq).ge(&w2)) else {
+        return false;
+    };
+    // b2 >= beta + W + dt_hat W^2 / 2, short, checked exactly
+    let need = bq
+        .add(&wq)
+        .add(&dtq.mul(&wq).mul(&wq).mul(&Dy::new(BigInt::from(1), -1)));
+    let b2 = ceil_bits(need.to_f64() * (1.0 + 1e-12), RATE_BITS);
+    let (Some((mb, eb)), Some((md, ed))) = (decode(b2), decode(dth)) else {
+        return false;
+    };
+    if !Dy::from_f64(b2).is_some_and(|b| b.ge(&need)) {
+        return false;
+    }
+    // N = -2 b2 P_b - (Y + Y^T) - dt_hat F_b^T Y, Y = P_b F_b
+    let n = (|| {
+        let y = pb.pb.mul(&v.fb)?;
+        let fpf = v.fb.transpose().mul(&y)?;
+        WideMat::combine(&[
+            (&pb.pb, -mb, eb + 1),
+            (&y, -1, 0),
+            (&y.transpose(), -1, 0),
+            (&fpf, -md, ed),
+        ])
+    })();
+    n.is_some_and(|n| n.proves_pd())
+}
+
+/// A `beta >= 0` with `1 - 2 dt beta <= r^2` exactly (so the fast test at `beta` proves the
+/// inequality at `r`), `None` when `r` is not in `(0, 1)`.
+pub(crate) fn rate_for(r: f64, dt: f64) -> Option<f64> {
+    if !(r > 0.0 && r < 1.0 && dt > 0.0 && dt.is_finite()) {
+        return None;
+    }
+    let (rq, dtq) = (Dy::from_f64(r)?, Dy::from_f64(dt)?);
+    let r2 = rq.mul(&rq);
+    let mut b = (1.0 - r * r) / (2.0 * dt);
+    for _ in 0..4 {
+        // 1 - 2 dt b <= r^2  <=>  r^2 + 2 dt b >= 1
+        let lhs = r2.add(&dtq.mul(&Dy::from_f64(2.0 * b)?));
+        if b >= 0.0 && lhs.ge(&Dy::new(BigInt::from(1), 0)) {
+            return Some(b);
+        }
+        b = b * (1.0 + 1e-12) + f64::MIN_POSITIVE;
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::certificate::sampled_exact::{contracts_slow, scaled_vertex};
+
+    /// The fast test never proves what the exact test refutes, and proves every `r` a little
+    /// above the exact threshold: n = 2, gains with long denominators (thirds, so rounding is
+    /// needed), a non-diagonal `P >= I`, balanced (`k = [1, -1]`) and not.
+    #[test]
+    fn fast_test_is_sufficient_and_sharp() {
+        let third = |a: i64| Q::new(BigInt::from(a), BigInt::from(3));
+        let exact = vec![third(10), third(7)];
+        let v = Vertex {
+            approx: exact.iter().map(crate::rational::to_f64).collect(),
+            exact,
+        };
+        let p = Mat::from_fn(2, 2, |i, j| match (i, j) {
+            (0, 0) => 2.0,
+            (1, 1) => 1.5,
+            _ => -0.25,
+        });
+        let dt = 1e-2;
+        let slow = scaled_vertex(&v.exact, dt).unwrap();
+        let rs: Vec<f64> = (0..400).map(|i| 0.9 + 0.1 * i as f64 / 400.0).collect();
+        let threshold = rs
+            .iter()
+            .copied()
+            .find(|&r| contracts_slow(&p, r, &slow))
+            .expect("some r contracts");
+        assert!(threshold > 0.95, "{threshold}");
+        for k in [[0, 0], [1, -1]] {
+            let rv = round_vertex(&v, &k).expect("rounds");
+            let pb = balanced_p(&p, &k).unwrap();
+            for &r in &rs {
+                let fast = rate_for(r, dt).is_some_and(|b| fast_contracts(&pb, &rv, b, dt));
+                assert_eq!(contracts_slow(&p, r, &slow), r >= threshold);
+                assert!(!fast || r >= threshold, "proved r = {r} below {threshold}");
+                assert!(fast || r < threshold + 1e-3, "not proved r = {r}");
+            }
+        }
+    }
+
+    #[test]
+    fn rate_for_is_exact() {
+        let b = rate_for(0.999, 1e-3).unwrap();
+        let (r, dt) = (Q::from_float(0.999).unwrap(), Q::from_float(1e-3).unwrap());
+        let one = Q::from_integer(BigInt::from(1));
+        assert!(one - Q::from_integer(BigInt::from(2)) * dt * Q::from_float(b).unwrap() <= &r * &r);
+        assert!((b - (1.0 - 0.999f64 * 0.999) / 2e-3).abs() < 1e-9);
+        assert!(rate_for(1.0, 1e-3).is_none());
+    }
+}

@@ -1,0 +1,469 @@
+//! Fixed-width signed integers on the stack (sign and a 640-bit magnitude) with checked
+//! arithmetic: the exact arithmetic of the fast certificate test ([`super::sampled_rounded`]),
+//! where `BigInt`'s allocations cost more than the arithmetic. Every operation returns `None`
+//! instead of overflowing, and the caller falls back to `BigInt`: a result is either exact or
+//! absent.
+
+use faer::Mat;
+use num_bigint::{BigInt, Sign};
+use std::cmp::Ordering;
+
+/// Limbs of the magnitude.
+const L: usize = 10;
+
+/// `(-1)^neg * mag`, `mag` little-endian 64-bit limbs; zero is never negative.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Wide {
+    neg: bool,
+    mag: [u64; L],
+}
+
+/// Number of limbs in use.
+fn used(m: &[u64; L]) -> usize {
+    m.iter().rposition(|&x| x != 0).map_or(0, |i| i + 1)
+}
+
+fn cmp_mag(a: &[u64; L], b: &[u64; L]) -> Ordering {
+    for i in (0..used(a).max(used(b))).rev() {
+        match a[i].cmp(&b[i]) {
+            Ordering::Equal => continue,
+            o => return o,
+        }
+    }
+    Ordering::Equal
+}
+
+/// `a + b`, `None` on overflow.
+fn add_mag(a: &[u64; L], b: &[u64; L]) -> Option<[u64; L]> {
+    let mut out = [0u64; L];
+    let mut carry = false;
+    let top = used(a).max(used(b));
+    for i in 0..top {
+        let (s1, c1) = a[i].overflowing_add(b[i]);
+        let (s2, c2) = s1.overflowing_add(u64::from(carry));
+        out[i] = s2;
+        carry = c1 || c2;
+    }
+    if carry {
+        if top == L {
+            return None;
+        }
+        out[top] = 1;
+    }
+    Some(out)
+}
+
+/// `a - b` for `a >= b`.
+fn sub_mag(a: &[u64; L], b: &[u64; L]) -> [u64; L] {
+    let mut out = [0u64; L];
+    let mut borrow = false;
+    for i in 0..used(a) {
+        let (d1, b1) = a[i].overflowing_sub(b[i]);
+        let (d2, b2) = d1.overflowing_sub(u64::from(borrow));
+        out[i] = d2;
+        borrow = b1 || b2;
+    }
+    out
+}
+
+impl Wide {
+    /// Zero.
+    pub(crate) const ZERO: Wide = Wide {
+        neg: false,
+        mag: [0; L],
+    };
+
+    /// From a machine integer.
+    pub(crate) fn from_i64(x: i64) -> Wide {
+        let mut mag = [0u64; L];
+        mag[0] = x.unsigned_abs();
+        Wide { neg: x < 0, mag }
+    }
+
+    /// From a `BigInt`, `None` when it does not fit.
+    pub(crate) fn from_big(x: &BigInt) -> Option<Wide> {
+        let (sign, digits) = x.to_u64_digits();
+        if digits.len() > L {
+            return None;
+        }
+        let mut mag = [0u64; L];
+        mag[..digits.len()].copy_from_slice(&digits);
+        Some(Wide {
+            neg: sign == Sign::Minus,
+            mag,
+        })
+    }
+
+    /// True for zero.
+    pub(crate) fn is_zero(&self) -> bool {
+        self.mag.iter().all(|&x| x == 0)
+    }
+
+    /// True for a value above zero.
+    pub(crate) fn is_positive(&self) -> bool {
+        !self.neg && !self.is_zero()
+    }
+
+    /// `|self|`.
+    pub(crate) fn abs(self) -> Wide {
+        Wide {
+            neg: false,
+            mag: self.mag,
+        }
+    }
+
+    /// `-self`.
+    pub(crate) fn neg(self) -> Wide {
+        if self.is_zero() {
+            self
+        } else {
+            Wide {
+                neg: !self.neg,
+                mag: self.mag,
+            }
+        }
+    }
+
+    fn signed(neg: bool, mag: [u64; L]) -> Wide {
+        let neg = neg && mag.iter().any(|&x| x != 0);
+        Wide { neg, mag }
+    }
+
+    /// `self + o`.
+    pub(crate) fn add(self, o: Wide) -> Option<Wide> {
+        if self.neg == o.neg {
+            return add_mag(&self.mag, &o.mag).map(|m| Wide::signed(self.neg, m));
+        }
+        Some(match cmp_mag(&self.mag, &o.mag) {
+            Ordering::Less => Wide::signed(o.neg, sub_mag(&o.mag, &self.mag)),
+            _ => Wide::signed(self.neg, sub_mag(&self.mag, &o.mag)),
+        })
+    }
+
+    /// `self - o`.
+    pub(crate) fn sub(self, o: Wide) -> Option<Wide> {
+        self.add(o.neg())
+    }
+
+    /// `self * o`.
+    pub(crate) fn mul(self, o: Wide) -> Option<Wide> {
+        let (la, lb) = (used(&self.mag), used(&o.mag));
+        if la == 0 || lb == 0 {
+            return Some(Wide::ZERO);
+        }
+        if la + lb > L + 1 {
+            return None;
+        }
+        let mut out = [0u64; L + 1];
+        for i in 0..la {
+            let mut carry = 0u128;
+            let a = u128::from(self.mag[i]);
+            for j in 0..lb {
+                let t = a * u128::from(o.mag[j]) + u128::from(out[i + j]) + carry;
+                out[i + j] = t as u64;
+                carry = t >> 64;
+            }
+            let mut k = i + lb;
+            while carry != 0 {
+                if k > L {
+                    return None;
+                }
+                let t = u128::from(out[k]) + carry;
+                out[k] = t as u64;
+                carry = t >> 64;
+                k += 1;
+            }
+        }
+        if out[L] != 0 {
+            return None;
+        }
+        let mut mag = [0u64; L];
+        mag.copy_from_slice(&out[..L]);
+        Some(Wide::signed(self.neg != o.neg, mag))
+    }
+
+    /// `self * c` for a machine integer `c`.
+    pub(crate) fn mul_i64(self, c: i64) -> Option<Wide> {
+        let (u, cm) = (used(&self.mag), u128::from(c.unsigned_abs()));
+        let mut mag = [0u64; L];
+        let mut carry = 0u128;
+        for i in 0..u {
+            let t = u128::from(self.mag[i]) * cm + carry;
+            mag[i] = t as u64;
+            carry = t >> 64;
+        }
+        if carry != 0 {
+            if u == L {
+                return None;
+            }
+            mag[u] = carry as u64;
+        }
+        Some(Wide::signed(self.neg != (c < 0), mag))
+    }
+
+    /// `self * 2^s`.
+    pub(crate) fn shl(self, s: u32) -> Option<Wide> {
+        if self.is_zero() {
+            return Some(self);
+        }
+        let (limbs, bits) = ((s / 64) as usize, s % 64);
+        let u = used(&self.mag);
+        if u + limbs > L {
+            return None;
+        }
+        let mut mag = [0u64; L];
+        for i in (0..u).rev() {
+            let x = self.mag[i];
+            let hi = if bits == 0 { 0 } else { x >> (64 - bits) };
+            if hi != 0 {
+                if i + limbs + 1 >= L {
+                    return None;
+                }
+                mag[i + limbs + 1] |= hi;
+            }
+            mag[i + limbs] |= x << bits;
+        }
+        Some(Wide { neg: self.neg, mag })
+    }
+
+    /// Signed comparison.
+    pub(crate) fn cmp(&self, o: &Wide) -> Ordering {
+        match (self.is_zero() || !self.neg, o.is_zero() || !o.neg) {
+            (true, false) => Ordering::Greater,
+            (false, true) => Ordering::Less,
+            (true, true) => cmp_mag(&self.mag, &o.mag),
+            (false, false) => cmp_mag(&o.mag, &self.mag),
+        }
+    }
+}
+
+/// A square matrix `m * 2^e` of [`Wide`] integers with one exponent (row-major).
+#[derive(Clone, Debug)]
+pub(crate) struct WideMat {
+    n: usize,
+    m: Vec<Wide>,
+    e: i64,
+}
+
+impl WideMat {
+    /// From integer mantissas over one exponent, `None` when an entry does not fit.
+    pub(crate) fn from_parts(n: usize, m: &[BigInt], e: i64) -> Option<WideMat> {
+        let m = m.iter().map(Wide::from_big).collect::<Option<Vec<_>>>()?;
+        (m.len() == n * n).then_some(WideMat { n, m, e })
+    }
+
+    /// `self * o`.
+    pub(crate) fn mul(&self, o: &WideMat) -> Option<WideMat> {
+        let n = self.n;
+        let mut m = vec![Wide::ZERO; n * n];
+        for i in 0..n {
+            for k in 0..n {
+                let x = self.m[i * n + k];
+                if x.is_zero() {
+                    continue;
+                }
+                for j in 0..n {
+                    let y = o.m[k * n + j];
+                    if !y.is_zero() {
+                        m[i * n + j] = m[i * n + j].add(x.mul(y)?)?;
+                    }
+                }
+            }
+        }
+        Some(WideMat {
+            n,
+            m,
+            e: self.e + o.e,
+        })
+    }
+
+    /// The transpose.
+    pub(crate) fn transpose(&self) -> WideMat {
+        let n = self.n;
+        WideMat {
+            n,
+            m: (0..n * n).map(|k| self.m[(k % n) * n + k / n]).collect(),
+            e: self.e,
+        }
+    }
+
+    /// `sum_t c_t M_t` for terms `(M_t, c_t = mantissa 2^exponent)`, exactly, over the smallest
+    /// exponent.
+    pub(crate) fn combine(terms: &[(&WideMat, i64, i64)]) -> Option<WideMat> {
+        let n = terms.first()?.0.n;
+        let e = terms.iter().map(|(m, _, ce)| m.e + ce).min()?;
+        let mut out = vec![Wide::ZERO; n * n];
+        for (m, c, ce) in terms {
+            let shift = u32::try_from(m.e + ce - e).ok()?;
+            for (o, x) in out.iter_mut().zip(&m.m) {
+                if !x.is_zero() {
+                    *o = o.add(x.mul_i64(*c)?.shl(shift)?)?;
+                }
+            }
+        }
+        Some(WideMat { n, m: out, e })
+    }
+
+    /// Entries as `f64`s divided by a common power of two (a guess, never a decision).
+    fn normalized_f64(&self) -> Vec<f64> {
+        let top = self.m.iter().map(|x| used(&x.mag)).max().unwrap_or(0);
+        let skip = top.saturating_sub(2);
+        self.m
+            .iter()
+            .map(|x| {
+                let mut v = 0.0f64;
+                for k in (skip..top).rev() {
+                    v = v * 18446744073709551616.0 + x.mag[k] as f64;
+                }
+                if x.neg {
+                    -v
+                } else {
+                    v
+                }
+            })
+            .collect()
+    }
+
+    /// A sufficient exact test of positive definiteness (the matrix symmetric): the leading
+    /// principal minors up to order 3, and beyond it the congruence `T M T^T` with `T` the
+    /// `f64` inverse Cholesky factor of a scaled copy, rounded to 24 bits, strictly diagonally
+    /// dominant with a positive diagonal (Gershgorin). `false`: not proven (or overflow).
+    pub(crate) fn proves_pd(&self) -> bool {
+        let n = self.n;
+        let a = |i: usize, j: usize| self.m[i * n + j];
+        if (0..n).any(|i| (0..i).any(|j| a(i, j) != a(j, i))) {
+            return false;
+        }
+        let minors = || -> Option<bool> {
+            let m1 = a(0, 0);
+            if n == 1 || !m1.is_positive() {
+                return Some(m1.is_positive());
+            }
+            let m2 = m1.mul(a(1, 1))?.sub(a(0, 1).mul(a(0, 1))?)?;
+            if n == 2 || !m2.is_positive() {
+                return Some(m2.is_positive());
+            }
+            let c0 = a(1, 1).mul(a(2, 2))?.sub(a(1, 2).mul(a(2, 1))?)?;
+            let c1 = a(1, 0).mul(a(2, 2))?.sub(a(1, 2).mul(a(2, 0))?)?;
+            let c2 = a(1, 0).mul(a(2, 1))?.sub(a(1, 1).mul(a(2, 0))?)?;
+            let det = a(0, 0)
+                .mul(c0)?
+                .sub(a(0, 1).mul(c1)?)?
+                .add(a(0, 2).mul(c2)?)?;
+            Some(det.is_positive())
+        };
+        if n <= 3 {
+            return n > 0 && minors() == Some(true);
+        }
+        self.congruence_proves_pd().unwrap_or(false)
+    }
+
+    fn congruence_proves_pd(&self) -> Option<bool> {
+        use super::dyadic::{decode, truncate_bits};
+        let n = self.n;
+        let f = self.normalized_f64();
+        let c = super::dense::cholesky(&Mat::from_fn(n, n, |i, j| f[i * n + j]))?;
+        let t = super::dense::lower_inverse(&c);
+        let parts = (0..n * n)
+            .map(|k| decode(truncate_bits(t[(k / n, k % n)], 24)))
+            .collect::<Option<Vec<_>>>()?;
+        if (0..n).any(|i| parts[i * n + i].0 == 0) {
+            return None;
+        }
+        let e = parts.iter().filter(|p| p.0 != 0).map(|p| p.1).min()?;
+        let m = parts
+            .iter()
+            .map(|&(m, pe)| Wide::from_i64(m).shl(u32::try_from(pe - e).ok()?))
+            .collect::<Option<Vec<_>>>()?;
+        let tw = WideMat { n, m, e };
+        let unscaled = WideMat {
+            n,
+            m: self.m.clone(),
+            e: 0,
+        };
+        let nm = tw.mul(&unscaled)?.mul(&tw.transpose())?;
+        for i in 0..n {
+            let mut off = Wide::ZERO;
+            for j in (0..n).filter(|&j| j != i) {
+                off = off.add(nm.m[i * n + j].abs())?;
+            }
+            let d = nm.m[i * n + i];
+            if !(d.is_positive() && d.cmp(&off) == Ordering::Greater) {
+                return Some(false);
+            }
+        }
+        Some(true)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn big(w: &Wide) -> BigInt {
+        let digits: Vec<u32> = w
+            .mag
+            .iter()
+            .flat_map(|&x| [x as u32, (x >> 32) as u32])
+            .collect();
+        let m = BigInt::from_slice(Sign::Plus, &digits);
+        if w.neg {
+            -m
+        } else {
+            m
+        }
+    }
+
+    /// Every operation agrees with `BigInt`, or reports overflow exactly when the true result
+    /// does not fit in 640 bits.
+    #[test]
+    fn agrees_with_bigint() {
+        let mut seed = 99u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            seed
+        };
+        let limit = BigInt::from(1) << (64 * L);
+        let fits = |x: &BigInt| x.magnitude() < limit.magnitude();
+        for _ in 0..3000 {
+            let mut make = || {
+                let limbs = (next() % 7) as usize;
+                let mut x = BigInt::from(next() as i64);
+                for _ in 0..limbs {
+                    x = (x << 64usize) + BigInt::from(next());
+                }
+                x
+            };
+            let (a, b) = (make(), make());
+            let (wa, wb) = (Wide::from_big(&a).unwrap(), Wide::from_big(&b).unwrap());
+            assert_eq!(big(&wa), a);
+            let c = next() as i64 >> (next() % 60);
+            for (got, want) in [
+                (wa.mul_i64(c), &a * c),
+                (wa.add(wb), &a + &b),
+                (wa.sub(wb), &a - &b),
+                (wa.mul(wb), &a * &b),
+            ] {
+                match got {
+                    Some(w) => assert_eq!(big(&w), want),
+                    None => assert!(!fits(&want)),
+                }
+            }
+            let s = (next() % 300) as u32;
+            match wa.shl(s) {
+                Some(w) => assert_eq!(big(&w), &a << s as usize),
+                None => assert!(!fits(&(&a << s as usize))),
+            }
+            assert_eq!(wa.cmp(&wb), a.cmp(&b));
+            assert_eq!(
+                wa.abs().cmp(&Wide::ZERO) == Ordering::Greater,
+                a != BigInt::from(0)
+            );
+        }
+        assert!(Wide::from_big(&limit).is_none());
+        assert_eq!(Wide::from_i64(-5).neg(), Wide::from_i64(5));
+        assert!(Wide::from_i64(0).neg() == Wide::ZERO && !Wide::ZERO.is_positive());
+    }
+}
