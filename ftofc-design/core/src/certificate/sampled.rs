@@ -224,7 +224,6 @@ fn contracts_exactly(p: &[Vec<f64>], r: f64, vx: &[Vertex], dt: f64) -> bool {
             (r, dt),
             &k,
             vx.iter().zip(rounded.iter().map(Option::as_ref)),
-            true,
         )
 }
 

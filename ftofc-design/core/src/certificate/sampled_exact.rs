@@ -108,9 +108,8 @@ pub(crate) fn contracts_slow(p: &Mat<f64>, r: f64, v: &ScaledVertex) -> bool {
 /// `r^2 P - A_v^T P A_v > 0` exactly at every vertex (`r`, `dt` and `P` as given, exact), for
 /// `P >= I` exactly (the callers' precondition: [`above_identity`] or
 /// [`scale_above_identity`]); each vertex with its rounded form for the fast test (`k` the
-/// balancing exponents it was rounded with), the slow test where that does not prove (only
-/// when `decide`; without it `false` means "not proven by the fast test", for a search that
-/// has other candidates to try).
+/// balancing exponents it was rounded with), the slow test where that does not prove: the
+/// decision is the slow test's, only faster.
 /// The vertices are taken in the order given (put the likely failures first: the decision is
 /// the same in any order, a failure is found sooner).
 pub(crate) fn contracts_on<'a>(
@@ -118,7 +117,6 @@ pub(crate) fn contracts_on<'a>(
     (r, dt): (f64, f64),
     k: &[i32],
     vertices: impl IntoIterator<Item = (&'a Vertex, Option<&'a Rounded>)>,
-    decide: bool,
 ) -> bool {
     if decode(r).is_none() || r <= 0.0 {
         return false;
@@ -130,7 +128,7 @@ pub(crate) fn contracts_on<'a>(
             (Some(pb), Some(rv), Some(b)) => fast_contracts(pb, rv, b, dt),
             _ => false,
         };
-        fast || decide && scaled_vertex(&v.exact, dt).is_some_and(|s| contracts_slow(p, r, &s))
+        fast || scaled_vertex(&v.exact, dt).is_some_and(|s| contracts_slow(p, r, &s))
     })
 }
 
@@ -189,7 +187,6 @@ mod tests {
                 (r, dt),
                 &[0],
                 v.iter().zip(rounded.iter().map(Option::as_ref)),
-                true,
             );
             let slow = v
                 .iter()
@@ -207,7 +204,7 @@ mod tests {
             exact: vec![Q::new(BigInt::from(1), BigInt::from(3))],
             approx: vec![1.0 / 3.0],
         };
-        assert!(on(0.75 + 1e-12, &[third.clone()], 0.75));
+        assert!(on(0.75 + 1e-12, std::slice::from_ref(&third), 0.75));
         assert!(!on(0.75, &[third], 0.75));
     }
 

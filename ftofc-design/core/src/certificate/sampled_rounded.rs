@@ -22,8 +22,11 @@ use num_traits::Signed;
 
 /// Significant bits of the grid the balanced gains are rounded to (relative to the largest).
 const GRID_BITS: i32 = 48;
-/// Significant bits of the step `dt_hat >= dt` and of the bound `W`.
+/// Significant bits of the bound `W`.
 const SHORT_BITS: u32 = 12;
+/// Significant bits of the step `dt_hat >= dt` (53: `dt` itself; fewer cost the search its
+/// sharpest rates, since `dt_hat - dt` must stay far below the `1e-6` slack it leaves).
+const STEP_BITS: u32 = 53;
 /// Significant bits of the decay rate the rounded vertex is checked at.
 const RATE_BITS: u32 = 24;
 
@@ -169,7 +172,7 @@ pub(crate) fn fast_contracts(pb: &BalancedP, v: &Rounded, beta: f64, dt: f64) ->
     if !(beta >= 0.0 && dt > 0.0) {
         return false;
     }
-    let dth = ceil_bits(dt, SHORT_BITS);
+    let dth = ceil_bits(dt, STEP_BITS);
     // W^2 >= 2^{-2 k_1} tr(D P D) u2 >= delta^T P delta, W short, checked exactly
     let (Some(u2), Some(dtq), Some(bq)) =
         (Dy::from_f64(v.u2), Dy::from_f64(dth), Dy::from_f64(beta))
@@ -269,6 +272,76 @@ mod tests {
                 assert!(fast || r < threshold + 1e-3, "not proved r = {r}");
             }
         }
+    }
+
+    /// Random vertices of orders 1 to 6 (gains of a stable polynomial with random roots, plus
+    /// rational parts with denominators `3^a 2^b`), `P` the Lyapunov solution scaled exactly
+    /// above `I`, random balancing exponents and steps, `r` on a grid through the exact
+    /// threshold: whenever the fast test proves, the deciding test agrees.
+    #[test]
+    fn fast_test_never_proves_a_false_inequality() {
+        use crate::certificate::observer::observer_companion;
+        use crate::certificate::sampled_exact::scale_above_identity;
+        let mut seed = 2026u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut proven, mut refuted) = (0, 0);
+        for case in 0..60 {
+            let n = 1 + case % 6;
+            // prod (s + rho_i) = s^n + c_1 s^{n-1} + ... + c_n
+            let mut c = vec![1.0];
+            for _ in 0..n {
+                let rho = 0.5 + 5.0 * next();
+                let mut nc = vec![0.0; c.len() + 1];
+                for (i, ci) in c.iter().enumerate() {
+                    nc[i] += ci;
+                    nc[i + 1] += rho * ci;
+                }
+                c = nc;
+            }
+            let exact: Vec<Q> = c[1..]
+                .iter()
+                .map(|ci| {
+                    let den = 3i64.pow((next() * 5.0) as u32) << ((next() * 20.0) as u32 + 20);
+                    Q::from_float(*ci).unwrap() + Q::new(BigInt::from(1), BigInt::from(den))
+                })
+                .collect();
+            let v = Vertex {
+                approx: exact.iter().map(crate::rational::to_f64).collect(),
+                exact,
+            };
+            let f = observer_companion(&v.approx);
+            let Some((p, _)) = crate::certificate::search::lyap_shifted(&f, 0.0) else {
+                continue;
+            };
+            let p = crate::certificate::verify::round_grid(&p, 30);
+            let Some(p) = scale_above_identity(&p, crate::certificate::dense::min_eig(&p)) else {
+                continue;
+            };
+            let k: Vec<i32> = (0..n).map(|_| (next() * 6.0) as i32 - 3).collect();
+            let dt = 10f64.powf(-1.0 - 3.0 * next()) / (1.0 + v.approx[0].abs());
+            let slow = scaled_vertex(&v.exact, dt).unwrap();
+            let (Some(rv), Some(pb)) = (round_vertex(&v, &k), balanced_p(&p, &k)) else {
+                panic!("case {case}: not rounded");
+            };
+            for i in 0..40 {
+                let r = 1.0 - 10f64.powf(-0.5 - 7.0 * i as f64 / 40.0);
+                let fast = rate_for(r, dt).is_some_and(|b| fast_contracts(&pb, &rv, b, dt));
+                let exact = contracts_slow(&p, r, &slow);
+                assert!(
+                    !fast || exact,
+                    "case {case}: fast proved r = {r}, exact refutes"
+                );
+                proven += usize::from(fast);
+                refuted += usize::from(!exact);
+            }
+        }
+        // both outcomes occur, so the comparison is not vacuous
+        assert!(proven > 200 && refuted > 200, "{proven} {refuted}");
     }
 
     #[test]

@@ -200,20 +200,18 @@ fn finish_at(
         return None;
     }
     let order = worst_first(rates);
-    // the fast sufficient test alone first, then with the deciding slow test behind it
-    for decide in [false, true] {
-        for bits in [26, 40, 53] {
-            // the matrix verified is exactly the one reported (no exactness of the map
-            // needed); the inequality is homogeneous in P, so a power-of-two scale changes
-            // nothing
-            let q = balance::unmap(&round_grid(pb, bits), &frame.k);
-            let p = scale_above_identity(&q, min_eig(&q))?;
-            for f in [1.0 - 1e-6, 0.9, 0.5, 0.1] {
-                let r = r_upper(dt, beta * f);
-                let worst = order.iter().map(|&i| (&vx[i], frame.rounded[i].as_ref()));
-                if r.is_finite() && r < 1.0 && contracts_on(&p, (r, dt), &frame.k, worst, decide) {
-                    return Some((p, r));
-                }
+    for bits in [26, 40, 53] {
+        // the matrix verified is exactly the one reported (no exactness of the map needed);
+        // the inequality is homogeneous in P, so a power-of-two scale changes nothing
+        let q = balance::unmap(&round_grid(pb, bits), &frame.k);
+        let Some(p) = scale_above_identity(&q, min_eig(&q)) else {
+            continue;
+        };
+        for f in [1.0 - 1e-6, 0.9, 0.5, 0.1] {
+            let r = r_upper(dt, beta * f);
+            let worst = order.iter().map(|&i| (&vx[i], frame.rounded[i].as_ref()));
+            if r.is_finite() && r < 1.0 && contracts_on(&p, (r, dt), &frame.k, worst) {
+                return Some((p, r));
             }
         }
     }

@@ -8,6 +8,10 @@ use faer::Mat;
 use num_bigint::{BigInt, Sign};
 use std::cmp::Ordering;
 
+/// Significant bits kept of the congruence `T` (all: fewer shorten the integers but lose the
+/// near-singular cases the search's `1e-6` slack produces).
+const T_BITS: u32 = 53;
+
 /// Limbs of the magnitude.
 const L: usize = 10;
 
@@ -187,9 +191,9 @@ impl Wide {
         let (u, cm) = (used(&self.mag), u128::from(c.unsigned_abs()));
         let mut mag = [0u64; L];
         let mut carry = 0u128;
-        for i in 0..u {
-            let t = u128::from(self.mag[i]) * cm + carry;
-            mag[i] = t as u64;
+        for (o, &x) in mag.iter_mut().zip(&self.mag).take(u) {
+            let t = u128::from(x) * cm + carry;
+            *o = t as u64;
             carry = t >> 64;
         }
         if carry != 0 {
@@ -326,7 +330,7 @@ impl WideMat {
 
     /// A sufficient exact test of positive definiteness (the matrix symmetric): the leading
     /// principal minors up to order 3, and beyond it the congruence `T M T^T` with `T` the
-    /// `f64` inverse Cholesky factor of a scaled copy, rounded to 24 bits, strictly diagonally
+    /// `f64` inverse Cholesky factor of a scaled copy, strictly diagonally
     /// dominant with a positive diagonal (Gershgorin). `false`: not proven (or overflow).
     pub(crate) fn proves_pd(&self) -> bool {
         let n = self.n;
@@ -365,7 +369,7 @@ impl WideMat {
         let c = super::dense::cholesky(&Mat::from_fn(n, n, |i, j| f[i * n + j]))?;
         let t = super::dense::lower_inverse(&c);
         let parts = (0..n * n)
-            .map(|k| decode(truncate_bits(t[(k / n, k % n)], 24)))
+            .map(|k| decode(truncate_bits(t[(k / n, k % n)], T_BITS)))
             .collect::<Option<Vec<_>>>()?;
         if (0..n).any(|i| parts[i * n + i].0 == 0) {
             return None;
