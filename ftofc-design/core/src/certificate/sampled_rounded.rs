@@ -1,8 +1,8 @@
 //! The fast exact test of a sampled observer certificate at one vertex (docs/MATH.md section
 //! 12, "Rounded vertices"): a *sufficient* condition for `r^2 P - A_v^T P A_v > 0`, decided in
 //! exact arithmetic on short numbers. The vertex gains are exact rationals with long
-//! denominators (hundreds of bits); here they are rounded to a dyadic grid, the step to 12
-//! significant bits upwards, and the rounding is paid for by a larger decay rate:
+//! denominators (hundreds of bits); here they are rounded to a dyadic grid, and the rounding is
+//! paid for by a larger decay rate:
 //!
 //! with `F = A - g c^T`, `N(F, h, b) = -2 b P - (F^T P + P F) - h F^T P F` and
 //! `rho = 1 - 2 dt b`, the identity `rho P - A_d^T P A_d = dt N(F, dt, b)` holds for
