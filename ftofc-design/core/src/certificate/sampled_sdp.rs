@@ -108,12 +108,7 @@ pub(super) fn max_margin(
     // the vertex where the whitening `P_w = I` is worst, the two ends of the gain curve and L
     // (the vertices are ordered along the curve, L last)
     let mut active = worst(&margins(fw, &identity(n, 1.0), dt, beta), &[], START);
-    for v in [
-        0,
-        fw.len().saturating_sub(2) / 2,
-        fw.len().saturating_sub(2),
-        fw.len().saturating_sub(1),
-    ] {
+    for v in [0, fw.len().saturating_sub(2), fw.len().saturating_sub(1)] {
         if v < fw.len() && !active.contains(&v) {
             active.push(v);
         }
