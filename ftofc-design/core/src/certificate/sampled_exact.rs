@@ -123,16 +123,11 @@ pub(crate) fn contracts_on<'a>(
     }
     let pb = balanced_p(p, k);
     let beta = rate_for(r, dt);
-    // after the fast test's first miss only the slow one runs (a miss where the slow test
-    // proves means the rounding is too coarse for this P and r: the next vertices likely too)
-    let mut try_fast = pb.is_some() && beta.is_some();
     vertices.into_iter().all(|(v, rounded)| {
-        let fast = try_fast
-            && match (&pb, rounded, beta) {
-                (Some(pb), Some(rv), Some(b)) => fast_contracts(pb, rv, b, dt),
-                _ => false,
-            };
-        try_fast &= fast;
+        let fast = match (&pb, rounded, beta) {
+            (Some(pb), Some(rv), Some(b)) => fast_contracts(pb, rv, b, dt),
+            _ => false,
+        };
         fast || scaled_vertex(&v.exact, dt).is_some_and(|s| contracts_slow(p, r, &s))
     })
 }
