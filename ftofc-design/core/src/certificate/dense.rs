@@ -221,6 +221,24 @@ pub(crate) fn from_rows(p: &[Vec<f64>]) -> Option<Mat<f64>> {
         .then(|| Mat::from_fn(n, n, |i, j| p[i][j]))
 }
 
+/// A deterministic pseudo-random stream for tests (64-bit LCG); `unit` maps a draw to
+/// `[0, 1)`.
+#[cfg(test)]
+pub(crate) fn test_rng(mut seed: u64) -> impl FnMut() -> u64 {
+    move || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        seed
+    }
+}
+
+/// A draw of [`test_rng`] as a number in `[0, 1)`.
+#[cfg(test)]
+pub(crate) fn unit(x: u64) -> f64 {
+    (x >> 11) as f64 / (1u64 << 53) as f64
+}
+
 /// An `n x n` matrix from its entries row by row (tests and examples).
 #[cfg(test)]
 pub(crate) fn from_row_major(v: &[f64], n: usize) -> Mat<f64> {

@@ -402,13 +402,8 @@ mod tests {
     #[test]
     fn agrees_with_rational_ldlt_and_minors() {
         // Pseudo-random symmetric matrices, compared with the rational L D L^T decision.
-        let mut seed = 12345u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        };
+        let mut rng = crate::certificate::dense::test_rng(12345);
+        let mut next = || crate::certificate::dense::unit(rng()) - 0.5;
         let mut agree = 0;
         for n in 1..=6 {
             for _ in 0..20 {

@@ -282,13 +282,8 @@ mod tests {
     fn fast_test_never_proves_a_false_inequality() {
         use crate::certificate::observer::observer_companion;
         use crate::certificate::sampled_exact::scale_above_identity;
-        let mut seed = 2026u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::certificate::dense::test_rng(2026);
+        let mut next = || crate::certificate::dense::unit(rng());
         let (mut proven, mut refuted) = (0, 0);
         for case in 0..60 {
             let n = 1 + case % 6;

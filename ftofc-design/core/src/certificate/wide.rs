@@ -422,13 +422,7 @@ mod tests {
     /// does not fit in 640 bits.
     #[test]
     fn agrees_with_bigint() {
-        let mut seed = 99u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            seed
-        };
+        let mut next = crate::certificate::dense::test_rng(99);
         let limit = BigInt::from(1) << (64 * L);
         let fits = |x: &BigInt| x.magnitude() < limit.magnitude();
         for _ in 0..3000 {
