@@ -31,10 +31,12 @@ const STEP_BITS: u32 = 53;
 const RATE_BITS: u32 = 24;
 
 /// One vertex rounded for the fast test: the balanced, rounded `F_hat_b = D^{-1} F_hat D`
-/// and `u2 >= sum_i (h_i - h_hat_i)^2` (exact), `h = D^{-1} g 2^{k_1}` the balanced gains.
+/// and `u2 >= sum_i (h_i - h_hat_i)^2` (exact), `h = D^{-1} g 2^{k_1}` the balanced gains, for
+/// the balancing exponents `k` (kept: a test with other exponents is refused).
 pub(crate) struct Rounded {
     fb: WideMat,
-    u2: f64,
+    u2: Dy,
+    k: Vec<i32>,
 }
 
 /// `x 2^s` exactly as an `f64`, or `None` when that would overflow or lose bits.
@@ -66,12 +68,13 @@ fn round_vertex(v: &Vertex, k: &[i32]) -> Option<Rounded> {
         .map(|i| shifted(v.approx[i], k[0] - k[i]))
         .collect::<Option<_>>()?;
     let big = h.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let unit = 2f64.powi(if big > 0.0 {
+    let ue = if big > 0.0 {
         big.log2().ceil() as i32 - GRID_BITS
     } else {
         -1000
-    });
-    if unit == 0.0 || !unit.is_finite() {
+    };
+    let unit = 2f64.powi(ue);
+    if decode(unit) != Some((1, i64::from(ue))) {
         return None;
     }
     let hh: Vec<f64> = h.iter().map(|x| (x / unit).round() * unit).collect();
@@ -91,22 +94,20 @@ fn round_vertex(v: &Vertex, k: &[i32]) -> Option<Rounded> {
     let mut parts = Vec::with_capacity(n * n);
     for i in 0..n {
         for j in 0..n {
-            let x = if j == 0 {
-                -hh[i]
+            parts.push(if j == 0 {
+                decode(-hh[i])?
             } else if j == i + 1 {
-                2f64.powi(k[j] - k[i])
+                (1, i64::from(k[j] - k[i]))
             } else {
-                0.0
-            };
-            parts.push(decode(x)?);
+                (0, 0)
+            });
         }
     }
-    // sum_i (2 unit)^2 = 4 n unit^2 (exact: n times a power of two)
-    let u2 = 4.0 * n as f64 * unit * unit;
-    (u2 > 0.0 && u2.is_finite()).then_some(())?;
+    // sum_i (2 unit)^2 = 4 n unit^2, exactly
     Some(Rounded {
         fb: wide_from(n, &parts)?,
-        u2,
+        u2: Dy::new(BigInt::from(4 * n), 2 * i64::from(ue)),
+        k: k.to_vec(),
     })
 }
 
@@ -140,7 +141,7 @@ pub(crate) fn round_vertices(vertices: &[Vertex], k: &[i32]) -> Vec<Option<Round
 pub(crate) struct BalancedP {
     pb: WideMat,
     trace: Dy,
-    k0: i32,
+    k: Vec<i32>,
 }
 
 /// `D P D` for `P` (an exact `f64` matrix), `None` for a non-finite entry or one too long.
@@ -161,7 +162,7 @@ pub(crate) fn balanced_p(p: &Mat<f64>, k: &[i32]) -> Option<BalancedP> {
     Some(BalancedP {
         pb: wide_from(n, &parts)?,
         trace,
-        k0: k[0],
+        k: k.to_vec(),
     })
 }
 
@@ -169,20 +170,18 @@ pub(crate) fn balanced_p(p: &Mat<f64>, k: &[i32]) -> Option<BalancedP> {
 /// vertex for `rho = 1 - 2 dt beta`, where `P >= I` exactly (the caller's precondition) and
 /// `pb` is `D P D`. `false` means "not proven" only.
 pub(crate) fn fast_contracts(pb: &BalancedP, v: &Rounded, beta: f64, dt: f64) -> bool {
-    if !(beta >= 0.0 && dt > 0.0) {
+    if !(beta >= 0.0 && dt > 0.0) || pb.k != v.k {
         return false;
     }
     let dth = ceil_bits(dt, STEP_BITS);
     // W^2 >= 2^{-2 k_1} tr(D P D) u2 >= delta^T P delta, W short, checked exactly
-    let (Some(u2), Some(dtq), Some(bq)) =
-        (Dy::from_f64(v.u2), Dy::from_f64(dth), Dy::from_f64(beta))
-    else {
+    let (Some(dtq), Some(bq)) = (Dy::from_f64(dth), Dy::from_f64(beta)) else {
         return false;
     };
     let w2 = pb
         .trace
-        .mul(&u2)
-        .mul(&Dy::new(BigInt::from(1), -2 * pb.k0 as i64));
+        .mul(&v.u2)
+        .mul(&Dy::new(BigInt::from(1), -2 * i64::from(pb.k[0])));
     let w = ceil_bits(w2.to_f64().sqrt() * (1.0 + 1e-9), SHORT_BITS);
     let Some(wq) = Dy::from_f64(w).filter(|wq| wq.mul(wq).ge(&w2)) else {
         return false;
