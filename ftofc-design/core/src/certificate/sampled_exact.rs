@@ -83,26 +83,44 @@ pub(crate) fn dominates(p: &Mat<f64>, q: &Mat<f64>, kappa: f64) -> bool {
         .is_some_and(|m| m.is_positive_definite())
 }
 
-/// `r^2 P - A_v^T P A_v > 0` exactly at one vertex scaled by [`scaled_vertex`] at the step
-/// (the slow, deciding test).
-pub(crate) fn contracts_slow(p: &Mat<f64>, r: f64, v: &ScaledVertex) -> bool {
-    let Some(pd) = DyadicMat::from_f64(p) else {
-        return false;
-    };
-    if decode(r).is_none() || r <= 0.0 || v.h.n != pd.n {
-        return false;
+/// `P` and `r^2 P` as exact dyadic matrices: the part of the slow test that does not depend on
+/// the vertex.
+struct SlowP {
+    pd: DyadicMat,
+    rr: DyadicMat,
+}
+
+impl SlowP {
+    fn new(p: &Mat<f64>, r: f64) -> Option<SlowP> {
+        let pd = DyadicMat::from_f64(p)?;
+        if decode(r).is_none() || r <= 0.0 {
+            return None;
+        }
+        let rr = pd.scale(r).and_then(|m| m.scale(r))?;
+        Some(SlowP { pd, rr })
     }
-    let Some(rr) = pd.scale(r).and_then(|m| m.scale(r)) else {
-        return false;
-    };
-    let lhs = DyadicMat {
-        n: rr.n,
-        m: rr.m.iter().map(|x| x * &v.d2).collect(),
-        e: rr.e,
-    };
-    let hph = v.h.transpose().mul(&pd.mul(&v.h));
-    lhs.add_scaled(-1.0, &hph)
-        .is_some_and(|m| m.is_positive_definite())
+
+    /// `D_v^2 r^2 P - H_v^T P H_v > 0` exactly.
+    fn contracts(&self, v: &ScaledVertex) -> bool {
+        if v.h.n != self.pd.n {
+            return false;
+        }
+        let lhs = DyadicMat {
+            n: self.rr.n,
+            m: self.rr.m.iter().map(|x| x * &v.d2).collect(),
+            e: self.rr.e,
+        };
+        let hph = v.h.transpose().mul(&self.pd.mul(&v.h));
+        lhs.add_scaled(-1.0, &hph)
+            .is_some_and(|m| m.is_positive_definite())
+    }
+}
+
+/// `r^2 P - A_v^T P A_v > 0` exactly at one vertex scaled by [`scaled_vertex`] at the step
+/// (the slow, deciding test alone: the reference the tests compare the combined one with).
+#[cfg(test)]
+pub(crate) fn contracts_slow(p: &Mat<f64>, r: f64, v: &ScaledVertex) -> bool {
+    SlowP::new(p, r).is_some_and(|s| s.contracts(v))
 }
 
 /// `r^2 P - A_v^T P A_v > 0` exactly at every vertex (`r`, `dt` and `P` as given, exact), for
@@ -121,15 +139,27 @@ pub(crate) fn contracts_on<'a>(
     if decode(r).is_none() || r <= 0.0 {
         return false;
     }
+    debug_assert!(above_identity(p), "contracts_on needs P >= I");
     let pb = balanced_p(p, k);
     let beta = rate_for(r, dt);
-    vertices.into_iter().all(|(v, rounded)| {
+    // the slow test's vertex-independent part, built at its first use
+    let mut slow: Option<Option<SlowP>> = None;
+    for (v, rounded) in vertices {
         let fast = match (&pb, rounded, beta) {
             (Some(pb), Some(rv), Some(b)) => fast_contracts(pb, rv, b, dt),
             _ => false,
         };
-        fast || scaled_vertex(&v.exact, dt).is_some_and(|s| contracts_slow(p, r, &s))
-    })
+        if !fast {
+            let s = slow.get_or_insert_with(|| SlowP::new(p, r));
+            let proven = s
+                .as_ref()
+                .is_some_and(|s| scaled_vertex(&v.exact, dt).is_some_and(|sv| s.contracts(&sv)));
+            if !proven {
+                return false;
+            }
+        }
+    }
+    true
 }
 
 /// The smallest power-of-two multiple of `P` (from `2^-60` up) that is exactly above `I`,

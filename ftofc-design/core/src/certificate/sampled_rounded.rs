@@ -24,9 +24,6 @@ use num_traits::Signed;
 const GRID_BITS: i32 = 48;
 /// Significant bits of the bound `W`.
 const SHORT_BITS: u32 = 12;
-/// Significant bits of the step `dt_hat >= dt` (53: `dt` itself; fewer cost the search its
-/// sharpest rates, since `dt_hat - dt` must stay far below the `1e-6` slack it leaves).
-const STEP_BITS: u32 = 53;
 /// Significant bits of the decay rate the rounded vertex is checked at.
 const RATE_BITS: u32 = 24;
 
@@ -105,31 +102,10 @@ fn round_vertex(v: &Vertex, k: &[i32]) -> Option<Rounded> {
     }
     // sum_i (2 unit)^2 = 4 n unit^2, exactly
     Some(Rounded {
-        fb: wide_from(n, &parts)?,
+        fb: WideMat::from_dyadic(n, &parts)?,
         u2: Dy::new(BigInt::from(4 * n), 2 * i64::from(ue)),
         k: k.to_vec(),
     })
-}
-
-/// A [`WideMat`] from `(mantissa, exponent)` entries (common exponent the smallest).
-fn wide_from(n: usize, parts: &[(i64, i64)]) -> Option<WideMat> {
-    let e = parts
-        .iter()
-        .filter(|p| p.0 != 0)
-        .map(|p| p.1)
-        .min()
-        .unwrap_or(0);
-    let m: Vec<BigInt> = parts
-        .iter()
-        .map(|&(m, pe)| {
-            if m == 0 {
-                BigInt::from(0)
-            } else {
-                BigInt::from(m) << (pe - e) as usize
-            }
-        })
-        .collect();
-    WideMat::from_parts(n, &m, e)
 }
 
 /// The vertices rounded for [`fast_contracts`] (independent of the step and of `P`).
@@ -137,10 +113,10 @@ pub(crate) fn round_vertices(vertices: &[Vertex], k: &[i32]) -> Vec<Option<Round
     vertices.iter().map(|v| round_vertex(v, k)).collect()
 }
 
-/// `P` in balanced coordinates, `D P D` (exact), and its trace.
+/// `P` in balanced coordinates, `D P D` (exact), and `2^{-2 k_1} tr(D P D)`.
 pub(crate) struct BalancedP {
     pb: WideMat,
-    trace: Dy,
+    trace_scaled: Dy,
     k: Vec<i32>,
 }
 
@@ -156,12 +132,13 @@ pub(crate) fn balanced_p(p: &Mat<f64>, k: &[i32]) -> Option<BalancedP> {
             decode(p[(i, j)]).map(|(m, e)| (m, e + (k[i] + k[j]) as i64))
         })
         .collect::<Option<Vec<_>>>()?;
-    let trace = (0..n)
+    let trace_scaled = (0..n)
         .map(|i| Dy::new(BigInt::from(parts[i * n + i].0), parts[i * n + i].1))
-        .fold(Dy::new(BigInt::from(0), 0), |a, b| a.add(&b));
+        .fold(Dy::new(BigInt::from(0), 0), |a, b| a.add(&b))
+        .mul(&Dy::new(BigInt::from(1), -2 * i64::from(k[0])));
     Some(BalancedP {
-        pb: wide_from(n, &parts)?,
-        trace,
+        pb: WideMat::from_dyadic(n, &parts)?,
+        trace_scaled,
         k: k.to_vec(),
     })
 }
@@ -173,31 +150,29 @@ pub(crate) fn fast_contracts(pb: &BalancedP, v: &Rounded, beta: f64, dt: f64) ->
     if !(beta >= 0.0 && dt > 0.0) || pb.k != v.k {
         return false;
     }
-    let dth = ceil_bits(dt, STEP_BITS);
-    // W^2 >= 2^{-2 k_1} tr(D P D) u2 >= delta^T P delta, W short, checked exactly
-    let (Some(dtq), Some(bq)) = (Dy::from_f64(dth), Dy::from_f64(beta)) else {
+    // h = dt (any h >= dt would do; a shorter one rounded up cost the search its sharpest
+    // rates, docs/MATH.md); W^2 >= 2^{-2 k_1} tr(D P D) u2 >= delta^T P delta, W short, checked
+    // exactly
+    let (Some(dtq), Some(bq)) = (Dy::from_f64(dt), Dy::from_f64(beta)) else {
         return false;
     };
-    let w2 = pb
-        .trace
-        .mul(&v.u2)
-        .mul(&Dy::new(BigInt::from(1), -2 * i64::from(pb.k[0])));
+    let w2 = pb.trace_scaled.mul(&v.u2);
     let w = ceil_bits(w2.to_f64().sqrt() * (1.0 + 1e-9), SHORT_BITS);
     let Some(wq) = Dy::from_f64(w).filter(|wq| wq.mul(wq).ge(&w2)) else {
         return false;
     };
-    // b2 >= beta + W + dt_hat W^2 / 2, short, checked exactly
+    // b2 >= beta + W + dt W^2 / 2, short, checked exactly
     let need = bq
         .add(&wq)
         .add(&dtq.mul(&wq).mul(&wq).mul(&Dy::new(BigInt::from(1), -1)));
     let b2 = ceil_bits(need.to_f64() * (1.0 + 1e-12), RATE_BITS);
-    let (Some((mb, eb)), Some((md, ed))) = (decode(b2), decode(dth)) else {
+    let (Some((mb, eb)), Some((md, ed))) = (decode(b2), decode(dt)) else {
         return false;
     };
     if !Dy::from_f64(b2).is_some_and(|b| b.ge(&need)) {
         return false;
     }
-    // N = -2 b2 P_b - (Y + Y^T) - dt_hat F_b^T Y, Y = P_b F_b
+    // N = -2 b2 P_b - (Y + Y^T) - dt F_b^T Y, Y = P_b F_b
     let n = (|| {
         let y = pb.pb.mul(&v.fb)?;
         let fpf = v.fb.transpose().mul(&y)?;

@@ -5,12 +5,9 @@
 //! absent.
 
 use faer::Mat;
+#[cfg(test)]
 use num_bigint::{BigInt, Sign};
 use std::cmp::Ordering;
-
-/// Significant bits kept of the congruence `T` (all: fewer shorten the integers but lose the
-/// near-singular cases the search's `1e-6` slack produces).
-const T_BITS: u32 = 53;
 
 /// Limbs of the magnitude.
 const L: usize = 10;
@@ -85,6 +82,7 @@ impl Wide {
     }
 
     /// From a `BigInt`, `None` when it does not fit.
+    #[cfg(test)]
     pub(crate) fn from_big(x: &BigInt) -> Option<Wide> {
         let (sign, digits) = x.to_u64_digits();
         if digits.len() > L {
@@ -250,10 +248,23 @@ pub(crate) struct WideMat {
 }
 
 impl WideMat {
-    /// From integer mantissas over one exponent, `None` when an entry does not fit.
-    pub(crate) fn from_parts(n: usize, m: &[BigInt], e: i64) -> Option<WideMat> {
-        let m = m.iter().map(Wide::from_big).collect::<Option<Vec<_>>>()?;
-        (m.len() == n * n).then_some(WideMat { n, m, e })
+    /// From `(mantissa, exponent)` entries, row-major, over the smallest exponent of a nonzero
+    /// entry; `None` when an entry does not fit.
+    pub(crate) fn from_dyadic(n: usize, parts: &[(i64, i64)]) -> Option<WideMat> {
+        if parts.len() != n * n {
+            return None;
+        }
+        let e = parts
+            .iter()
+            .filter(|p| p.0 != 0)
+            .map(|p| p.1)
+            .min()
+            .unwrap_or(0);
+        let m = parts
+            .iter()
+            .map(|&(m, pe)| Wide::from_i64(m).shl(u32::try_from(pe - e).ok()?))
+            .collect::<Option<Vec<_>>>()?;
+        Some(WideMat { n, m, e })
     }
 
     /// `self * o`.
@@ -363,23 +374,18 @@ impl WideMat {
     }
 
     fn congruence_proves_pd(&self) -> Option<bool> {
-        use super::dyadic::{decode, truncate_bits};
+        use super::dyadic::decode;
         let n = self.n;
         let f = self.normalized_f64();
         let c = super::dense::cholesky(&Mat::from_fn(n, n, |i, j| f[i * n + j]))?;
         let t = super::dense::lower_inverse(&c);
         let parts = (0..n * n)
-            .map(|k| decode(truncate_bits(t[(k / n, k % n)], T_BITS)))
+            .map(|k| decode(t[(k / n, k % n)]))
             .collect::<Option<Vec<_>>>()?;
         if (0..n).any(|i| parts[i * n + i].0 == 0) {
             return None;
         }
-        let e = parts.iter().filter(|p| p.0 != 0).map(|p| p.1).min()?;
-        let m = parts
-            .iter()
-            .map(|&(m, pe)| Wide::from_i64(m).shl(u32::try_from(pe - e).ok()?))
-            .collect::<Option<Vec<_>>>()?;
-        let tw = WideMat { n, m, e };
+        let tw = WideMat::from_dyadic(n, &parts)?;
         let unscaled = WideMat {
             n,
             m: self.m.clone(),
