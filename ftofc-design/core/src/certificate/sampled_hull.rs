@@ -15,7 +15,7 @@ use crate::gains::binom;
 use crate::rational::{to_f64, Q};
 use num_bigint::BigInt;
 use num_integer::Integer;
-use num_traits::{One, Zero};
+use num_traits::{One, Signed, ToPrimitive, Zero};
 
 /// A dyadic rational `x_lo <= 2/(1+e)`: `2/(1+e)` rounded down to a multiple of `2^-20`
 /// (then one more unit down, far more than the `f64` error of `2/(1+e)`).
@@ -144,14 +144,34 @@ fn control_points(m: &[BigInt], e: i64, piece: &Piece<'_>, d: usize, lcm: &BigIn
     let weights: Vec<BigInt> = (0..=deg).map(|k| lcm / binom(d, k)).collect();
     let (up, down) = (e.max(0) as usize, (-e).max(0) as usize);
     let den = (&pd[deg] * lcm) << down;
+    let twos = den.trailing_zeros().unwrap_or(0);
+    let odd = (&den >> twos).to_u64();
     (0..=d)
         .map(|i| {
             let num: BigInt = (0..=deg.min(i))
                 .map(|k| &n[k] * &weights[k] * binom(i, k))
                 .sum();
-            Q::new(num << up, den.clone())
+            lowest_terms(num << up, &den, twos, odd)
         })
         .collect()
+}
+
+/// `num / den` in lowest terms, the same numerator and denominator as `Q::new` gives, but
+/// without a big-integer gcd when `den > 0` is `2^twos odd` with an odd part `odd` that fits a
+/// `u64` (the pieces' denominators are powers of two times `lcm_k C(d, k)`): the gcd is then
+/// `2^min(twos, tz(num)) gcd(num mod odd, odd)`.
+fn lowest_terms(num: BigInt, den: &BigInt, twos: u64, odd: Option<u64>) -> Q {
+    let Some(odd) = odd.filter(|_| den.is_positive()) else {
+        return Q::new(num, den.clone());
+    };
+    if num.is_zero() {
+        return Q::zero();
+    }
+    let shift = num.trailing_zeros().unwrap_or(0).min(twos);
+    let rem = (num.magnitude() % odd).to_u64().unwrap_or(0);
+    let g = rem.gcd(&odd);
+    // the low `shift` bits are zero, so the shifts are exact (also for a negative `num`)
+    Q::new_raw((num >> shift) / g, (den >> shift) / g)
 }
 
 /// The vertices: the Bernstein control points of the gain curve on `pieces` equal
@@ -246,6 +266,39 @@ mod tests {
                 s
             })
             .collect()
+    }
+
+    /// The gcd-free reduction gives `Q::new`'s numerator and denominator (signs, zero, common
+    /// powers of two and odd factors, an odd part too large for the shortcut).
+    #[test]
+    fn lowest_terms_matches_ratio_new() {
+        let dens = [
+            BigInt::from(3 * 5 * 7 * 11) << 70,
+            BigInt::from(1) << 90,
+            BigInt::from(45045),
+            (BigInt::from(u64::MAX) * 3u32) << 5,
+        ];
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        for den in &dens {
+            let twos = den.trailing_zeros().unwrap_or(0);
+            let odd = (den >> twos).to_u64();
+            for t in 0..300 {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let factor = [1u64, 3, 5, 7, 9, 15, 21, 33, 45045][t % 9];
+                let mut num = (BigInt::from(seed >> 11) * factor) << (t % 97);
+                if t % 2 == 1 {
+                    num = -num;
+                }
+                if t % 50 == 0 {
+                    num = BigInt::zero();
+                }
+                let got = lowest_terms(num.clone(), den, twos, odd);
+                let want = Q::new(num, den.clone());
+                assert_eq!((got.numer(), got.denom()), (want.numer(), want.denom()));
+            }
+        }
     }
 
     /// The integer-arithmetic vertices are exactly the rational-arithmetic control points

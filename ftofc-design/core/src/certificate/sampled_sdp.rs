@@ -64,6 +64,9 @@ fn solve_on(
             scalars: vec![(-opts.margin_min, vec![(ns, 1.0)])],
         },
         tol,
+        // no iterative refinement: the answer is only a candidate for the exact re-check,
+        // and refinement cost a quarter of each solve (docs/PERFORMANCE.md, 2026-12-22)
+        false,
     );
     let outcome = r.outcome();
     let ans = r.answer().map(|x| (sdp::sym_value(x, n), x[ns]));

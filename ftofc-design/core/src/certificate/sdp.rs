@@ -112,13 +112,16 @@ pub(crate) fn smat(v: &[f64], n: usize) -> Dense {
 
 /// Solves the problem with Clarabel (quiet, default tolerances).
 pub(crate) fn solve(prob: &LmiProblem) -> SdpResult {
-    solve_with(prob, None)
+    solve_with(prob, None, true)
 }
 
 /// Solves the problem with Clarabel (quiet); `tol` replaces the default `1e-8` of the gap and
 /// feasibility tolerances (a looser one for problems whose answer is only a candidate for an
-/// exact re-check).
-pub(crate) fn solve_with(prob: &LmiProblem, tol: Option<f64>) -> SdpResult {
+/// exact re-check); `refine: false` turns off Clarabel's iterative refinement of each KKT
+/// solve (on by default). Without it the Newton directions are less accurate but the
+/// termination tests are the same: the gap and residuals, and an infeasibility certificate's
+/// residuals, are computed from the iterates themselves, not from the solves.
+pub(crate) fn solve_with(prob: &LmiProblem, tol: Option<f64>, refine: bool) -> SdpResult {
     let nvar = prob.nvar;
     // Dense column lists, converted to CSC at the end (the problems are small).
     let mut cols: Vec<Vec<(usize, f64)>> = vec![Vec::new(); nvar];
@@ -180,6 +183,7 @@ pub(crate) fn solve_with(prob: &LmiProblem, tol: Option<f64>) -> SdpResult {
         settings.tol_gap_rel = tol;
         settings.tol_feas = tol;
     }
+    settings.iterative_refinement_enable = refine;
     match DefaultSolver::new(&p, &prob.c, &a, &b, &cones, settings) {
         Ok(mut solver) => {
             solver.solve();
