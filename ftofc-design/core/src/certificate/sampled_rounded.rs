@@ -194,7 +194,9 @@ pub(crate) fn rate_for(r: f64, dt: f64) -> Option<f64> {
     }
     let (rq, dtq) = (Dy::from_f64(r)?, Dy::from_f64(dt)?);
     let r2 = rq.mul(&rq);
-    let mut b = (1.0 - r * r) / (2.0 * dt);
+    // (1 - r)(1 + r), not 1 - r * r: 1 - r is exact for r in [1/2, 1], so b is within a few ulps
+    // even for r within 1e-7 of 1, where 1 - r * r loses the digits the bumps below allow
+    let mut b = (1.0 - r) * (1.0 + r) / (2.0 * dt);
     for _ in 0..4 {
         // 1 - 2 dt b <= r^2  <=>  r^2 + 2 dt b >= 1
         let lhs = r2.add(&dtq.mul(&Dy::from_f64(2.0 * b)?));
@@ -313,13 +315,27 @@ mod tests {
         assert!(proven > 200 && refuted > 200, "{proven} {refuted}");
     }
 
+    /// `1 - 2 dt b <= r^2` exactly, and `b` within `1e-11` (relative) of the exact
+    /// `(1 - r^2) / (2 dt)` (rational arithmetic), also for `r` within `1e-9` of 1 (where
+    /// `1 - r * r` in `f64` is off by far more than that).
     #[test]
     fn rate_for_is_exact() {
-        let b = rate_for(0.999, 1e-3).unwrap();
-        let (r, dt) = (Q::from_float(0.999).unwrap(), Q::from_float(1e-3).unwrap());
         let one = Q::from_integer(BigInt::from(1));
-        assert!(one - Q::from_integer(BigInt::from(2)) * dt * Q::from_float(b).unwrap() <= &r * &r);
-        assert!((b - (1.0 - 0.999f64 * 0.999) / 2e-3).abs() < 1e-9);
+        let two = Q::from_integer(BigInt::from(2));
+        for (r, dt) in [
+            (0.999, 1e-3),
+            (1.0 - 4.6e-7, 1e-4),
+            (1.0 - 1e-9, 1e-4),
+            (0.6, 0.3),
+        ] {
+            let b = rate_for(r, dt).unwrap_or_else(|| panic!("no rate for r = {r}"));
+            let (rq, dtq) = (Q::from_float(r).unwrap(), Q::from_float(dt).unwrap());
+            let bq = Q::from_float(b).unwrap();
+            assert!(&one - &two * &dtq * &bq <= &rq * &rq, "r = {r}");
+            let exact = (&one - &rq * &rq) / (&two * &dtq);
+            let rel = crate::rational::to_f64(&((bq - &exact) / exact));
+            assert!((0.0..1e-11).contains(&rel), "r = {r}: relative {rel:e}");
+        }
         assert!(rate_for(1.0, 1e-3).is_none());
     }
 }
