@@ -67,6 +67,43 @@ fn sub_mag(a: &[u64; L], b: &[u64; L]) -> [u64; L] {
     out
 }
 
+/// `a b`, `None` on overflow.
+fn mul_mag(a: &[u64; L], b: &[u64; L]) -> Option<[u64; L]> {
+    let (la, lb) = (used(a), used(b));
+    if la == 0 || lb == 0 {
+        return Some([0; L]);
+    }
+    if la + lb > L + 1 {
+        return None;
+    }
+    let mut out = [0u64; L + 1];
+    for i in 0..la {
+        let mut carry = 0u128;
+        let x = u128::from(a[i]);
+        for j in 0..lb {
+            let t = x * u128::from(b[j]) + u128::from(out[i + j]) + carry;
+            out[i + j] = t as u64;
+            carry = t >> 64;
+        }
+        let mut k = i + lb;
+        while carry != 0 {
+            if k > L {
+                return None;
+            }
+            let t = u128::from(out[k]) + carry;
+            out[k] = t as u64;
+            carry = t >> 64;
+            k += 1;
+        }
+    }
+    if out[L] != 0 {
+        return None;
+    }
+    let mut mag = [0u64; L];
+    mag.copy_from_slice(&out[..L]);
+    Some(mag)
+}
+
 impl Wide {
     /// Zero.
     pub(crate) const ZERO: Wide = Wide {
@@ -149,58 +186,64 @@ impl Wide {
 
     /// `self * o`.
     pub(crate) fn mul(self, o: Wide) -> Option<Wide> {
-        let (la, lb) = (used(&self.mag), used(&o.mag));
-        if la == 0 || lb == 0 {
-            return Some(Wide::ZERO);
-        }
-        if la + lb > L + 1 {
-            return None;
-        }
-        let mut out = [0u64; L + 1];
-        for i in 0..la {
-            let mut carry = 0u128;
-            let a = u128::from(self.mag[i]);
-            for j in 0..lb {
-                let t = a * u128::from(o.mag[j]) + u128::from(out[i + j]) + carry;
-                out[i + j] = t as u64;
-                carry = t >> 64;
-            }
-            let mut k = i + lb;
-            while carry != 0 {
-                if k > L {
-                    return None;
-                }
-                let t = u128::from(out[k]) + carry;
-                out[k] = t as u64;
-                carry = t >> 64;
-                k += 1;
-            }
-        }
-        if out[L] != 0 {
-            return None;
-        }
-        let mut mag = [0u64; L];
-        mag.copy_from_slice(&out[..L]);
-        Some(Wide::signed(self.neg != o.neg, mag))
+        mul_mag(&self.mag, &o.mag).map(|mag| Wide::signed(self.neg != o.neg, mag))
     }
 
-    /// `self * c` for a machine integer `c`.
-    pub(crate) fn mul_i64(self, c: i64) -> Option<Wide> {
-        let (u, cm) = (used(&self.mag), u128::from(c.unsigned_abs()));
-        let mut mag = [0u64; L];
+    /// `self += (-1)^neg t` for a magnitude `t`, in place; `None` on overflow (`self` is then
+    /// unspecified: the caller gives up on the whole computation).
+    fn add_signed_mag(&mut self, t: &[u64; L], neg: bool) -> Option<()> {
+        if self.neg == neg || self.is_zero() {
+            self.mag = add_mag(&self.mag, t)?;
+            self.neg = neg && used(&self.mag) > 0;
+            return Some(());
+        }
+        match cmp_mag(&self.mag, t) {
+            Ordering::Less => *self = Wide::signed(neg, sub_mag(t, &self.mag)),
+            _ => *self = Wide::signed(self.neg, sub_mag(&self.mag, t)),
+        }
+        Some(())
+    }
+
+    /// `self += x y`, in place (`None` when the product or the sum overflows).
+    pub(crate) fn add_product(&mut self, x: &Wide, y: &Wide) -> Option<()> {
+        let t = mul_mag(&x.mag, &y.mag)?;
+        self.add_signed_mag(&t, x.neg != y.neg)
+    }
+
+    /// `self += c x 2^s` for a machine integer `c`, in place (`None` when the term or the sum
+    /// overflows).
+    pub(crate) fn add_scaled(&mut self, x: &Wide, c: i64, s: u32) -> Option<()> {
+        let (u, cm) = (used(&x.mag), u128::from(c.unsigned_abs()));
+        if u == 0 || cm == 0 {
+            return Some(());
+        }
+        // x |c| in u + 1 limbs, then shifted into `t`
+        let mut p = [0u64; L + 1];
         let mut carry = 0u128;
-        for (o, &x) in mag.iter_mut().zip(&self.mag).take(u) {
-            let t = u128::from(x) * cm + carry;
-            *o = t as u64;
-            carry = t >> 64;
+        for (o, &xi) in p.iter_mut().zip(&x.mag).take(u) {
+            let v = u128::from(xi) * cm + carry;
+            *o = v as u64;
+            carry = v >> 64;
         }
-        if carry != 0 {
-            if u == L {
-                return None;
+        p[u] = carry as u64;
+        let (limbs, bits) = ((s / 64) as usize, s % 64);
+        let mut t = [0u64; L];
+        for (i, &v) in p.iter().enumerate().take(u + 1) {
+            if v == 0 {
+                continue;
             }
-            mag[u] = carry as u64;
+            let (lo, hi) = if bits == 0 {
+                (v, 0)
+            } else {
+                (v << bits, v >> (64 - bits))
+            };
+            for (k, w) in [(i + limbs, lo), (i + limbs + 1, hi)] {
+                if w != 0 {
+                    *t.get_mut(k)? |= w;
+                }
+            }
         }
-        Some(Wide::signed(self.neg != (c < 0), mag))
+        self.add_signed_mag(&t, x.neg != (c < 0))
     }
 
     /// `self * 2^s`.
@@ -280,7 +323,7 @@ impl WideMat {
                 for j in 0..n {
                     let y = o.m[k * n + j];
                     if !y.is_zero() {
-                        m[i * n + j] = m[i * n + j].add(x.mul(y)?)?;
+                        m[i * n + j].add_product(&x, &y)?;
                     }
                 }
             }
@@ -312,7 +355,7 @@ impl WideMat {
             let shift = u32::try_from(m.e + ce - e).ok()?;
             for (o, x) in out.iter_mut().zip(&m.m) {
                 if !x.is_zero() {
-                    *o = o.add(x.mul_i64(*c)?.shl(shift)?)?;
+                    o.add_scaled(x, *c, shift)?;
                 }
             }
         }
@@ -444,8 +487,13 @@ mod tests {
             let (wa, wb) = (Wide::from_big(&a).unwrap(), Wide::from_big(&b).unwrap());
             assert_eq!(big(&wa), a);
             let c = next() as i64 >> (next() % 60);
+            let sh = (next() % 200) as u32;
+            let (mut acc_s, mut acc_p) = (wb, wb);
+            let scaled = acc_s.add_scaled(&wa, c, sh).map(|()| acc_s);
+            let product = acc_p.add_product(&wa, &wa).map(|()| acc_p);
             for (got, want) in [
-                (wa.mul_i64(c), &a * c),
+                (scaled, &b + ((&a * c) << sh as usize)),
+                (product, &b + &a * &a),
                 (wa.add(wb), &a + &b),
                 (wa.sub(wb), &a - &b),
                 (wa.mul(wb), &a * &b),
