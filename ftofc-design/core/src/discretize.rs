@@ -5,7 +5,7 @@
 //! saturation (`g = L`). Its eigenvalues are `1 + dt lambda` for the eigenvalues `lambda` of
 //! `A - g c^T`, which is how they are computed (more accurate than forming `I + dt F`).
 
-use crate::eig::{companion_matrix, CompanionForm, EigError};
+use crate::eig::EigError;
 use crate::error::{echo_num, Error};
 use crate::gains::gains_from_polynomials;
 use crate::spec::Spec;
@@ -61,8 +61,17 @@ fn euler_radius(g: &[f64], dt: f64) -> Result<f64, EigError> {
     if g.iter().any(|v| !v.is_finite()) {
         return Err(EigError::NoConvergence(n));
     }
-    let a = companion_matrix(g, CompanionForm::FirstColumn);
-    let m = nalgebra::DMatrix::from_fn(n, n, |i, j| a[(i, j)]);
+    // the companion matrix of `companion_matrix(g, CompanionForm::FirstColumn)`, built in
+    // place (no faer matrix to copy from)
+    let m = nalgebra::DMatrix::from_fn(n, n, |i, j| {
+        if j == 0 {
+            -g[i]
+        } else if j == i + 1 {
+            1.0
+        } else {
+            0.0
+        }
+    });
     // Same iteration (and bits) as `DMatrix::complex_eigenvalues`, which has no bound.
     let ev = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, QR_SWEEPS_PER_ROW * n.max(1))
         .ok_or(EigError::NoConvergence(n))?
@@ -166,6 +175,7 @@ pub fn check_euler_range(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::eig::{companion_matrix, CompanionForm};
 
     #[test]
     fn scalar_case_is_analytic() {

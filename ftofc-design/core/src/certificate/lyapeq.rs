@@ -12,18 +12,27 @@ use super::sdp::{sym_count, sym_index, sym_value};
 /// Solves `F X + X F^T = R` for symmetric `X` (`n x n`; `R` is symmetrized). `None` when the
 /// operator is (numerically) singular, i.e. `F` has eigenvalues `l_i + l_j = 0`.
 pub(crate) fn lyap(f: &Mat<f64>, r: &Mat<f64>) -> Option<Mat<f64>> {
-    let n = f.nrows();
+    lyap_with(f.nrows(), |i, j| f[(i, j)], |i, j| r[(i, j)])
+}
+
+/// [`lyap`] with `F` and `R` given entry by entry (`f(i, j) = F_ij`), so a caller with a
+/// shifted or transposed `F` builds no matrix for it.
+pub(crate) fn lyap_with(
+    n: usize,
+    f: impl Fn(usize, usize) -> f64,
+    r: impl Fn(usize, usize) -> f64,
+) -> Option<Mat<f64>> {
     let nu = sym_count(n);
     let mut k = Mat::zeros(nu, nu);
     let mut rhs = vec![0.0; nu];
     for j in 0..n {
         for i in 0..=j {
             let row = sym_index(i, j);
-            rhs[row] = 0.5 * (r[(i, j)] + r[(j, i)]);
+            rhs[row] = 0.5 * (r(i, j) + r(j, i));
             for t in 0..n {
                 // (F X)_ij = sum_t F_it X_tj ; (X F^T)_ij = sum_t X_it F_jt
-                k[(row, sym_index(t, j))] += f[(i, t)];
-                k[(row, sym_index(i, t))] += f[(j, t)];
+                k[(row, sym_index(t, j))] += f(i, t);
+                k[(row, sym_index(i, t))] += f(j, t);
             }
         }
     }

@@ -143,8 +143,13 @@ pub(super) fn lyapunov_candidates(frame: &Frame) -> Vec<Mat<f64>> {
         for f in &frame.fb {
             match lyap_shifted(f, h) {
                 Some((p, _)) => {
-                    let p = norm(p);
-                    avg = Mat::from_fn(n, n, |i, j| avg[(i, j)] + p[(i, j)]);
+                    // avg += p / tr(p), in place (the same roundings as `norm`)
+                    let tr: f64 = (0..n).map(|i| p[(i, i)]).sum();
+                    for j in 0..n {
+                        for i in 0..n {
+                            avg[(i, j)] += p[(i, j)] / tr;
+                        }
+                    }
                 }
                 None => all = false,
             }

@@ -22,7 +22,7 @@
 //! ([`super::dyadic`]); the reported margin (`alpha`, `eps`) is the one the exact check proved,
 //! and the reported `P` is exactly the matrix that was checked.
 
-use super::dense::{cholesky, cond_bound, identity, lower_inverse, matmul, transpose, Mat};
+use super::dense::{cholesky, cond_bound, lower_inverse, matmul, transpose, Mat};
 use super::lyapeq;
 use super::sdp::{self, LmiProblem};
 use super::types::{CertOptions, CertSearch, SolverOutcome};
@@ -80,12 +80,16 @@ fn lyapunov_candidate(bal: &Balanced) -> Option<Mat<f64>> {
 /// `P_b` with `(A_b + h I)^T P_b + P_b (A_b + h I) = -I`, and its Cholesky factor, when it is
 /// numerically positive definite.
 pub(crate) fn lyap_shifted(ab: &Mat<f64>, h: f64) -> Option<(Mat<f64>, Mat<f64>)> {
-    let n = ab.nrows();
-    let mut f = transpose(ab);
-    for i in 0..n {
-        f[(i, i)] += h;
-    }
-    let p = lyapeq::lyap(&f, &identity(n, -1.0))?;
+    // F = A_b^T + h I and R = -I, entry by entry
+    let f = |i: usize, j: usize| {
+        if i == j {
+            ab[(j, i)] + h
+        } else {
+            ab[(j, i)]
+        }
+    };
+    let r = |i: usize, j: usize| if i == j { -1.0 } else { 0.0 };
+    let p = lyapeq::lyap_with(ab.nrows(), f, r)?;
     let l = cholesky(&p)?;
     Some((p, l))
 }
