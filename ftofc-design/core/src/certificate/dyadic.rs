@@ -100,7 +100,8 @@ pub fn ceil_bits(x: f64, bits: u32) -> f64 {
 }
 
 /// An exact dyadic scalar `m 2^e` (the scalar side conditions of the fast certificate test).
-#[derive(Clone, Debug)]
+/// Equality is of the representation (equal parts imply equal values, not conversely).
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub(crate) struct Dy {
     m: BigInt,
     e: i64,

@@ -9,7 +9,7 @@
 
 use super::dyadic::{decode, DyadicMat};
 use super::sampled_hull::Vertex;
-use super::sampled_rounded::{balanced_p, fast_contracts, rate_for, Rounded};
+use super::sampled_rounded::{balanced_p, rate_for, FastTest, Rounded};
 use crate::rational::Q;
 use faer::Mat;
 use num_bigint::BigInt;
@@ -141,12 +141,15 @@ pub(crate) fn contracts_on<'a>(
     }
     debug_assert!(above_identity(p), "contracts_on needs P >= I");
     let pb = balanced_p(p, k);
-    let beta = rate_for(r, dt);
+    let mut fast_test = match (&pb, rate_for(r, dt)) {
+        (Some(pb), Some(b)) => Some(FastTest::new(pb, b, dt)),
+        _ => None,
+    };
     // the slow test's vertex-independent part, built at its first use
     let mut slow: Option<Option<SlowP>> = None;
     for (v, rounded) in vertices {
-        let fast = match (&pb, rounded, beta) {
-            (Some(pb), Some(rv), Some(b)) => fast_contracts(pb, rv, b, dt),
+        let fast = match (&mut fast_test, rounded) {
+            (Some(t), Some(rv)) => t.contracts(rv),
             _ => false,
         };
         if !fast {

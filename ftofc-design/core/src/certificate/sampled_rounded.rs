@@ -146,44 +146,83 @@ pub(crate) fn balanced_p(p: &Mat<f64>, k: &[i32]) -> Option<BalancedP> {
 /// The sufficient exact test (module doc): `true` proves `rho P - A_d^T P A_d > 0` at the true
 /// vertex for `rho = 1 - 2 dt beta`, where `P >= I` exactly (the caller's precondition) and
 /// `pb` is `D P D`. `false` means "not proven" only.
+#[cfg(test)]
 pub(crate) fn fast_contracts(pb: &BalancedP, v: &Rounded, beta: f64, dt: f64) -> bool {
-    if !(beta >= 0.0 && dt > 0.0) || pb.k != v.k {
-        return false;
+    FastTest::new(pb, beta, dt).contracts(v)
+}
+
+/// [`fast_contracts`] for one `P`, rate and step over many vertices: the padded rate
+/// `b2 >= beta + W + dt W^2 / 2` depends on the vertex only through its rounding bound `u2`, so
+/// it is computed once per distinct `u2` (vertices on the same grid share it).
+pub(crate) struct FastTest<'a> {
+    pb: &'a BalancedP,
+    beta: f64,
+    dt: f64,
+    rates: Vec<(Dy, Option<(i64, i64)>)>,
+}
+
+impl<'a> FastTest<'a> {
+    /// The test of `pb` (`D P D`, `P >= I`) at rate `beta` and step `dt`.
+    pub(crate) fn new(pb: &'a BalancedP, beta: f64, dt: f64) -> Self {
+        Self {
+            pb,
+            beta,
+            dt,
+            rates: Vec::new(),
+        }
     }
+
+    /// [`fast_contracts`] at the vertex `v`.
+    pub(crate) fn contracts(&mut self, v: &Rounded) -> bool {
+        let (beta, dt) = (self.beta, self.dt);
+        if !(beta >= 0.0 && dt > 0.0) || self.pb.k != v.k {
+            return false;
+        }
+        let rate = match self.rates.iter().find(|(u2, _)| *u2 == v.u2) {
+            Some((_, rate)) => *rate,
+            None => {
+                let rate = padded_rate(self.pb, &v.u2, beta, dt);
+                self.rates.push((v.u2.clone(), rate));
+                rate
+            }
+        };
+        let (Some((mb, eb)), Some((md, ed))) = (rate, decode(dt)) else {
+            return false;
+        };
+        // N = -2 b2 P_b - (Y + Y^T) - dt F_b^T Y, Y = P_b F_b
+        let pb = &self.pb.pb;
+        let n = (|| {
+            let y = pb.mul(&v.fb)?;
+            let fpf = v.fb.transpose().mul(&y)?;
+            WideMat::combine(&[
+                (pb, -mb, eb + 1),
+                (&y, -1, 0),
+                (&y.transpose(), -1, 0),
+                (&fpf, -md, ed),
+            ])
+        })();
+        n.is_some_and(|n| n.proves_pd())
+    }
+}
+
+/// The short rate `b2 = mb 2^eb >= beta + W + dt W^2 / 2` for the rounding bound `u2`, with
+/// `W^2 >= 2^{-2 k_1} tr(D P D) u2 >= delta^T P delta` (`W` short), every inequality checked
+/// exactly; `None` when one of them cannot be formed.
+fn padded_rate(pb: &BalancedP, u2: &Dy, beta: f64, dt: f64) -> Option<(i64, i64)> {
     // h = dt (any h >= dt would do; a shorter one rounded up cost the search its sharpest
-    // rates, docs/MATH.md); W^2 >= 2^{-2 k_1} tr(D P D) u2 >= delta^T P delta, W short, checked
-    // exactly
-    let (Some(dtq), Some(bq)) = (Dy::from_f64(dt), Dy::from_f64(beta)) else {
-        return false;
-    };
-    let w2 = pb.trace_scaled.mul(&v.u2);
+    // rates, docs/MATH.md)
+    let (dtq, bq) = (Dy::from_f64(dt)?, Dy::from_f64(beta)?);
+    let w2 = pb.trace_scaled.mul(u2);
     let w = ceil_bits(w2.to_f64().sqrt() * (1.0 + 1e-9), SHORT_BITS);
-    let Some(wq) = Dy::from_f64(w).filter(|wq| wq.mul(wq).ge(&w2)) else {
-        return false;
-    };
-    // b2 >= beta + W + dt W^2 / 2, short, checked exactly
+    let wq = Dy::from_f64(w).filter(|wq| wq.mul(wq).ge(&w2))?;
     let need = bq
         .add(&wq)
         .add(&dtq.mul(&wq).mul(&wq).mul(&Dy::new(BigInt::from(1), -1)));
     let b2 = ceil_bits(need.to_f64() * (1.0 + 1e-12), RATE_BITS);
-    let (Some((mb, eb)), Some((md, ed))) = (decode(b2), decode(dt)) else {
-        return false;
-    };
-    if !Dy::from_f64(b2).is_some_and(|b| b.ge(&need)) {
-        return false;
-    }
-    // N = -2 b2 P_b - (Y + Y^T) - dt F_b^T Y, Y = P_b F_b
-    let n = (|| {
-        let y = pb.pb.mul(&v.fb)?;
-        let fpf = v.fb.transpose().mul(&y)?;
-        WideMat::combine(&[
-            (&pb.pb, -mb, eb + 1),
-            (&y, -1, 0),
-            (&y.transpose(), -1, 0),
-            (&fpf, -md, ed),
-        ])
-    })();
-    n.is_some_and(|n| n.proves_pd())
+    Dy::from_f64(b2)
+        .is_some_and(|b| b.ge(&need))
+        .then(|| decode(b2))
+        .flatten()
 }
 
 /// A `beta >= 0` with `1 - 2 dt beta <= r^2` exactly (so the fast test at `beta` proves the
