@@ -53,16 +53,14 @@ impl Discretization {
 /// because it is about 10x faster than faer's general eigen-solver at these sizes (9x9: 13 us vs
 /// 120 us, measured with `cargo run --release -p ftofc-design-core --example prof`), and this runs
 /// for every frozen matrix; the reported eigenvalues of `A_o` and `C_a` come from faer. nalgebra
-/// is an implementation detail of this one function (the matrix is built as faer's, like every
-/// other dense matrix in core, and copied in): its Schur iteration fixes the bits of the
-/// reported `max_spectral_radius`.
+/// is an implementation detail of this one function (the companion matrix of
+/// `companion_matrix(g, CompanionForm::FirstColumn)`, built directly as nalgebra's): its Schur
+/// iteration fixes the bits of the reported `max_spectral_radius`.
 fn euler_radius(g: &[f64], dt: f64) -> Result<f64, EigError> {
     let n = g.len();
     if g.iter().any(|v| !v.is_finite()) {
         return Err(EigError::NoConvergence(n));
     }
-    // the companion matrix of `companion_matrix(g, CompanionForm::FirstColumn)`, built in
-    // place (no faer matrix to copy from)
     let m = nalgebra::DMatrix::from_fn(n, n, |i, j| {
         if j == 0 {
             -g[i]

@@ -108,7 +108,7 @@ fn round_vertex(v: &Vertex, k: &[i32]) -> Option<Rounded> {
     })
 }
 
-/// The vertices rounded for [`fast_contracts`] (independent of the step and of `P`).
+/// The vertices rounded for [`FastTest`] (independent of the step and of `P`).
 pub(crate) fn round_vertices(vertices: &[Vertex], k: &[i32]) -> Vec<Option<Rounded>> {
     vertices.iter().map(|v| round_vertex(v, k)).collect()
 }
@@ -143,17 +143,16 @@ pub(crate) fn balanced_p(p: &Mat<f64>, k: &[i32]) -> Option<BalancedP> {
     })
 }
 
-/// The sufficient exact test (module doc): `true` proves `rho P - A_d^T P A_d > 0` at the true
-/// vertex for `rho = 1 - 2 dt beta`, where `P >= I` exactly (the caller's precondition) and
-/// `pb` is `D P D`. `false` means "not proven" only.
+/// [`FastTest::contracts`] at one vertex (the tests' entry point).
 #[cfg(test)]
 pub(crate) fn fast_contracts(pb: &BalancedP, v: &Rounded, beta: f64, dt: f64) -> bool {
     FastTest::new(pb, beta, dt).contracts(v)
 }
 
-/// [`fast_contracts`] for one `P`, rate and step over many vertices: the padded rate
-/// `b2 >= beta + W + dt W^2 / 2` depends on the vertex only through its rounding bound `u2`, so
-/// it is computed once per distinct `u2` (vertices on the same grid share it).
+/// The sufficient exact test of the module doc for one `P`, rate and step over many vertices.
+/// The padded rate `b2 >= beta + W + dt W^2 / 2` depends on the vertex only through its
+/// rounding bound `u2`, so it is computed once per distinct `u2` (vertices on the same grid
+/// share it).
 pub(crate) struct FastTest<'a> {
     pb: &'a BalancedP,
     beta: f64,
@@ -172,7 +171,9 @@ impl<'a> FastTest<'a> {
         }
     }
 
-    /// [`fast_contracts`] at the vertex `v`.
+    /// `true` proves `rho P - A_d^T P A_d > 0` at the true vertex `v` for
+    /// `rho = 1 - 2 dt beta`, where `P >= I` exactly (the caller's precondition) and `pb` is
+    /// `D P D`; `false` means "not proven" only.
     pub(crate) fn contracts(&mut self, v: &Rounded) -> bool {
         let (beta, dt) = (self.beta, self.dt);
         if !(beta >= 0.0 && dt > 0.0) || self.pb.k != v.k {

@@ -145,10 +145,10 @@ mod tests {
 
     /// 48 vertices `F_v = -I + 0.6 (cos t_v N_1 + sin t_v N_2) + 0.9 u_v w_v^T` (`N_1`, `N_2`
     /// nilpotent, `u_v`, `w_v` turning with `t_v`, so the vertices pull `P` different ways; the
-    /// search takes 6 solves, the last one after a doubling round): the constraint-generation
-    /// answer has, on every vertex, a margin within the slack of one solve on all 48 (an
-    /// independent solve), and a vertex set with an unstable `F` ends in a proven
-    /// infeasibility.
+    /// search takes several solves): the constraint-generation answer has, on every vertex, a
+    /// margin within the slack of one solve on all 48 (an independent solve of the full
+    /// problem, also without iterative refinement), and a vertex set with an unstable `F` ends
+    /// in a proven infeasibility.
     #[test]
     fn generation_matches_the_full_solve_and_stops_on_infeasibility() {
         let n1 = Mat::from_fn(3, 3, |i, j| if j == i + 1 { 1.0 } else { 0.0 });

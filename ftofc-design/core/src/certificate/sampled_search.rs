@@ -124,27 +124,30 @@ fn worst_first(rates: &[f64]) -> Vec<usize> {
 /// `A_o` (more robust to the gain variation). Cheap: no SDP.
 pub(super) fn lyapunov_candidates(frame: &Frame) -> Vec<Mat<f64>> {
     let n = frame.fb.first().map_or(0, |f| f.nrows());
-    let norm = |p: Mat<f64>| {
-        let tr: f64 = (0..n).map(|i| p[(i, i)]).sum();
-        Mat::from_fn(n, n, |i, j| p[(i, j)] / tr)
-    };
+    let trace = |p: &Mat<f64>| -> f64 { (0..n).map(|i| p[(i, i)]).sum() };
     let decay = frame.fb.last().map_or(0.0, |f| match f.eigenvalues() {
         Ok(ev) => -ev.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max),
         Err(_) => 0.0,
     });
     let mut out = Vec::new();
     for h in [0.0, 0.5 * decay.max(0.0)] {
-        // L is the last vertex
-        if let Some((p, _)) = frame.fb.last().and_then(|f| lyap_shifted(f, h)) {
-            out.push(norm(p));
+        let ps: Vec<Option<Mat<f64>>> = frame
+            .fb
+            .iter()
+            .map(|f| lyap_shifted(f, h).map(|(p, _)| p))
+            .collect();
+        // L is the last vertex: its solution over its trace is a candidate by itself
+        if let Some(Some(p)) = ps.last() {
+            let tr = trace(p);
+            out.push(Mat::from_fn(n, n, |i, j| p[(i, j)] / tr));
         }
+        // the average of every vertex's solution over its trace, accumulated in place
         let mut avg = Mat::<f64>::zeros(n, n);
         let mut all = true;
-        for f in &frame.fb {
-            match lyap_shifted(f, h) {
-                Some((p, _)) => {
-                    // avg += p / tr(p), in place (the same roundings as `norm`)
-                    let tr: f64 = (0..n).map(|i| p[(i, i)]).sum();
+        for p in &ps {
+            match p {
+                Some(p) => {
+                    let tr = trace(p);
                     for j in 0..n {
                         for i in 0..n {
                             avg[(i, j)] += p[(i, j)] / tr;

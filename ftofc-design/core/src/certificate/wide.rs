@@ -190,7 +190,7 @@ impl Wide {
     }
 
     /// `self += (-1)^neg t` for a magnitude `t`, in place; `None` on overflow (`self` is then
-    /// unspecified: the caller gives up on the whole computation).
+    /// left unchanged; the callers give up on the whole computation).
     fn add_signed_mag(&mut self, t: &[u64; L], neg: bool) -> Option<()> {
         if self.neg == neg || self.is_zero() {
             self.mag = add_mag(&self.mag, t)?;
