@@ -61,7 +61,7 @@ fn euler_radius(g: &[f64], dt: f64) -> Result<f64, EigError> {
     if g.iter().any(|v| !v.is_finite()) {
         return Err(EigError::NoConvergence(n));
     }
-    let m = nalgebra::DMatrix::from_fn(n, n, |i, j| {
+    let entry = |i: usize, j: usize| {
         if j == 0 {
             -g[i]
         } else if j == i + 1 {
@@ -69,15 +69,30 @@ fn euler_radius(g: &[f64], dt: f64) -> Result<f64, EigError> {
         } else {
             0.0
         }
-    });
-    // Same iteration (and bits) as `DMatrix::complex_eigenvalues`, which has no bound.
-    let ev = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, QR_SWEEPS_PER_ROW * n.max(1))
-        .ok_or(EigError::NoConvergence(n))?
-        .complex_eigenvalues();
-    let r = ev
-        .iter()
-        .map(|z| (1.0 + dt * z.re).hypot(dt * z.im))
-        .fold(0.0, f64::max);
+    };
+    let iters = QR_SWEEPS_PER_ROW * n.max(1);
+    let radius = |z: &nalgebra::Complex<f64>| (1.0 + dt * z.re).hypot(dt * z.im);
+    // The orders of the specs (2..=9) on the stack, the same iteration (and bits) as the
+    // heap-allocated matrix below: `DMatrix::complex_eigenvalues` without its unbounded loop.
+    macro_rules! on_stack {
+        ($($k:literal)*) => {
+            match n {
+                $($k => nalgebra::linalg::Schur::try_new(
+                    nalgebra::SMatrix::<f64, $k, $k>::from_fn(entry),
+                    f64::EPSILON,
+                    iters,
+                )
+                .map(|s| s.complex_eigenvalues().iter().map(radius).fold(0.0, f64::max)),)*
+                _ => nalgebra::linalg::Schur::try_new(
+                    nalgebra::DMatrix::from_fn(n, n, entry),
+                    f64::EPSILON,
+                    iters,
+                )
+                .map(|s| s.complex_eigenvalues().iter().map(radius).fold(0.0, f64::max)),
+            }
+        };
+    }
+    let r = on_stack!(2 3 4 5 6 7 8 9).ok_or(EigError::NoConvergence(n))?;
     if r.is_finite() {
         Ok(r)
     } else {

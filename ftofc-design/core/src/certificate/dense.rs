@@ -31,17 +31,21 @@ pub(crate) fn scale_in_place(m: &mut Mat<f64>, f: f64) {
     }
 }
 
-/// Solves `K x = b` in place (Gaussian elimination, partial pivoting); `None` if singular.
-pub(crate) fn solve_dense(k: &mut Mat<f64>, b: &mut [f64]) -> Option<Vec<f64>> {
-    let n = k.nrows();
-    let scale = max_abs(k);
+/// Solves `K x = b` in place (Gaussian elimination, partial pivoting) for `K` row-major
+/// `n x n`, `n = b.len()`: `b` becomes `x`. `None` if singular (or `x` not finite).
+pub(crate) fn solve_dense(k: &mut [f64], b: &mut [f64]) -> Option<()> {
+    let n = b.len();
+    if k.len() != n * n {
+        return None;
+    }
+    let scale = k.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     if !(scale.is_finite() && scale > 0.0) {
         return None;
     }
     for c in 0..n {
-        let (mut piv, mut best) = (c, k[(c, c)].abs());
+        let (mut piv, mut best) = (c, k[c * n + c].abs());
         for r in c + 1..n {
-            let v = k[(r, c)].abs();
+            let v = k[r * n + c].abs();
             if v > best {
                 piv = r;
                 best = v;
@@ -52,33 +56,30 @@ pub(crate) fn solve_dense(k: &mut Mat<f64>, b: &mut [f64]) -> Option<Vec<f64>> {
         }
         if piv != c {
             for j in 0..n {
-                let t = k[(c, j)];
-                k[(c, j)] = k[(piv, j)];
-                k[(piv, j)] = t;
+                k.swap(c * n + j, piv * n + j);
             }
             b.swap(c, piv);
         }
-        let d = k[(c, c)];
+        let d = k[c * n + c];
         for r in c + 1..n {
-            let f = k[(r, c)] / d;
+            let f = k[r * n + c] / d;
             if f == 0.0 {
                 continue;
             }
             for j in c + 1..n {
-                k[(r, j)] -= f * k[(c, j)];
+                k[r * n + j] -= f * k[c * n + j];
             }
             b[r] -= f * b[c];
         }
     }
-    let mut x = vec![0.0; n];
     for c in (0..n).rev() {
         let mut s = b[c];
         for j in c + 1..n {
-            s -= k[(c, j)] * x[j];
+            s -= k[c * n + j] * b[j];
         }
-        x[c] = s / k[(c, c)];
+        b[c] = s / k[c * n + c];
     }
-    x.iter().all(|v| v.is_finite()).then_some(x)
+    b.iter().all(|v| v.is_finite()).then_some(())
 }
 
 /// Cholesky factor `L` (lower) of a symmetric matrix, `None` unless it is numerically positive

@@ -23,7 +23,8 @@ pub(crate) fn lyap_with(
     r: impl Fn(usize, usize) -> f64,
 ) -> Option<Mat<f64>> {
     let nu = sym_count(n);
-    let mut k = Mat::zeros(nu, nu);
+    // row-major nu x nu
+    let mut k = vec![0.0; nu * nu];
     let mut rhs = vec![0.0; nu];
     for j in 0..n {
         for i in 0..=j {
@@ -31,13 +32,13 @@ pub(crate) fn lyap_with(
             rhs[row] = 0.5 * (r(i, j) + r(j, i));
             for t in 0..n {
                 // (F X)_ij = sum_t F_it X_tj ; (X F^T)_ij = sum_t X_it F_jt
-                k[(row, sym_index(t, j))] += f(i, t);
-                k[(row, sym_index(i, t))] += f(j, t);
+                k[row * nu + sym_index(t, j)] += f(i, t);
+                k[row * nu + sym_index(i, t)] += f(j, t);
             }
         }
     }
-    let x = solve_dense(&mut k, &mut rhs)?;
-    Some(sym_value(&x, n))
+    solve_dense(&mut k, &mut rhs)?;
+    Some(sym_value(&rhs, n))
 }
 
 #[cfg(test)]

@@ -26,8 +26,9 @@ pub(super) static PIECES: [usize; 2] = [4, 16];
 pub(super) struct Frame {
     k: Vec<i32>,
     chol: Option<Mat<f64>>,
-    /// The balanced and whitened vertex matrices `F_w`.
-    fw: Vec<Mat<f64>>,
+    /// The balanced and whitened vertex matrices `F_w`, formed when the SDP first needs them
+    /// (the Lyapunov-equation candidates often verify without it).
+    fw: std::cell::OnceCell<Vec<Mat<f64>>>,
     /// The balanced vertex matrices `F_b`.
     fb: Vec<Mat<f64>>,
     /// The same on the stack, for the per-vertex heuristics (`None` beyond order 9).
@@ -45,23 +46,30 @@ impl Frame {
             .iter()
             .map(|v| balance::apply(&observer_companion(&v.approx), &k))
             .collect();
-        let fw = fb
-            .iter()
-            .map(|f| match &chol {
-                Some(c) => matmul(&matmul(&transpose(c), f), &transpose(&lower_inverse(c))),
-                None => f.clone(),
-            })
-            .collect();
         let fs = fb.iter().map(Small::from_mat).collect();
         let rounded = round_vertices(vertices, &k);
         Self {
             k,
             chol,
-            fw,
+            fw: std::cell::OnceCell::new(),
             fb,
             fs,
             rounded,
         }
+    }
+
+    /// The whitened vertex matrices `F_w = L^T F_b L^{-T}` (`F_b` without `L`).
+    fn whitened(&self) -> &[Mat<f64>] {
+        self.fw.get_or_init(|| match &self.chol {
+            Some(c) => {
+                let (lt, lit) = (transpose(c), transpose(&lower_inverse(c)));
+                self.fb
+                    .iter()
+                    .map(|f| matmul(&matmul(&lt, f), &lit))
+                    .collect()
+            }
+            None => self.fb.clone(),
+        })
     }
 
     /// `P_b = L P_w L^T`.
@@ -82,7 +90,7 @@ fn sdp_at(
     opts: &CertOptions,
     tol: Option<f64>,
 ) -> (Option<Mat<f64>>, SolverOutcome) {
-    let (pw, outcome) = max_margin(&frame.fw, dt, beta, opts, tol);
+    let (pw, outcome) = max_margin(frame.whitened(), dt, beta, opts, tol);
     (pw.map(|pw| frame.balanced(&pw)), outcome)
 }
 
@@ -91,16 +99,136 @@ fn sdp_at(
 /// `beta(P)`, and `r^2 = 1 - 2 dt beta` is the smallest contraction factor `P` certifies
 /// (floating point; the exact check decides). Empty when `P_b` is not positive definite.
 fn vertex_rates(frame: &Frame, pb: &Mat<f64>, dt: f64) -> Vec<f64> {
-    let (Some(fs), Some(p)) = (&frame.fs, Small::from_mat(pb)) else {
-        return Vec::new();
-    };
-    let Some(c) = p.cholesky() else {
-        return Vec::new();
-    };
-    let ci = c.lower_inverse();
-    fs.iter()
-        .map(|f| 0.5 * ci.whitened_extremes(&f.vertex_term(&p, 0.0, dt)).0)
-        .collect()
+    Rater::new(frame, pb, dt).map_or_else(Vec::new, |r| (0..r.fs.len()).map(|v| r.at(v)).collect())
+}
+
+/// The rate of [`vertex_rates`] vertex by vertex, for one `P_b` and `dt`.
+struct Rater<'a> {
+    fs: &'a [Small],
+    p: Small,
+    ci: Small,
+    dt: f64,
+}
+
+impl<'a> Rater<'a> {
+    /// `None` when `P_b` is not positive definite (or beyond [`Small`]'s order).
+    fn new(frame: &'a Frame, pb: &Mat<f64>, dt: f64) -> Option<Self> {
+        let (fs, p) = (frame.fs.as_deref()?, Small::from_mat(pb)?);
+        let ci = p.cholesky()?.lower_inverse();
+        Some(Self { fs, p, ci, dt })
+    }
+
+    /// The rate at vertex `v`.
+    fn at(&self, v: usize) -> f64 {
+        0.5 * self
+            .ci
+            .whitened_extremes(&self.fs[v].vertex_term(&self.p, 0.0, self.dt))
+            .0
+    }
+}
+
+/// The Lyapunov candidates ranked as sorting them by [`decay`] (largest first, stable; those
+/// with `beta(P) <= 0` left out) ranks them, with the rates of the first one, computed lazily:
+/// a candidate whose rate at some vertex is below the best decay found so far ranks after that
+/// one, so its other rates are only computed when the first one fails ([`Ranking::rest`]).
+struct Ranking<'a> {
+    frame: &'a Frame,
+    lyap: &'a [Mat<f64>],
+    dt: f64,
+    /// Every candidate's rates where computed (`None`: pruned).
+    rates: Vec<Option<Vec<f64>>>,
+    best: Option<usize>,
+}
+
+impl<'a> Ranking<'a> {
+    fn new(frame: &'a Frame, lyap: &'a [Mat<f64>], dt: f64) -> Self {
+        let raters: Vec<Option<Rater>> = lyap.iter().map(|pb| Rater::new(frame, pb, dt)).collect();
+        // not positive definite: no rates (left out of the ranking)
+        let mut rates: Vec<Option<Vec<f64>>> =
+            raters.iter().map(|r| r.is_none().then(Vec::new)).collect();
+        let n = frame.fs.as_ref().map_or(0, Vec::len);
+        let mut best: Option<(usize, f64, Vec<usize>)> = None;
+        if n > 0 {
+            // each one's rate at L (the last vertex, usually the slowest) bounds its decay:
+            // the candidates with the largest bound first, so the others are pruned early
+            let last = n - 1;
+            let probe: Vec<f64> = raters
+                .iter()
+                .map(|r| r.as_ref().map_or(f64::NAN, |r| r.at(last)))
+                .collect();
+            let mut order: Vec<usize> = (0..lyap.len()).filter(|&i| raters[i].is_some()).collect();
+            order.sort_by(|&x, &y| probe[y].total_cmp(&probe[x]));
+            for i in order {
+                let Some(rater) = &raters[i] else { continue };
+                let mut mine = vec![f64::NAN; n];
+                mine[last] = probe[i];
+                let pruned = match &best {
+                    // the best one's worst vertices first: the likeliest to be below its decay
+                    Some((_, top, worst)) => {
+                        mine[last] < *top
+                            || worst.iter().filter(|&&v| v != last).any(|&v| {
+                                mine[v] = rater.at(v);
+                                mine[v] < *top
+                            })
+                    }
+                    None => {
+                        for (v, x) in mine.iter_mut().enumerate().take(last) {
+                            *x = rater.at(v);
+                        }
+                        false
+                    }
+                };
+                if pruned {
+                    continue;
+                }
+                // ties go to the earlier candidate, as in a stable sort
+                let d = decay(&mine);
+                if d > 0.0
+                    && best
+                        .as_ref()
+                        .is_none_or(|b| d > b.1 || (d == b.1 && i < b.0))
+                {
+                    best = Some((i, d, worst_first(&mine)));
+                }
+                rates[i] = Some(mine);
+            }
+        }
+        Self {
+            frame,
+            lyap,
+            dt,
+            rates,
+            best: best.map(|b| b.0),
+        }
+    }
+
+    /// The first-ranked candidate and its rates.
+    fn first(&self) -> Option<(&'a Mat<f64>, &[f64])> {
+        let i = self.best?;
+        Some((&self.lyap[i], self.rates[i].as_deref()?))
+    }
+
+    /// The other candidates in rank order, with their rates (the pruned ones' completed).
+    fn rest(mut self) -> Vec<(Vec<f64>, &'a Mat<f64>)> {
+        for (i, r) in self.rates.iter_mut().enumerate() {
+            if r.is_none() {
+                *r = Some(vertex_rates(self.frame, &self.lyap[i], self.dt));
+            }
+        }
+        let mut cands: Vec<(usize, Vec<f64>)> = self
+            .rates
+            .into_iter()
+            .enumerate()
+            .filter_map(|(i, r)| r.map(|r| (i, r)))
+            .filter(|(_, r)| decay(r) > 0.0)
+            .collect();
+        cands.sort_by(|x, y| decay(&y.1).total_cmp(&decay(&x.1)));
+        cands
+            .into_iter()
+            .filter(|(i, _)| Some(*i) != self.best)
+            .map(|(i, r)| (r, &self.lyap[i]))
+            .collect()
+    }
 }
 
 /// `beta(P)` from [`vertex_rates`] (`NaN` when there are none).
@@ -167,20 +295,30 @@ pub(super) fn lyapunov_candidates(frame: &Frame) -> Vec<Mat<f64>> {
 /// The largest step at which a fixed balanced `P_b` still certifies (floating point):
 /// `min_v 1 / lambda_max(K_v^{-1/2} F_v^T P F_v K_v^{-1/2})`, `K_v = -(F_v^T P + P F_v)`, the
 /// largest `dt` with `K_v - dt F_v^T P F_v > 0`; 0 when some `K_v` is not positive definite.
-fn dt_limit(frame: &Frame, pb: &Mat<f64>) -> f64 {
+/// With the vertex where it is reached. Given `above = (h, v)`, vertex `v` goes first and the
+/// search stops as soon as the limit is known to be `<= h` (the value returned is then only
+/// an upper bound `<= h`).
+fn dt_limit(frame: &Frame, pb: &Mat<f64>, above: Option<(f64, usize)>) -> (f64, usize) {
     let (Some(fs), Some(p)) = (&frame.fs, Small::from_mat(pb)) else {
-        return 0.0;
+        return (0.0, 0);
     };
-    let mut best = f64::INFINITY;
-    for f in fs {
+    let first = above.map_or(0, |a| a.1).min(fs.len().saturating_sub(1));
+    let order = std::iter::once(first).chain((0..fs.len()).filter(|&v| v != first));
+    let mut best = (f64::INFINITY, first);
+    for v in order.take(fs.len()) {
+        let f = &fs[v];
         let Some(c) = f.vertex_term(&p, 0.0, 0.0).cholesky() else {
-            return 0.0;
+            return (0.0, v);
         };
         let ci = c.lower_inverse();
         let ftpf = f.t().mul(&p).mul(f);
         let lam = ci.whitened_extremes(&ftpf).1;
-        if lam > 0.0 {
-            best = best.min(1.0 / lam);
+        if lam > 0.0 && 1.0 / lam < best.0 {
+            best = (1.0 / lam, v);
+        }
+        if above.is_some_and(|a| best.0 <= a.0) {
+            // cannot exceed the limit `above` (the caller's best so far)
+            return best;
         }
     }
     best
@@ -193,13 +331,19 @@ pub(super) struct Verified {
     pub(super) solver: SolverOutcome,
 }
 
+/// The fractions of `beta(P)` the exact check tries `r` at, sharpest first: for the reported
+/// `r`, and for `dt_max` (where only the existence of some `r < 1` is claimed, so the looser
+/// rates, which prove whatever the sharp ones prove, come first).
+const SHARP: [f64; 4] = [1.0 - 1e-6, 0.9, 0.5, 0.1];
+const ANY_R: [f64; 2] = [0.5, 0.1];
+
 /// Rounds a balanced `P_b`, maps it back exactly, scales it exactly above `I`, and tries to
-/// verify it exactly for `r` from a few rates just below `beta` ([`decay`] of its
+/// verify it exactly for `r` from the rates `fractions` of `beta` ([`decay`] of its
 /// [`vertex_rates`] `rates`), on the vertices `vx` at `dt`, worst first.
 fn finish_at(
     frame: &Frame,
     pb: &Mat<f64>,
-    rates: &[f64],
+    (rates, fractions): (&[f64], &[f64]),
     dt: f64,
     vx: &[Vertex],
 ) -> Option<(Mat<f64>, f64)> {
@@ -215,7 +359,7 @@ fn finish_at(
         let Some(p) = scale_above_identity(&q, min_eig(&q)) else {
             continue;
         };
-        for f in [1.0 - 1e-6, 0.9, 0.5, 0.1] {
+        for &f in fractions {
             let r = r_upper(dt, beta * f);
             let worst = order.iter().map(|&i| (&vx[i], frame.rounded[i].as_ref()));
             if r.is_finite() && r < 1.0 && contracts_on(&p, (r, dt), &frame.k, worst) {
@@ -236,16 +380,19 @@ pub(super) fn certify_at(
     dt: f64,
     opts: &CertOptions,
 ) -> Result<(Verified, Mat<f64>), SolverOutcome> {
-    let mut cands: Vec<(Vec<f64>, &Mat<f64>)> = lyap
-        .iter()
-        .map(|pb| (vertex_rates(frame, pb, dt), pb))
-        .filter(|(r, _)| decay(r) > 0.0)
-        .collect();
-    cands.sort_by(|x, y| decay(&y.0).total_cmp(&decay(&x.0)));
-    for (rates, pb) in &cands {
-        if let Some((p, r)) = finish_at(frame, pb, rates, dt, vx) {
-            let solver = sdp::not_run(Some("Lyapunov-equation candidate verified"));
-            return Ok((Verified { p, r, solver }, (*pb).clone()));
+    let lyapunov_verified = |(p, r): (Mat<f64>, f64), pb: &Mat<f64>| {
+        let solver = sdp::not_run(Some("Lyapunov-equation candidate verified"));
+        (Verified { p, r, solver }, pb.clone())
+    };
+    let ranking = Ranking::new(frame, lyap, dt);
+    if let Some((pb, rates)) = ranking.first() {
+        if let Some(v) = finish_at(frame, pb, (rates, &SHARP), dt, vx) {
+            return Ok(lyapunov_verified(v, pb));
+        }
+    }
+    for (rates, pb) in ranking.rest() {
+        if let Some(v) = finish_at(frame, pb, (&rates, &SHARP), dt, vx) {
+            return Ok(lyapunov_verified(v, pb));
         }
     }
     // constraint generation with a loose tolerance first; when its answer does not verify
@@ -264,7 +411,7 @@ pub(super) fn certify_at(
             continue;
         };
         let rates = vertex_rates(frame, &pb, dt);
-        match finish_at(frame, &pb, &rates, dt, vx) {
+        match finish_at(frame, &pb, (&rates, &SHARP), dt, vx) {
             Some((p, r)) => return Ok((Verified { p, r, solver }, pb)),
             None => {
                 failed = SolverOutcome {
@@ -287,25 +434,112 @@ pub(super) fn dt_max(
     dt: f64,
     certified: Option<&Mat<f64>>,
 ) -> Option<f64> {
-    let mut best: Option<(f64, &Mat<f64>)> = None;
-    for pb in lyap.iter().chain(certified) {
-        let h = dt_limit(frame, pb);
+    let mut best: Option<(f64, usize, &Mat<f64>)> = None;
+    // the certified P_b is often one of the Lyapunov candidates: its limit is known then
+    let twin = certified.is_some_and(|c| lyap.iter().any(|q| q == c));
+    for pb in lyap.iter().chain(certified.filter(|_| !twin)) {
+        let (h, v) = dt_limit(frame, pb, best.map(|b| (b.0, b.1)));
         if h.is_finite() && h > 0.0 && best.as_ref().is_none_or(|b| h > b.0) {
-            best = Some((h, pb));
+            best = Some((h, v, pb));
         }
     }
     let base = certified.map_or(0.0, |_| dt);
-    if let Some((h, pb)) = best {
+    if let Some((h, _, pb)) = best {
         for f in [0.95, 0.8, 0.5] {
             let cand = h * f;
             if cand <= base {
                 continue;
             }
             let rates = vertex_rates(frame, pb, cand);
-            if finish_at(frame, pb, &rates, cand, vx).is_some() {
+            if finish_at(frame, pb, (&rates, &ANY_R), cand, vx).is_some() {
                 return Some(cand);
             }
         }
     }
     certified.map(|_| dt)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::certificate::sampled_hull::{gain_vertices, Span};
+
+    /// The lazy ranking and the pruned step limits choose exactly what ranking and limiting
+    /// every candidate in full does: Example 1 (p = 2) and a p = 4 schedule, at steps from
+    /// tiny to beyond the Euler limit, on both enclosures.
+    #[test]
+    fn pruning_changes_no_choice() {
+        let cases: [(Vec<Vec<f64>>, Vec<f64>); 2] = [
+            (
+                vec![
+                    vec![10.8, -0.9],
+                    vec![37.88, -6.66, 0.36],
+                    vec![43.056, -12.024, 1.368, -0.06],
+                ],
+                vec![9.0, 26.0, 24.0],
+            ),
+            (
+                vec![
+                    vec![18.0, -3.0],
+                    vec![130.0, -40.0, 2.0],
+                    vec![470.0, -200.0, 30.0, -1.0],
+                    vec![850.0, -450.0, 90.0, -8.0, 0.2],
+                ],
+                vec![15.0, 85.0, 225.0, 274.0],
+            ),
+        ];
+        let (mut compared, mut pruned_any) = (0, 0);
+        for (coeffs, l) in &cases {
+            for pieces in PIECES {
+                let vx = gain_vertices(Span::Saturated, coeffs, l, pieces).unwrap();
+                let frame = Frame::new(l, &vx);
+                let lyap = lyapunov_candidates(&frame);
+                assert!(lyap.len() >= 2);
+                for dt in [1e-6, 1e-3, 1e-2, 5e-2, 0.2, 1.0] {
+                    // in full: every candidate's rates, stably sorted by decay
+                    let mut full: Vec<(Vec<f64>, &Mat<f64>)> = lyap
+                        .iter()
+                        .map(|pb| (vertex_rates(&frame, pb, dt), pb))
+                        .filter(|(r, _)| decay(r) > 0.0)
+                        .collect();
+                    full.sort_by(|x, y| decay(&y.0).total_cmp(&decay(&x.0)));
+                    let ranking = Ranking::new(&frame, &lyap, dt);
+                    pruned_any += ranking.rates.iter().filter(|r| r.is_none()).count();
+                    let mut lazy: Vec<(Vec<f64>, &Mat<f64>)> = Vec::new();
+                    if let Some((pb, rates)) = ranking.first() {
+                        lazy.push((rates.to_vec(), pb));
+                    }
+                    lazy.extend(ranking.rest());
+                    assert_eq!(lazy.len(), full.len(), "dt {dt}");
+                    for (a, b) in lazy.iter().zip(&full) {
+                        assert!(std::ptr::eq(a.1, b.1), "dt {dt}: order differs");
+                        let same =
+                            a.0.iter()
+                                .zip(&b.0)
+                                .all(|(x, y)| x.to_bits() == y.to_bits());
+                        assert!(same, "dt {dt}: rates differ");
+                    }
+                    compared += full.len();
+                }
+                // the best step limit, every candidate in full against the pruned search
+                let limits: Vec<f64> = lyap.iter().map(|pb| dt_limit(&frame, pb, None).0).collect();
+                let mut best: Option<(f64, usize)> = None;
+                let mut pruned: Option<(f64, usize, usize)> = None;
+                for (i, pb) in lyap.iter().enumerate() {
+                    let h = limits[i];
+                    if h.is_finite() && h > 0.0 && best.is_none_or(|b| h > b.0) {
+                        best = Some((h, i));
+                    }
+                    let (h, v) = dt_limit(&frame, pb, pruned.map(|b| (b.0, b.1)));
+                    if h.is_finite() && h > 0.0 && pruned.is_none_or(|b| h > b.0) {
+                        pruned = Some((h, v, i));
+                    }
+                }
+                assert_eq!(best, pruned.map(|b| (b.0, b.2)));
+                assert!(best.is_some());
+            }
+        }
+        // the comparison is not vacuous: candidates were ranked and some were pruned
+        assert!(compared > 20 && pruned_any > 5, "{compared} {pruned_any}");
+    }
 }

@@ -12,20 +12,26 @@ use std::cmp::Ordering;
 /// Limbs of the magnitude.
 const L: usize = 10;
 
-/// `(-1)^neg * mag`, `mag` little-endian 64-bit limbs; zero is never negative.
+/// `(-1)^neg * mag`, `mag` little-endian 64-bit limbs of which the first `len` are in use
+/// (`mag[len - 1] != 0`, every limb from `len` on zero); zero is never negative.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Wide {
     neg: bool,
+    len: usize,
     mag: [u64; L],
 }
 
 /// Number of limbs in use.
-fn used(m: &[u64; L]) -> usize {
+fn used(m: &[u64]) -> usize {
     m.iter().rposition(|&x| x != 0).map_or(0, |i| i + 1)
 }
 
-fn cmp_mag(a: &[u64; L], b: &[u64; L]) -> Ordering {
-    for i in (0..used(a).max(used(b))).rev() {
+/// Compares magnitudes given by their limbs in use (no zero limb at the top).
+fn cmp_mag(a: &[u64], b: &[u64]) -> Ordering {
+    if a.len() != b.len() {
+        return a.len().cmp(&b.len());
+    }
+    for i in (0..a.len()).rev() {
         match a[i].cmp(&b[i]) {
             Ordering::Equal => continue,
             o => return o,
@@ -34,88 +40,95 @@ fn cmp_mag(a: &[u64; L], b: &[u64; L]) -> Ordering {
     Ordering::Equal
 }
 
-/// `a + b`, `None` on overflow.
-fn add_mag(a: &[u64; L], b: &[u64; L]) -> Option<[u64; L]> {
-    let mut out = [0u64; L];
+/// `m += t` in place over the first `top >= t.len()` limbs (every nonzero limb of `m` within
+/// them); returns the carry out of limb `top - 1`.
+fn add_in(m: &mut [u64; L], top: usize, t: &[u64]) -> bool {
     let mut carry = false;
-    let top = used(a).max(used(b));
-    for i in 0..top {
-        let (s1, c1) = a[i].overflowing_add(b[i]);
+    for (i, mi) in m.iter_mut().enumerate().take(top) {
+        if i >= t.len() && !carry {
+            break;
+        }
+        let ti = t.get(i).copied().unwrap_or(0);
+        let (s1, c1) = mi.overflowing_add(ti);
         let (s2, c2) = s1.overflowing_add(u64::from(carry));
-        out[i] = s2;
+        *mi = s2;
         carry = c1 || c2;
     }
-    if carry {
-        if top == L {
-            return None;
-        }
-        out[top] = 1;
-    }
-    Some(out)
+    carry
 }
 
-/// `a - b` for `a >= b`.
-fn sub_mag(a: &[u64; L], b: &[u64; L]) -> [u64; L] {
-    let mut out = [0u64; L];
+/// `m = m - t` (`rev = false`, `m >= t`) or `m = t - m` (`rev = true`, `t >= m`) in place over
+/// the first `top` limbs (every nonzero limb of both within them).
+fn sub_in(m: &mut [u64; L], top: usize, t: &[u64], rev: bool) {
     let mut borrow = false;
-    for i in 0..used(a) {
-        let (d1, b1) = a[i].overflowing_sub(b[i]);
+    for (i, mi) in m.iter_mut().enumerate().take(top) {
+        let ti = t.get(i).copied().unwrap_or(0);
+        let (x, y) = if rev { (ti, *mi) } else { (*mi, ti) };
+        let (d1, b1) = x.overflowing_sub(y);
         let (d2, b2) = d1.overflowing_sub(u64::from(borrow));
-        out[i] = d2;
+        *mi = d2;
         borrow = b1 || b2;
     }
-    out
 }
 
-/// `a b`, `None` on overflow.
-fn mul_mag(a: &[u64; L], b: &[u64; L]) -> Option<[u64; L]> {
-    let (la, lb) = (used(a), used(b));
+/// `a b` for magnitudes given by their limbs in use: a fresh magnitude and its length, `None`
+/// on overflow.
+fn mul_mag(a: &[u64], b: &[u64]) -> Option<([u64; L], usize)> {
+    let (la, lb) = (a.len(), b.len());
     if la == 0 || lb == 0 {
-        return Some([0; L]);
+        return Some(([0; L], 0));
     }
     if la + lb > L + 1 {
         return None;
     }
     let mut out = [0u64; L + 1];
-    for i in 0..la {
+    for (i, &ai) in a.iter().enumerate() {
         let mut carry = 0u128;
-        let x = u128::from(a[i]);
-        for j in 0..lb {
-            let t = x * u128::from(b[j]) + u128::from(out[i + j]) + carry;
+        let x = u128::from(ai);
+        for (j, &bj) in b.iter().enumerate() {
+            let t = x * u128::from(bj) + u128::from(out[i + j]) + carry;
             out[i + j] = t as u64;
             carry = t >> 64;
         }
-        let mut k = i + lb;
-        while carry != 0 {
-            if k > L {
-                return None;
-            }
-            let t = u128::from(out[k]) + carry;
-            out[k] = t as u64;
-            carry = t >> 64;
-            k += 1;
-        }
+        // out[i + lb] is still zero here, and the carry (< 2^64) fits in it
+        out[i + lb] = carry as u64;
     }
     if out[L] != 0 {
         return None;
     }
+    // the top limbs of a and b are nonzero, so the product has la + lb - 1 or la + lb limbs
+    let len = if out[la + lb - 1] != 0 {
+        la + lb
+    } else {
+        la + lb - 1
+    };
     let mut mag = [0u64; L];
-    mag.copy_from_slice(&out[..L]);
-    Some(mag)
+    mag[..len].copy_from_slice(&out[..len]);
+    Some((mag, len))
 }
 
 impl Wide {
     /// Zero.
     pub(crate) const ZERO: Wide = Wide {
         neg: false,
+        len: 0,
         mag: [0; L],
     };
+
+    /// The limbs in use.
+    fn limbs(&self) -> &[u64] {
+        &self.mag[..self.len]
+    }
 
     /// From a machine integer.
     pub(crate) fn from_i64(x: i64) -> Wide {
         let mut mag = [0u64; L];
         mag[0] = x.unsigned_abs();
-        Wide { neg: x < 0, mag }
+        Wide {
+            neg: x < 0,
+            len: usize::from(x != 0),
+            mag,
+        }
     }
 
     /// From a `BigInt`, `None` when it does not fit.
@@ -129,13 +142,14 @@ impl Wide {
         mag[..digits.len()].copy_from_slice(&digits);
         Some(Wide {
             neg: sign == Sign::Minus,
+            len: used(&mag),
             mag,
         })
     }
 
     /// True for zero.
     pub(crate) fn is_zero(&self) -> bool {
-        self.mag.iter().all(|&x| x == 0)
+        self.len == 0
     }
 
     /// True for a value above zero.
@@ -145,38 +159,21 @@ impl Wide {
 
     /// `|self|`.
     pub(crate) fn abs(self) -> Wide {
-        Wide {
-            neg: false,
-            mag: self.mag,
-        }
+        Wide { neg: false, ..self }
     }
 
     /// `-self`.
     pub(crate) fn neg(self) -> Wide {
-        if self.is_zero() {
-            self
-        } else {
-            Wide {
-                neg: !self.neg,
-                mag: self.mag,
-            }
+        Wide {
+            neg: !self.neg && !self.is_zero(),
+            ..self
         }
-    }
-
-    fn signed(neg: bool, mag: [u64; L]) -> Wide {
-        let neg = neg && mag.iter().any(|&x| x != 0);
-        Wide { neg, mag }
     }
 
     /// `self + o`.
-    pub(crate) fn add(self, o: Wide) -> Option<Wide> {
-        if self.neg == o.neg {
-            return add_mag(&self.mag, &o.mag).map(|m| Wide::signed(self.neg, m));
-        }
-        Some(match cmp_mag(&self.mag, &o.mag) {
-            Ordering::Less => Wide::signed(o.neg, sub_mag(&o.mag, &self.mag)),
-            _ => Wide::signed(self.neg, sub_mag(&self.mag, &o.mag)),
-        })
+    pub(crate) fn add(mut self, o: Wide) -> Option<Wide> {
+        self.add_signed_mag(o.limbs(), o.neg)?;
+        Some(self)
     }
 
     /// `self - o`.
@@ -186,41 +183,72 @@ impl Wide {
 
     /// `self * o`.
     pub(crate) fn mul(self, o: Wide) -> Option<Wide> {
-        mul_mag(&self.mag, &o.mag).map(|mag| Wide::signed(self.neg != o.neg, mag))
+        let (mag, len) = mul_mag(self.limbs(), o.limbs())?;
+        Some(Wide {
+            neg: self.neg != o.neg && len > 0,
+            len,
+            mag,
+        })
     }
 
-    /// `self += (-1)^neg t` for a magnitude `t`, in place; `None` on overflow (`self` is then
-    /// left unchanged; the callers give up on the whole computation).
-    fn add_signed_mag(&mut self, t: &[u64; L], neg: bool) -> Option<()> {
-        if self.neg == neg || self.is_zero() {
-            self.mag = add_mag(&self.mag, t)?;
-            self.neg = neg && used(&self.mag) > 0;
+    /// `self += (-1)^neg t` for a magnitude given by its limbs in use, in place; `None` on
+    /// overflow (`self` is then left unchanged; the callers give up on the whole computation).
+    fn add_signed_mag(&mut self, t: &[u64], neg: bool) -> Option<()> {
+        if t.is_empty() {
             return Some(());
         }
-        match cmp_mag(&self.mag, t) {
-            Ordering::Less => *self = Wide::signed(neg, sub_mag(t, &self.mag)),
-            _ => *self = Wide::signed(self.neg, sub_mag(&self.mag, t)),
+        if self.is_zero() {
+            self.mag[..t.len()].copy_from_slice(t);
+            self.len = t.len();
+            self.neg = neg;
+            return Some(());
+        }
+        let top = self.len.max(t.len());
+        if self.neg == neg {
+            if top == L {
+                // a carry out of the last limb is an overflow: add in a copy
+                let mut m = self.mag;
+                if add_in(&mut m, top, t) {
+                    return None;
+                }
+                self.mag = m;
+                self.len = L;
+            } else {
+                let carry = add_in(&mut self.mag, top, t);
+                self.mag[top] = u64::from(carry);
+                self.len = top + usize::from(carry);
+            }
+            return Some(());
+        }
+        let rev = cmp_mag(self.limbs(), t) == Ordering::Less;
+        sub_in(&mut self.mag, top, t, rev);
+        self.len = used(&self.mag[..top]);
+        if rev {
+            self.neg = neg;
+        }
+        if self.len == 0 {
+            self.neg = false;
         }
         Some(())
     }
 
     /// `self += x y`, in place (`None` when the product or the sum overflows).
     pub(crate) fn add_product(&mut self, x: &Wide, y: &Wide) -> Option<()> {
-        let t = mul_mag(&x.mag, &y.mag)?;
-        self.add_signed_mag(&t, x.neg != y.neg)
+        let (t, len) = mul_mag(x.limbs(), y.limbs())?;
+        self.add_signed_mag(&t[..len], x.neg != y.neg)
     }
 
     /// `self += c x 2^s` for a machine integer `c`, in place (`None` when the term or the sum
     /// overflows).
     pub(crate) fn add_scaled(&mut self, x: &Wide, c: i64, s: u32) -> Option<()> {
-        let (u, cm) = (used(&x.mag), u128::from(c.unsigned_abs()));
+        let (u, cm) = (x.len, u128::from(c.unsigned_abs()));
         if u == 0 || cm == 0 {
             return Some(());
         }
         // x |c| in u + 1 limbs, then shifted into `t`
         let mut p = [0u64; L + 1];
         let mut carry = 0u128;
-        for (o, &xi) in p.iter_mut().zip(&x.mag).take(u) {
+        for (o, &xi) in p.iter_mut().zip(x.limbs()) {
             let v = u128::from(xi) * cm + carry;
             *o = v as u64;
             carry = v >> 64;
@@ -228,6 +256,7 @@ impl Wide {
         p[u] = carry as u64;
         let (limbs, bits) = ((s / 64) as usize, s % 64);
         let mut t = [0u64; L];
+        let mut tl = 0;
         for (i, &v) in p.iter().enumerate().take(u + 1) {
             if v == 0 {
                 continue;
@@ -240,10 +269,11 @@ impl Wide {
             for (k, w) in [(i + limbs, lo), (i + limbs + 1, hi)] {
                 if w != 0 {
                     *t.get_mut(k)? |= w;
+                    tl = tl.max(k + 1);
                 }
             }
         }
-        self.add_signed_mag(&t, x.neg != (c < 0))
+        self.add_signed_mag(&t[..tl], x.neg != (c < 0))
     }
 
     /// `self * 2^s`.
@@ -252,7 +282,7 @@ impl Wide {
             return Some(self);
         }
         let (limbs, bits) = ((s / 64) as usize, s % 64);
-        let u = used(&self.mag);
+        let u = self.len;
         if u + limbs > L {
             return None;
         }
@@ -268,7 +298,11 @@ impl Wide {
             }
             mag[i + limbs] |= x << bits;
         }
-        Some(Wide { neg: self.neg, mag })
+        Some(Wide {
+            neg: self.neg,
+            len: used(&mag),
+            mag,
+        })
     }
 
     /// Signed comparison.
@@ -276,8 +310,8 @@ impl Wide {
         match (self.is_zero() || !self.neg, o.is_zero() || !o.neg) {
             (true, false) => Ordering::Greater,
             (false, true) => Ordering::Less,
-            (true, true) => cmp_mag(&self.mag, &o.mag),
-            (false, false) => cmp_mag(&o.mag, &self.mag),
+            (true, true) => cmp_mag(self.limbs(), o.limbs()),
+            (false, false) => cmp_mag(o.limbs(), self.limbs()),
         }
     }
 }
@@ -364,7 +398,7 @@ impl WideMat {
 
     /// Entries as `f64`s divided by a common power of two (a guess, never a decision).
     fn normalized_f64(&self) -> Vec<f64> {
-        let top = self.m.iter().map(|x| used(&x.mag)).max().unwrap_or(0);
+        let top = self.m.iter().map(|x| x.len).max().unwrap_or(0);
         let skip = top.saturating_sub(2);
         self.m
             .iter()
@@ -491,7 +525,11 @@ mod tests {
             let (mut acc_s, mut acc_p) = (wb, wb);
             let scaled = acc_s.add_scaled(&wa, c, sh).map(|()| acc_s);
             let product = acc_p.add_product(&wa, &wa).map(|()| acc_p);
+            // differences that cancel the top limbs (the length must shrink with them)
+            let near = Wide::from_big(&(&a + BigInt::from(c))).unwrap_or(wa);
             for (got, want) in [
+                (wa.sub(near), &a - big(&near)),
+                (near.neg().add(wa), &a - big(&near)),
                 (scaled, &b + ((&a * c) << sh as usize)),
                 (product, &b + &a * &a),
                 (wa.add(wb), &a + &b),
@@ -499,7 +537,12 @@ mod tests {
                 (wa.mul(wb), &a * &b),
             ] {
                 match got {
-                    Some(w) => assert_eq!(big(&w), want),
+                    Some(w) => {
+                        assert_eq!(big(&w), want);
+                        // the cached length and the sign of zero
+                        assert_eq!(w.len, used(&w.mag));
+                        assert!(!(w.neg && w.len == 0));
+                    }
                     None => assert!(!fits(&want)),
                 }
             }
