@@ -84,8 +84,8 @@ pub(crate) fn sampled_certificate_on(
         out.pieces = pieces;
         out.vertices = vx.len();
         match certify_at(&frame, &lyap, &vx, dt, opts) {
-            Ok((v, pb)) => {
-                out.dt_max = dt_max(&frame, &lyap, &vx, dt, Some(&pb));
+            Ok((v, source)) => {
+                out.dt_max = dt_max(&frame, &lyap, &vx, dt, Some(&source));
                 out.detail = format!(
                     "P >= I with A_d^T P A_d <= r^2 P, r = {:.10} (exact check), on {}, dt = {dt:e}; dt_max >= {:e}",
                     v.r,

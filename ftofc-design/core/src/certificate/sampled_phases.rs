@@ -44,9 +44,9 @@ pub(super) struct TwoPhase {
 fn certify_phase(l: &[f64], vx: &[Vertex], dt: f64, opts: &CertOptions) -> Option<Phase> {
     let frame = Frame::new(l, vx);
     let lyap = lyapunov_candidates(&frame);
-    let (v, pb) = certify_at(&frame, &lyap, vx, dt, opts).ok()?;
+    let (v, source) = certify_at(&frame, &lyap, vx, dt, opts).ok()?;
     Some(Phase {
-        dt_max: dt_max(&frame, &lyap, vx, dt, Some(&pb)),
+        dt_max: dt_max(&frame, &lyap, vx, dt, Some(&source)),
         p: v.p,
         r: v.r,
         solver: v.solver,

@@ -13,7 +13,7 @@ use super::sampled_hull::Vertex;
 use super::sampled_rounded::{round_vertices, Rounded};
 use super::sampled_sdp::{max_margin, LOOSE_TOL};
 use super::sdp;
-use super::search::lyap_shifted;
+use super::search::{lyap_shifted, lyap_solution};
 use super::small::Small;
 use super::types::{CertOptions, SolverOutcome};
 use super::verify::round_grid;
@@ -42,9 +42,23 @@ impl Frame {
         let ao = observer_companion(l);
         let k = balance::balance(&ao);
         let chol = lyap_shifted(&balance::apply(&ao, &k), 0.0).map(|(_, c)| c);
+        // D^{-1} F D for the observer companion F of each vertex, built directly (the same
+        // products as `balance::apply(&observer_companion(g), &k)`)
         let fb: Vec<Mat<f64>> = vertices
             .iter()
-            .map(|v| balance::apply(&observer_companion(&v.approx), &k))
+            .map(|v| {
+                let g = &v.approx;
+                Mat::from_fn(g.len(), g.len(), |i, j| {
+                    let f = if j == 0 {
+                        -g[i]
+                    } else if j == i + 1 {
+                        1.0
+                    } else {
+                        0.0
+                    };
+                    f * 2f64.powi(k[j] - k[i])
+                })
+            })
             .collect();
         let fs = fb.iter().map(Small::from_mat).collect();
         let rounded = round_vertices(vertices, &k);
@@ -262,7 +276,7 @@ pub(super) fn lyapunov_candidates(frame: &Frame) -> Vec<Mat<f64>> {
         let ps: Vec<Option<Mat<f64>>> = frame
             .fb
             .iter()
-            .map(|f| lyap_shifted(f, h).map(|(p, _)| p))
+            .map(|f| lyap_solution(f, h).filter(positive_definite))
             .collect();
         // L is the last vertex: its solution over its trace is a candidate by itself
         if let Some(Some(p)) = ps.last() {
@@ -285,11 +299,20 @@ pub(super) fn lyapunov_candidates(frame: &Frame) -> Vec<Mat<f64>> {
                 None => all = false,
             }
         }
-        if all && cholesky(&avg).is_some() {
+        if all && positive_definite(&avg) {
             out.push(avg);
         }
     }
     out
+}
+
+/// Numerically positive definite ([`cholesky`] succeeds; on the stack up to [`Small`]'s
+/// order, the same arithmetic).
+fn positive_definite(p: &Mat<f64>) -> bool {
+    match Small::from_mat(p) {
+        Some(s) => s.cholesky().is_some(),
+        None => cholesky(p).is_some(),
+    }
 }
 
 /// The largest step at which a fixed balanced `P_b` still certifies (floating point):
@@ -329,6 +352,12 @@ pub(super) struct Verified {
     pub(super) p: Mat<f64>,
     pub(super) r: f64,
     pub(super) solver: SolverOutcome,
+}
+
+/// The balanced `P_b` a verified certificate came from, with its [`vertex_rates`] at `dt`.
+pub(super) struct Source {
+    pb: Mat<f64>,
+    rates: Vec<f64>,
 }
 
 /// The fractions of `beta(P)` the exact check tries `r` at, sharpest first: for the reported
@@ -379,20 +408,24 @@ pub(super) fn certify_at(
     vx: &[Vertex],
     dt: f64,
     opts: &CertOptions,
-) -> Result<(Verified, Mat<f64>), SolverOutcome> {
-    let lyapunov_verified = |(p, r): (Mat<f64>, f64), pb: &Mat<f64>| {
+) -> Result<(Verified, Source), SolverOutcome> {
+    let lyapunov_verified = |(p, r): (Mat<f64>, f64), pb: &Mat<f64>, rates: &[f64]| {
         let solver = sdp::not_run(Some("Lyapunov-equation candidate verified"));
-        (Verified { p, r, solver }, pb.clone())
+        let source = Source {
+            pb: pb.clone(),
+            rates: rates.to_vec(),
+        };
+        (Verified { p, r, solver }, source)
     };
     let ranking = Ranking::new(frame, lyap, dt);
     if let Some((pb, rates)) = ranking.first() {
         if let Some(v) = finish_at(frame, pb, (rates, &SHARP), dt, vx) {
-            return Ok(lyapunov_verified(v, pb));
+            return Ok(lyapunov_verified(v, pb, rates));
         }
     }
     for (rates, pb) in ranking.rest() {
         if let Some(v) = finish_at(frame, pb, (&rates, &SHARP), dt, vx) {
-            return Ok(lyapunov_verified(v, pb));
+            return Ok(lyapunov_verified(v, pb, &rates));
         }
     }
     // constraint generation with a loose tolerance first; when its answer does not verify
@@ -412,7 +445,7 @@ pub(super) fn certify_at(
         };
         let rates = vertex_rates(frame, &pb, dt);
         match finish_at(frame, &pb, (&rates, &SHARP), dt, vx) {
-            Some((p, r)) => return Ok((Verified { p, r, solver }, pb)),
+            Some((p, r)) => return Ok((Verified { p, r, solver }, Source { pb, rates })),
             None => {
                 failed = SolverOutcome {
                     status: format!("{} (its answer not verified)", solver.status),
@@ -432,12 +465,13 @@ pub(super) fn dt_max(
     lyap: &[Mat<f64>],
     vx: &[Vertex],
     dt: f64,
-    certified: Option<&Mat<f64>>,
+    certified: Option<&Source>,
 ) -> Option<f64> {
     let mut best: Option<(f64, usize, &Mat<f64>)> = None;
     // the certified P_b is often one of the Lyapunov candidates: its limit is known then
-    let twin = certified.is_some_and(|c| lyap.iter().any(|q| q == c));
-    for pb in lyap.iter().chain(certified.filter(|_| !twin)) {
+    let twin = certified.is_some_and(|c| lyap.iter().any(|q| *q == c.pb));
+    let own = certified.filter(|_| !twin).map(|c| &c.pb);
+    for pb in lyap.iter().chain(own) {
         let (h, v) = dt_limit(frame, pb, best.map(|b| (b.0, b.1)));
         if h.is_finite() && h > 0.0 && best.as_ref().is_none_or(|b| h > b.0) {
             best = Some((h, v, pb));
@@ -445,10 +479,25 @@ pub(super) fn dt_max(
     }
     let base = certified.map_or(0.0, |_| dt);
     if let Some((h, _, pb)) = best {
+        // The rates at dt of the certified P_b are known. Each vertex's rate is concave in the
+        // step (half the smallest eigenvalue of an affine function of it) and >= 0 at the limit
+        // h, so on [dt, h] it is at least rate(dt) (h - cand) / (h - dt): a floating lower
+        // bound at no cost, enough for dt_max, which claims only some r < 1. When it does
+        // not verify, the rates at cand decide as before.
+        let known = certified
+            .filter(|c| c.pb == *pb && h > dt)
+            .map(|c| &c.rates);
         for f in [0.95, 0.8, 0.5] {
             let cand = h * f;
             if cand <= base {
                 continue;
+            }
+            if let Some(at_dt) = known {
+                let scale = (h - cand) / (h - dt);
+                let bound: Vec<f64> = at_dt.iter().map(|x| x * scale).collect();
+                if finish_at(frame, pb, (&bound, &ANY_R), cand, vx).is_some() {
+                    return Some(cand);
+                }
             }
             let rates = vertex_rates(frame, pb, cand);
             if finish_at(frame, pb, (&rates, &ANY_R), cand, vx).is_some() {

@@ -80,6 +80,13 @@ fn lyapunov_candidate(bal: &Balanced) -> Option<Mat<f64>> {
 /// `P_b` with `(A_b + h I)^T P_b + P_b (A_b + h I) = -I`, and its Cholesky factor, when it is
 /// numerically positive definite.
 pub(crate) fn lyap_shifted(ab: &Mat<f64>, h: f64) -> Option<(Mat<f64>, Mat<f64>)> {
+    let p = lyap_solution(ab, h)?;
+    let l = cholesky(&p)?;
+    Some((p, l))
+}
+
+/// The solution `P_b` of [`lyap_shifted`] alone (not checked for definiteness).
+pub(crate) fn lyap_solution(ab: &Mat<f64>, h: f64) -> Option<Mat<f64>> {
     // F = A_b^T + h I and R = -I, entry by entry
     let f = |i: usize, j: usize| {
         if i == j {
@@ -89,9 +96,7 @@ pub(crate) fn lyap_shifted(ab: &Mat<f64>, h: f64) -> Option<(Mat<f64>, Mat<f64>)
         }
     };
     let r = |i: usize, j: usize| if i == j { -1.0 } else { 0.0 };
-    let p = lyapeq::lyap_with(ab.nrows(), f, r)?;
-    let l = cholesky(&p)?;
-    Some((p, l))
+    lyapeq::lyap_with(ab.nrows(), f, r)
 }
 
 /// Floating-point feasibility test of decay rate `beta` for balanced `A_b` (used only to
