@@ -469,7 +469,7 @@ pub(super) fn dt_max(
 ) -> Option<f64> {
     let mut best: Option<(f64, usize, &Mat<f64>)> = None;
     // the certified P_b is often one of the Lyapunov candidates: its limit is known then
-    let twin = certified.is_some_and(|c| lyap.iter().any(|q| *q == c.pb));
+    let twin = certified.is_some_and(|c| lyap.contains(&c.pb));
     let own = certified.filter(|_| !twin).map(|c| &c.pb);
     for pb in lyap.iter().chain(own) {
         let (h, v) = dt_limit(frame, pb, best.map(|b| (b.0, b.1)));
