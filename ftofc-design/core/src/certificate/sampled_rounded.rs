@@ -194,12 +194,12 @@ impl<'a> FastTest<'a> {
         let pb = &self.pb.pb;
         let n = (|| {
             let y = pb.mul(&v.fb)?;
-            let fpf = v.fb.transpose().mul(&y)?;
+            let fpf = v.fb.tmul(&y)?;
             WideMat::combine(&[
-                (pb, -mb, eb + 1),
-                (&y, -1, 0),
-                (&y.transpose(), -1, 0),
-                (&fpf, -md, ed),
+                (pb, false, -mb, eb + 1),
+                (&y, false, -1, 0),
+                (&y, true, -1, 0),
+                (&fpf, false, -md, ed),
             ])
         })();
         n.is_some_and(|n| n.proves_pd())

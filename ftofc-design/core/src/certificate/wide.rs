@@ -171,18 +171,19 @@ impl Wide {
     }
 
     /// `self + o`.
-    pub(crate) fn add(mut self, o: Wide) -> Option<Wide> {
-        self.add_signed_mag(o.limbs(), o.neg)?;
-        Some(self)
+    pub(crate) fn add(&self, o: &Wide) -> Option<Wide> {
+        let mut s = *self;
+        s.add_signed_mag(o.limbs(), o.neg)?;
+        Some(s)
     }
 
     /// `self - o`.
-    pub(crate) fn sub(self, o: Wide) -> Option<Wide> {
-        self.add(o.neg())
+    pub(crate) fn sub(&self, o: &Wide) -> Option<Wide> {
+        self.add(&o.neg())
     }
 
     /// `self * o`.
-    pub(crate) fn mul(self, o: Wide) -> Option<Wide> {
+    pub(crate) fn mul(&self, o: &Wide) -> Option<Wide> {
         let (mag, len) = mul_mag(self.limbs(), o.limbs())?;
         Some(Wide {
             neg: self.neg != o.neg && len > 0,
@@ -350,14 +351,39 @@ impl WideMat {
         let mut m = vec![Wide::ZERO; n * n];
         for i in 0..n {
             for k in 0..n {
-                let x = self.m[i * n + k];
+                let x = &self.m[i * n + k];
                 if x.is_zero() {
                     continue;
                 }
                 for j in 0..n {
-                    let y = o.m[k * n + j];
+                    let y = &o.m[k * n + j];
                     if !y.is_zero() {
-                        m[i * n + j].add_product(&x, &y)?;
+                        m[i * n + j].add_product(x, y)?;
+                    }
+                }
+            }
+        }
+        Some(WideMat {
+            n,
+            m,
+            e: self.e + o.e,
+        })
+    }
+
+    /// `self^T * o`, without forming the transpose.
+    pub(crate) fn tmul(&self, o: &WideMat) -> Option<WideMat> {
+        let n = self.n;
+        let mut m = vec![Wide::ZERO; n * n];
+        for k in 0..n {
+            for i in 0..n {
+                let x = &self.m[k * n + i];
+                if x.is_zero() {
+                    continue;
+                }
+                for j in 0..n {
+                    let y = &o.m[k * n + j];
+                    if !y.is_zero() {
+                        m[i * n + j].add_product(x, y)?;
                     }
                 }
             }
@@ -379,15 +405,20 @@ impl WideMat {
         }
     }
 
-    /// `sum_t c_t M_t` for terms `(M_t, c_t = mantissa 2^exponent)`, exactly, over the smallest
-    /// exponent.
-    pub(crate) fn combine(terms: &[(&WideMat, i64, i64)]) -> Option<WideMat> {
+    /// `sum_t c_t M_t` (or `M_t^T` for a term marked transposed) for terms
+    /// `(M_t, transposed, c_t = mantissa 2^exponent)`, exactly, over the smallest exponent.
+    pub(crate) fn combine(terms: &[(&WideMat, bool, i64, i64)]) -> Option<WideMat> {
         let n = terms.first()?.0.n;
-        let e = terms.iter().map(|(m, _, ce)| m.e + ce).min()?;
+        let e = terms.iter().map(|(m, _, _, ce)| m.e + ce).min()?;
         let mut out = vec![Wide::ZERO; n * n];
-        for (m, c, ce) in terms {
+        for (m, transposed, c, ce) in terms {
             let shift = u32::try_from(m.e + ce - e).ok()?;
-            for (o, x) in out.iter_mut().zip(&m.m) {
+            for (k, o) in out.iter_mut().enumerate() {
+                let x = if *transposed {
+                    &m.m[(k % n) * n + k / n]
+                } else {
+                    &m.m[k]
+                };
                 if !x.is_zero() {
                     o.add_scaled(x, *c, shift)?;
                 }
@@ -422,7 +453,7 @@ impl WideMat {
     /// dominant with a positive diagonal (Gershgorin). `false`: not proven (or overflow).
     pub(crate) fn proves_pd(&self) -> bool {
         let n = self.n;
-        let a = |i: usize, j: usize| self.m[i * n + j];
+        let a = |i: usize, j: usize| &self.m[i * n + j];
         if (0..n).any(|i| (0..i).any(|j| a(i, j) != a(j, i))) {
             return false;
         }
@@ -431,17 +462,17 @@ impl WideMat {
             if n == 1 || !m1.is_positive() {
                 return Some(m1.is_positive());
             }
-            let m2 = m1.mul(a(1, 1))?.sub(a(0, 1).mul(a(0, 1))?)?;
+            let m2 = m1.mul(a(1, 1))?.sub(&a(0, 1).mul(a(0, 1))?)?;
             if n == 2 || !m2.is_positive() {
                 return Some(m2.is_positive());
             }
-            let c0 = a(1, 1).mul(a(2, 2))?.sub(a(1, 2).mul(a(2, 1))?)?;
-            let c1 = a(1, 0).mul(a(2, 2))?.sub(a(1, 2).mul(a(2, 0))?)?;
-            let c2 = a(1, 0).mul(a(2, 1))?.sub(a(1, 1).mul(a(2, 0))?)?;
+            let c0 = a(1, 1).mul(a(2, 2))?.sub(&a(1, 2).mul(a(2, 1))?)?;
+            let c1 = a(1, 0).mul(a(2, 2))?.sub(&a(1, 2).mul(a(2, 0))?)?;
+            let c2 = a(1, 0).mul(a(2, 1))?.sub(&a(1, 1).mul(a(2, 0))?)?;
             let det = a(0, 0)
-                .mul(c0)?
-                .sub(a(0, 1).mul(c1)?)?
-                .add(a(0, 2).mul(c2)?)?;
+                .mul(&c0)?
+                .sub(&a(0, 1).mul(&c1)?)?
+                .add(&a(0, 2).mul(&c2)?)?;
             Some(det.is_positive())
         };
         if n <= 3 {
@@ -472,7 +503,7 @@ impl WideMat {
         for i in 0..n {
             let mut off = Wide::ZERO;
             for j in (0..n).filter(|&j| j != i) {
-                off = off.add(nm.m[i * n + j].abs())?;
+                off = off.add(&nm.m[i * n + j].abs())?;
             }
             let d = nm.m[i * n + i];
             if !(d.is_positive() && d.cmp(&off) == Ordering::Greater) {
@@ -528,13 +559,13 @@ mod tests {
             // differences that cancel the top limbs (the length must shrink with them)
             let near = Wide::from_big(&(&a + BigInt::from(c))).unwrap_or(wa);
             for (got, want) in [
-                (wa.sub(near), &a - big(&near)),
-                (near.neg().add(wa), &a - big(&near)),
+                (wa.sub(&near), &a - big(&near)),
+                (near.neg().add(&wa), &a - big(&near)),
                 (scaled, &b + ((&a * c) << sh as usize)),
                 (product, &b + &a * &a),
-                (wa.add(wb), &a + &b),
-                (wa.sub(wb), &a - &b),
-                (wa.mul(wb), &a * &b),
+                (wa.add(&wb), &a + &b),
+                (wa.sub(&wb), &a - &b),
+                (wa.mul(&wb), &a * &b),
             ] {
                 match got {
                     Some(w) => {
