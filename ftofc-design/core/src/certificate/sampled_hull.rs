@@ -11,6 +11,7 @@
 //! curve), plus `L`.
 
 use super::dyadic::decode;
+use super::wide::Wide;
 use crate::gains::binom;
 use crate::rational::{to_f64, Q};
 use num_bigint::BigInt;
@@ -156,6 +157,68 @@ fn control_points(m: &[BigInt], e: i64, piece: &Piece<'_>, d: usize, lcm: &BigIn
         .collect()
 }
 
+/// [`control_points`] in fixed-width integers ([`Wide`], no allocation per operation): the
+/// same integers, so the same control points. `None` when a number does not fit (or the
+/// denominator's odd part or a weight does not fit a machine word); the `BigInt` form
+/// decides then.
+fn control_points_wide(
+    m: &[BigInt],
+    e: i64,
+    piece: &Piece<'_>,
+    d: usize,
+    lcm: u64,
+) -> Option<Vec<Q>> {
+    let deg = m.len().checked_sub(1)?;
+    let mw: Vec<Wide> = m.iter().map(Wide::from_big).collect::<Option<_>>()?;
+    let powers = |x: &BigInt| -> Option<Vec<Wide>> {
+        let x = Wide::from_big(x)?;
+        let mut v = vec![Wide::from_i64(1)];
+        for k in 0..deg {
+            let next = v[k].mul(&x)?;
+            v.push(next);
+        }
+        Some(v)
+    };
+    let (pa, ph, pd) = (powers(piece.num)?, powers(piece.step)?, powers(piece.den)?);
+    let mut n = Vec::with_capacity(deg + 1);
+    for k in 0..=deg {
+        let mut acc = Wide::ZERO;
+        for j in k..=deg {
+            let t = mw[j].mul(&pa[j - k])?.mul(&ph[k])?.mul(&pd[deg - j])?;
+            acc.add_scaled(&t, binom(j, k), 0)?;
+        }
+        n.push(acc);
+    }
+    let (up, down) = (
+        u32::try_from(e.max(0)).ok()?,
+        u32::try_from((-e).max(0)).ok()?,
+    );
+    let mut den = Wide::ZERO;
+    den.add_scaled(&pd[deg], i64::try_from(lcm).ok()?, down)?;
+    let twos = den.trailing_zeros();
+    let odd = den.shr(twos).magnitude_u64()?;
+    (0..=d)
+        .map(|i| {
+            let mut num = Wide::ZERO;
+            for (k, nk) in n.iter().enumerate().take(deg.min(i) + 1) {
+                let w = i64::try_from(lcm / binom(d, k) as u64).ok()?;
+                num.add_scaled(nk, w.checked_mul(binom(i, k))?, up)?;
+            }
+            if num.is_zero() {
+                return Some(Q::zero());
+            }
+            // lowest terms as `lowest_terms` forms them: the gcd is 2^shift gcd(num mod odd, odd)
+            let shift = num.trailing_zeros().min(twos);
+            let g = num.div_rem_u64(odd).1.gcd(&odd);
+            let (numer, denom) = (
+                num.shr(shift).div_rem_u64(g).0,
+                den.shr(shift).div_rem_u64(g).0,
+            );
+            Some(Q::new_raw(numer.to_big(), denom.to_big()))
+        })
+        .collect()
+}
+
 /// `num / den` in lowest terms, the same numerator and denominator as `Q::new` gives, but
 /// without a big-integer gcd when `den > 0` is `2^twos odd` with an odd part `odd` that fits a
 /// `u64` (the pieces' denominators are powers of two times `lcm_k C(d, k)`): the gcd is then
@@ -199,6 +262,7 @@ pub(crate) fn gain_vertices(
     }
     let d = ints.iter().map(|c| c.0.len().saturating_sub(1)).max()?;
     let lcm = (0..=d).fold(BigInt::one(), |acc, k| acc.lcm(&BigInt::from(binom(d, k))));
+    let lcm_word = lcm.to_u64();
     // span.lower() = u / 2^20 (x_lower() or 0); with den = 2^20 pieces:
     // a_s = (u pieces + s (2^20 - u)) / den
     let lo = span.lower();
@@ -219,7 +283,11 @@ pub(crate) fn gain_vertices(
         };
         let cps: Vec<Vec<Q>> = ints
             .iter()
-            .map(|(m, e)| control_points(m, *e, &piece, d, &lcm))
+            .map(|(m, e)| {
+                lcm_word
+                    .and_then(|w| control_points_wide(m, *e, &piece, d, w))
+                    .unwrap_or_else(|| control_points(m, *e, &piece, d, &lcm))
+            })
             .collect();
         // the first control point of a piece is the curve at its left end, the last control
         // point of the piece before (the same rational): listed once
@@ -327,6 +395,54 @@ mod tests {
             }
             assert_eq!(v.len(), pieces * 3 + 2);
         }
+    }
+
+    /// The fixed-width form gives the same numerators and denominators as the `BigInt` form
+    /// (degrees 1 to 9, coefficients spanning 1e-6 .. 1e6, every piece of 1, 4 and 16), and
+    /// refuses what does not fit (a coefficient 2^-1000 next to 1 needs a 1000-bit shift).
+    #[test]
+    fn wide_control_points_equal_bigint() {
+        let mut rng = crate::certificate::dense::test_rng(41);
+        let mut next = || crate::certificate::dense::unit(rng());
+        let mut checked = 0;
+        for deg in 1..=9usize {
+            let c: Vec<f64> = (0..=deg)
+                .map(|_| (next() - 0.5) * 10f64.powi((next() * 12.0) as i32 - 6))
+                .collect();
+            let (m, e) = dyadic_coeffs(&c).unwrap();
+            let d = deg + 1;
+            let lcm = (0..=d).fold(BigInt::one(), |acc, k| acc.lcm(&BigInt::from(binom(d, k))));
+            for pieces in [1usize, 4, 16] {
+                let unit = BigInt::from(1 << 20);
+                let u = x_lower().numer().clone();
+                let step = &unit - &u;
+                let den = &unit * BigInt::from(pieces);
+                for s in 0..pieces {
+                    let num = &u * BigInt::from(pieces) + &step * BigInt::from(s);
+                    let piece = Piece {
+                        num: &num,
+                        step: &step,
+                        den: &den,
+                    };
+                    let big = control_points(&m, e, &piece, d, &lcm);
+                    let wide =
+                        control_points_wide(&m, e, &piece, d, lcm.to_u64().unwrap()).expect("fits");
+                    for (a, b) in big.iter().zip(&wide) {
+                        assert_eq!((a.numer(), a.denom()), (b.numer(), b.denom()));
+                    }
+                    checked += big.len();
+                }
+            }
+        }
+        assert!(checked > 500);
+        let (m, e) = dyadic_coeffs(&[1.0, 2f64.powi(-1000)]).unwrap();
+        let (num, step, den) = (BigInt::from(1), BigInt::from(1), BigInt::from(2));
+        let piece = Piece {
+            num: &num,
+            step: &step,
+            den: &den,
+        };
+        assert!(control_points_wide(&m, e, &piece, 2, 2).is_none());
     }
 
     #[test]

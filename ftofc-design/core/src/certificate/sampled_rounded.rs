@@ -14,7 +14,7 @@
 
 use super::dyadic::{ceil_bits, decode, Dy};
 use super::sampled_hull::Vertex;
-use super::wide::WideMat;
+use super::wide::{Wide, WideMat};
 use crate::rational::Q;
 use faer::Mat;
 use num_bigint::BigInt;
@@ -50,6 +50,23 @@ fn within(q: &Q, x: f64, b: f64) -> bool {
         return false;
     };
     let s = (-ex.min(eb)).max(0);
+    // fixed width first (no allocation); `BigInt` when a number does not fit
+    within_wide(q, (mx, ex), (mb, eb), s).unwrap_or_else(|| within_big(q, (mx, ex), (mb, eb), s))
+}
+
+/// [`within`] in [`Wide`] integers, `None` when a number does not fit.
+fn within_wide(q: &Q, (mx, ex): (i64, i64), (mb, eb): (i64, i64), s: i64) -> Option<bool> {
+    let (n, d) = (Wide::from_big(q.numer())?, Wide::from_big(q.denom())?);
+    let shift = |e: i64| u32::try_from(e + s).ok();
+    let mut lhs = n.shl(shift(0)?)?;
+    lhs.add_scaled(&d, -mx, shift(ex)?)?;
+    let mut rhs = Wide::ZERO;
+    rhs.add_scaled(&d, mb, shift(eb)?)?;
+    Some(lhs.abs().cmp(&rhs) != std::cmp::Ordering::Greater)
+}
+
+/// [`within`] in `BigInt`s.
+fn within_big(q: &Q, (mx, ex): (i64, i64), (mb, eb): (i64, i64), s: i64) -> bool {
     let (n, d) = (q.numer(), q.denom());
     let lhs = (n << s as usize) - ((BigInt::from(mx) * d) << (ex + s) as usize);
     lhs.abs() <= (BigInt::from(mb) * d) << (eb + s) as usize
@@ -353,6 +370,51 @@ mod tests {
         }
         // both outcomes occur, so the comparison is not vacuous
         assert!(proven > 200 && refuted > 200, "{proven} {refuted}");
+    }
+
+    /// The fixed-width and the `BigInt` forms of `within` decide alike: rationals with
+    /// denominators up to 2^400 (and a 700-bit one, beyond the fixed width), points at, near
+    /// and far from them, bounds from 0 up.
+    #[test]
+    fn within_forms_agree() {
+        let mut rng = crate::certificate::dense::test_rng(7);
+        let mut next = || crate::certificate::dense::unit(rng());
+        let (mut fitted, mut inside) = (0, 0);
+        for case in 0..400 {
+            let bits = if case % 50 == 0 {
+                700
+            } else {
+                (next() * 400.0) as usize
+            };
+            let den = (BigInt::from(1) << bits) + BigInt::from((next() * 1e6) as i64 * 2 + 1);
+            let q = Q::new(
+                BigInt::from(((next() - 0.5) * 1e15) as i64) * &den / BigInt::from(1000),
+                den,
+            );
+            let x0 = crate::rational::to_f64(&q);
+            for (dx, b) in [
+                (0.0, 0.0),
+                (1e-12, 1e-12),
+                (1e-12, 1e-13),
+                (3.0, 1.0),
+                (0.0, 1e-300),
+            ] {
+                let x = x0 + dx * x0.abs().max(1.0);
+                let b = b * x0.abs().max(1.0);
+                let (Some(px), Some(pb)) = (decode(x), decode(b)) else {
+                    continue;
+                };
+                let s = (-px.1.min(pb.1)).max(0);
+                let big = within_big(&q, px, pb, s);
+                if let Some(w) = within_wide(&q, px, pb, s) {
+                    assert_eq!(w, big, "case {case}");
+                    fitted += 1;
+                }
+                inside += usize::from(big);
+                assert_eq!(within(&q, x, b), big);
+            }
+        }
+        assert!(fitted > 1000 && inside > 100, "{fitted} {inside}");
     }
 
     /// `1 - 2 dt b <= r^2` exactly, and `b` within `1e-11` (relative) of the exact

@@ -5,8 +5,7 @@
 //! absent.
 
 use faer::Mat;
-#[cfg(test)]
-use num_bigint::{BigInt, Sign};
+use num_bigint::{BigInt, BigUint, Sign};
 use std::cmp::Ordering;
 
 /// Limbs of the magnitude.
@@ -132,19 +131,77 @@ impl Wide {
     }
 
     /// From a `BigInt`, `None` when it does not fit.
-    #[cfg(test)]
     pub(crate) fn from_big(x: &BigInt) -> Option<Wide> {
-        let (sign, digits) = x.to_u64_digits();
-        if digits.len() > L {
-            return None;
-        }
         let mut mag = [0u64; L];
-        mag[..digits.len()].copy_from_slice(&digits);
+        for (i, d) in x.iter_u64_digits().enumerate() {
+            *mag.get_mut(i)? = d;
+        }
         Some(Wide {
-            neg: sign == Sign::Minus,
+            neg: x.sign() == Sign::Minus,
             len: used(&mag),
             mag,
         })
+    }
+
+    /// As a `BigInt`.
+    pub(crate) fn to_big(self) -> BigInt {
+        let digits: Vec<u32> = self
+            .limbs()
+            .iter()
+            .flat_map(|&x| [x as u32, (x >> 32) as u32])
+            .collect();
+        let sign = if self.neg { Sign::Minus } else { Sign::Plus };
+        BigInt::from_biguint(sign, BigUint::new(digits))
+    }
+
+    /// The magnitude as a `u64`, when it fits.
+    pub(crate) fn magnitude_u64(&self) -> Option<u64> {
+        (self.len <= 1).then_some(self.mag[0])
+    }
+
+    /// Trailing zero bits of the magnitude (0 for zero).
+    pub(crate) fn trailing_zeros(&self) -> u64 {
+        self.limbs().iter().position(|&x| x != 0).map_or(0, |i| {
+            64 * i as u64 + u64::from(self.mag[i].trailing_zeros())
+        })
+    }
+
+    /// `self / 2^s` for a magnitude whose low `s` bits are zero (else the low bits are lost).
+    pub(crate) fn shr(&self, s: u64) -> Wide {
+        let (limbs, bits) = ((s / 64) as usize, (s % 64) as u32);
+        let mut mag = [0u64; L];
+        for i in limbs..self.len {
+            let lo = self.mag[i] >> bits;
+            let hi = match (bits, self.mag.get(i + 1)) {
+                (0, _) | (_, None) => 0,
+                (_, Some(&next)) => next << (64 - bits),
+            };
+            mag[i - limbs] = lo | hi;
+        }
+        let len = used(&mag);
+        Wide {
+            neg: self.neg && len > 0,
+            len,
+            mag,
+        }
+    }
+
+    /// `(|self| div d, |self| mod d)` for `d > 0`, the quotient with `self`'s sign.
+    pub(crate) fn div_rem_u64(&self, d: u64) -> (Wide, u64) {
+        let mut mag = [0u64; L];
+        let mut rem = 0u128;
+        for i in (0..self.len).rev() {
+            let cur = (rem << 64) | u128::from(self.mag[i]);
+            mag[i] = (cur / u128::from(d)) as u64;
+            rem = cur % u128::from(d);
+        }
+        let len = used(&mag);
+        let q = Wide {
+            neg: self.neg && len > 0,
+            len,
+            mag,
+        };
+        (q, rem as u64)
     }
 
     /// True for zero.
