@@ -404,36 +404,21 @@ impl WideMat {
 
     /// `self * o`.
     pub(crate) fn mul(&self, o: &WideMat) -> Option<WideMat> {
-        let n = self.n;
-        let mut m = vec![Wide::ZERO; n * n];
-        for i in 0..n {
-            for k in 0..n {
-                let x = &self.m[i * n + k];
-                if x.is_zero() {
-                    continue;
-                }
-                for j in 0..n {
-                    let y = &o.m[k * n + j];
-                    if !y.is_zero() {
-                        m[i * n + j].add_product(x, y)?;
-                    }
-                }
-            }
-        }
-        Some(WideMat {
-            n,
-            m,
-            e: self.e + o.e,
-        })
+        self.product(o, false)
     }
 
     /// `self^T * o`, without forming the transpose.
     pub(crate) fn tmul(&self, o: &WideMat) -> Option<WideMat> {
+        self.product(o, true)
+    }
+
+    /// `op(self) * o` with `op` the transpose when `transposed`.
+    fn product(&self, o: &WideMat, transposed: bool) -> Option<WideMat> {
         let n = self.n;
         let mut m = vec![Wide::ZERO; n * n];
-        for k in 0..n {
-            for i in 0..n {
-                let x = &self.m[k * n + i];
+        for i in 0..n {
+            for k in 0..n {
+                let x = &self.m[if transposed { k * n + i } else { i * n + k }];
                 if x.is_zero() {
                     continue;
                 }
