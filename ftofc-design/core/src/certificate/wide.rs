@@ -303,33 +303,35 @@ impl Wide {
         if u == 0 || cm == 0 {
             return Some(());
         }
-        // x |c| in u + 1 limbs, then shifted into `t`
-        let mut p = [0u64; L + 1];
-        let mut carry = 0u128;
-        for (o, &xi) in p.iter_mut().zip(x.limbs()) {
-            let v = u128::from(xi) * cm + carry;
-            *o = v as u64;
-            carry = v >> 64;
-        }
-        p[u] = carry as u64;
+        // t = x |c| 2^s, limb by limb: the product's limb i (u + 1 of them) lands in limbs
+        // i + s/64 and, shifted out, i + s/64 + 1
         let (limbs, bits) = ((s / 64) as usize, s % 64);
         let mut t = [0u64; L];
-        let mut tl = 0;
-        for (i, &v) in p.iter().enumerate().take(u + 1) {
-            if v == 0 {
-                continue;
-            }
-            let (lo, hi) = if bits == 0 {
-                (v, 0)
-            } else {
-                (v << bits, v >> (64 - bits))
-            };
-            for (k, w) in [(i + limbs, lo), (i + limbs + 1, hi)] {
-                if w != 0 {
-                    *t.get_mut(k)? |= w;
-                    tl = tl.max(k + 1);
+        let (mut carry, mut spill, mut tl) = (0u64, 0u64, 0usize);
+        for i in 0..=u {
+            let p = match x.mag.get(i).filter(|_| i < u) {
+                Some(&xi) => {
+                    let v = u128::from(xi) * cm + u128::from(carry);
+                    carry = (v >> 64) as u64;
+                    v as u64
                 }
+                None => carry,
+            };
+            let (lo, hi) = if bits == 0 {
+                (p, 0)
+            } else {
+                (p << bits, p >> (64 - bits))
+            };
+            let w = lo | spill;
+            spill = hi;
+            if w != 0 {
+                *t.get_mut(i + limbs)? = w;
+                tl = i + limbs + 1;
             }
+        }
+        if spill != 0 {
+            *t.get_mut(u + 1 + limbs)? = spill;
+            tl = u + limbs + 2;
         }
         self.add_signed_mag(&t[..tl], x.neg != (c < 0))
     }
