@@ -68,12 +68,18 @@ pub enum CompanionForm {
 /// ```
 pub fn companion_matrix(c: &[f64], form: CompanionForm) -> Mat<f64> {
     let n = c.len();
-    Mat::from_fn(n, n, |i, j| match form {
-        CompanionForm::LastRow if i + 1 == n => -c[j],
+    Mat::from_fn(n, n, |i, j| companion_entry(c, form, i, j))
+}
+
+/// Entry `(i, j)` of [`companion_matrix`]`(c, form)`, for callers that scale or transform it
+/// entry by entry without building it.
+pub(crate) fn companion_entry(c: &[f64], form: CompanionForm, i: usize, j: usize) -> f64 {
+    match form {
+        CompanionForm::LastRow if i + 1 == c.len() => -c[j],
         CompanionForm::FirstColumn if j == 0 => -c[i],
         _ if j == i + 1 => 1.0,
         _ => 0.0,
-    })
+    }
 }
 
 /// The rows of a matrix (the report's row-by-row form).

@@ -17,6 +17,7 @@ use super::search::{lyap_shifted, lyap_solution};
 use super::small::Small;
 use super::types::{CertOptions, SolverOutcome};
 use super::verify::round_grid;
+use crate::eig::{companion_entry, CompanionForm};
 
 /// Subinterval counts tried for the enclosure, coarse first.
 pub(super) static PIECES: [usize; 2] = [4, 16];
@@ -49,14 +50,7 @@ impl Frame {
             .map(|v| {
                 let g = &v.approx;
                 Mat::from_fn(g.len(), g.len(), |i, j| {
-                    let f = if j == 0 {
-                        -g[i]
-                    } else if j == i + 1 {
-                        1.0
-                    } else {
-                        0.0
-                    };
-                    f * 2f64.powi(k[j] - k[i])
+                    companion_entry(g, CompanionForm::FirstColumn, i, j) * 2f64.powi(k[j] - k[i])
                 })
             })
             .collect();
