@@ -85,6 +85,24 @@ pub enum DesignError {
         /// The point `x = 1/mu_1` where it fails.
         x: f64,
     },
+    /// A key appears twice in one object (feature `std`): plain JSON readers keep the last
+    /// value, so the document would not say one thing.
+    Duplicate {
+        /// Field name (dotted, as in `docs/DESIGN-JSON.md`), or `"design document"` for a key
+        /// the schema does not have.
+        field: &'static str,
+        /// 1-based line of the second occurrence.
+        line: usize,
+        /// 1-based column there.
+        column: usize,
+    },
+    /// The document is longer than `ftofc_document::MAX_DOCUMENT_BYTES` (feature `std`).
+    TooLarge {
+        /// Its length in bytes.
+        bytes: usize,
+        /// The largest length read.
+        limit: usize,
+    },
     /// A field has the wrong JSON type (feature `std`).
     Type {
         /// Field name.
@@ -160,6 +178,18 @@ impl fmt::Display for DesignError {
                 index,
                 expected,
             } => write!(f, "{field}{}: expected {expected}", Idx(index)),
+            DesignError::Duplicate {
+                field,
+                line,
+                column,
+            } => write!(
+                f,
+                "{field}: duplicate key at line {line}, column {column}; each key may appear once in an object"
+            ),
+            DesignError::TooLarge { bytes, limit } => write!(
+                f,
+                "design document: {bytes} bytes, more than the {limit} bytes a design document may have"
+            ),
         }
     }
 }

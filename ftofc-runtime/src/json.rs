@@ -5,7 +5,9 @@
 //! Unknown keys are ignored so later versions of the design tool can add fields.
 
 use crate::{consistency, Design, DesignError, DesignParts};
-use ftofc_document::{digest, field, DesignReport, Kind, DIGEST_KEY};
+use ftofc_document::{
+    digest, field, read_value, DesignReport, JsonError, Kind, DIGEST_KEY, MAX_DOCUMENT_BYTES,
+};
 use serde_json::Value;
 use serde_path_to_error::{Path, Segment};
 
@@ -77,9 +79,17 @@ fn profile(p: ftofc_document::Profile) -> crate::Profile {
 }
 
 fn read(json: &str) -> Result<(DesignReport, Value), DesignError> {
-    let value: Value = serde_json::from_str(json).map_err(|e| DesignError::Syntax {
-        line: e.line(),
-        column: e.column(),
+    let value = read_value(json).map_err(|e| match e {
+        JsonError::TooLarge { bytes } => DesignError::TooLarge {
+            bytes,
+            limit: MAX_DOCUMENT_BYTES,
+        },
+        JsonError::Syntax { line, column, .. } => DesignError::Syntax { line, column },
+        JsonError::Duplicate { key, line, column } => DesignError::Duplicate {
+            field: field(&key).map_or(DOCUMENT, |(f, _)| f),
+            line,
+            column,
+        },
     })?;
     let doc: DesignReport =
         serde_path_to_error::deserialize(&value).map_err(|e| field_error(e.path(), e.inner()))?;

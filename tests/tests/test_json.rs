@@ -264,3 +264,100 @@ fn the_bad_documents_of_specs_invalid_documents_are_refused() {
         "{e}"
     );
 }
+
+/// Every valid spec under `specs/` (not `specs/invalid/`), recursively, sorted.
+fn example_specs() -> Vec<std::path::PathBuf> {
+    fn walk(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                if path.file_name().is_some_and(|n| n != "invalid") {
+                    walk(&path, out);
+                }
+            } else if path.extension().is_some_and(|x| x == "toml") {
+                out.push(path);
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../specs"),
+        &mut out,
+    );
+    out.sort();
+    out
+}
+
+/// The dotted keys a spec's TOML text sets (tables left out).
+fn keys_set(text: &str) -> Vec<String> {
+    let table: toml::Table = text.parse().unwrap();
+    let mut out = Vec::new();
+    for (k, v) in &table {
+        match v.as_table() {
+            Some(t) => out.extend(t.keys().map(|k2| format!("{k}.{k2}"))),
+            None => out.push(k.clone()),
+        }
+    }
+    out
+}
+
+/// The round trip over every key of the spec format, by construction: the key list is the
+/// spec definition's own (`spec::keys`), so a key added to the format fails this test until an
+/// example spec under `specs/` sets it. Each example spec goes spec -> design -> document ->
+/// `recheck_document` (no disagreement) and `Design::from_json`, and its canonical text parses
+/// back to the same spec.
+#[test]
+fn every_spec_key_round_trips_through_the_document() {
+    use ftofc_design_core::{design_file, parse_spec, recheck::recheck_document};
+    let specs = example_specs();
+    let texts: Vec<String> = specs
+        .iter()
+        .map(|p| std::fs::read_to_string(p).unwrap())
+        .collect();
+    let set: Vec<Vec<String>> = texts.iter().map(|t| keys_set(t)).collect();
+    for key in ftofc_design_core::spec::keys() {
+        assert!(
+            set.iter().any(|s| s.contains(&key)),
+            "no example spec under specs/ sets `{key}`: add one that does"
+        );
+    }
+    for (path, text) in specs.iter().zip(&texts) {
+        let shown = path.display().to_string();
+        let report = design_file(path).unwrap();
+        let spec = parse_spec(text, &shown).unwrap();
+        let again = parse_spec(&spec.canonical, &shown).unwrap();
+        assert_eq!(again, spec, "{shown}: the canonical text is another spec");
+        let json = report.to_json();
+        let r = recheck_document(&json, &shown).unwrap();
+        assert_eq!(r.disagreement, None, "{shown}");
+        assert_eq!(r.passed(), report.valid, "{shown}");
+        let loaded = if report.valid {
+            Design::from_json(&json)
+        } else {
+            Design::from_json_allow_invalid(&json)
+        };
+        let design = loaded.unwrap_or_else(|e| panic!("{shown}: {e}"));
+        assert_eq!((design.p(), design.dt()), (report.p, report.dt), "{shown}");
+        let range = report.dt_range.unwrap_or([report.dt, report.dt]);
+        assert_eq!(design.dt_range(), range, "{shown}");
+        assert_eq!(design.du_max(), report.controller.du_max, "{shown}");
+    }
+}
+
+#[test]
+fn duplicate_keys_are_refused_naming_the_field() {
+    let text = doc()
+        .to_string()
+        .replacen("\"valid\":true", "\"valid\":false,\"valid\":true", 1);
+    match Design::from_json(&text) {
+        Err(DesignError::Duplicate { field, .. }) => assert_eq!(field, "valid"),
+        other => panic!("{other:?}"),
+    }
+    let text = doc()
+        .to_string()
+        .replacen("\"k2\":2.0", "\"k2\":2.0,\"k2\":3.0", 1);
+    match Design::from_json(&text) {
+        Err(DesignError::Duplicate { field, .. }) => assert_eq!(field, "controller.k2"),
+        other => panic!("{other:?}"),
+    }
+}

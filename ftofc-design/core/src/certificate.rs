@@ -63,15 +63,12 @@ pub use theta::{error_functional, theta_bound, ThetaBound};
 pub use types::{ControllerCertificate, ObserverCertificate, SampledCertificate, SolverOutcome};
 
 #[cfg(not(feature = "internals"))]
-pub(crate) use controller::{controller_certificate, verify_controller};
-pub(crate) use exact::upper_f64;
-#[cfg(feature = "internals")]
-pub(crate) use observer::verified_at;
+pub(crate) use controller::controller_certificate;
 #[cfg(not(feature = "internals"))]
-pub(crate) use observer::{observer_certificate, verified_at, verify_observer};
+pub(crate) use observer::observer_certificate;
 #[cfg(not(feature = "internals"))]
-pub(crate) use sampled::{sampled_certificate, verify_two_phase};
-pub(crate) use sampled::{sampled_certificate_on, verify_sampled_on, Span};
+pub(crate) use sampled::sampled_certificate;
+pub(crate) use sampled::{sampled_certificate_on, Span};
 #[cfg(not(feature = "internals"))]
 pub(crate) use theta::theta_bound;
 #[cfg(not(feature = "internals"))]

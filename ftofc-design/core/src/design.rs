@@ -6,6 +6,7 @@
 
 use crate::certificate::{
     controller_certificate, observer_certificate, sampled_certificate_on, theta_bound, CertOptions,
+    CertSearch,
 };
 use crate::checks::{bound_check, Bound, BoundCheck, Check, Decision};
 use crate::discretize::{check_euler_range, sampled_periods, Discretization};
@@ -570,16 +571,11 @@ fn sampled_observer_certificate(x: &Analysis<'_>, c: &CertificatesReport) -> Che
 pub fn design_with(spec: &Spec, opts: &DesignOptions) -> Result<DesignReport> {
     let x = analyse(spec)?;
     let certificates = opts.certificates.then(|| certify(&x, &opts.cert));
-    Ok(checked_report(x, certificates))
-}
-
-/// [`design_with`] with `certificates` given instead of searched (their checks appended as
-/// [`design_with`] does): `crate::recheck` passes a document's own, re-verified.
-pub(crate) fn design_with_certificates(
-    spec: &Spec,
-    certificates: Option<CertificatesReport>,
-) -> Result<DesignReport> {
-    Ok(checked_report(analyse(spec)?, certificates))
+    let mut report = checked_report(x, certificates);
+    // The default search is not written, so documents of the default design stay as they were.
+    report.search = (opts.certificates && opts.cert.search != CertSearch::default())
+        .then(|| opts.cert.search.name().to_string());
+    Ok(report)
 }
 
 /// The checks of [`CHECKS`] (and [`CERTIFICATE_CHECKS`] with certificates) and the document.
@@ -651,6 +647,8 @@ fn report(
             stable: x.disc.stable(),
         },
         certificates,
+        search: None,
+        spec: Some(spec.canonical.clone()),
         digest: None,
     }
 }

@@ -50,7 +50,7 @@ impl Kind {
 
 /// Every field: the dotted path (array indices left out, so `checks.name` is the `name` of any
 /// check) and its [`Kind`].
-pub const FIELDS: [(&str, Kind); 104] = [
+pub const FIELDS: [(&str, Kind); 106] = [
     ("name", Kind::String),
     ("p", Kind::Count),
     ("m", Kind::Count),
@@ -154,6 +154,8 @@ pub const FIELDS: [(&str, Kind); 104] = [
     ("certificates.sampled.solver.status", Kind::String),
     ("certificates.sampled.solver.iterations", Kind::Count),
     ("certificates.sampled.detail", Kind::String),
+    ("search", Kind::String),
+    ("spec", Kind::String),
     ("digest", Kind::String),
 ];
 

@@ -32,6 +32,8 @@ mod digest;
 mod fields;
 mod profile;
 mod report;
+#[cfg(feature = "json")]
+mod strict;
 
 pub use certificates::{
     CertificatesReport, ControllerCertificate, ObserverCertificate, Roundoff, SampledCertificate,
@@ -44,6 +46,8 @@ pub use profile::Profile;
 pub use report::{
     Check, ControllerReport, DesignReport, DiscretizationReport, Eigenvalue, ObserverReport,
 };
+#[cfg(feature = "json")]
+pub use strict::{read_value, JsonError, MAX_DOCUMENT_BYTES};
 
 /// Defaults for optional numbers that may also be written as `null`.
 mod nullable {

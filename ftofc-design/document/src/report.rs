@@ -186,6 +186,17 @@ pub struct DesignReport {
     /// Certificates (absent when not requested).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub certificates: Option<CertificatesReport>,
+    /// `"sdp"` when the certificates were searched by the Clarabel SDP only
+    /// (`ftofc-design design --search sdp`); absent for the default search (Lyapunov equation
+    /// first). `check FILE.json` re-derives with the same search.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub search: Option<String>,
+    /// The spec the document was designed from, as canonical TOML text (every key the file
+    /// set, in the spec's own table order, numbers in shortest round-trip form): what
+    /// `check FILE.json` designs again and compares with every other field. Covered by the
+    /// digest. `None` only in documents built in memory without a spec.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub spec: Option<String>,
     /// `"sha256:<hex>"` over the document's canonical form (`crate::digest`, feature `json`).
     /// [`DesignReport::to_json`] writes it; in memory it is `None` until then.
     #[serde(skip_serializing_if = "Option::is_none", default)]

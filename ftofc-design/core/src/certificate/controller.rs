@@ -110,6 +110,7 @@ fn controller_ineqs(a: &[f64], rho_max: f64) -> [Ineq; 2] {
 /// assert!(verify_controller(&[vec![2.0]], &[1.0], 0.5).unwrap() > 1.99);
 /// assert!(verify_controller(&[vec![0.5]], &[1.0], 0.5).is_none()); // P >= I fails
 /// ```
+#[cfg_attr(not(feature = "internals"), allow(dead_code))]
 pub fn verify_controller(p: &[Vec<f64>], a: &[f64], rho_max: f64) -> Option<f64> {
     if p.len() != a.len() || a.is_empty() || !rho_max.is_finite() {
         return None;

@@ -141,6 +141,7 @@ pub fn observer_certificate(l: &[f64], beta_o: f64, opts: &CertOptions) -> Obser
 /// Re-verifies an observer certificate: exact check that `P - I > 0` and
 /// `-(A_o^T P + P A_o + 2 beta P)` is positive definite (`beta` rounded up). Returns the
 /// verified `eps`.
+#[cfg_attr(not(feature = "internals"), allow(dead_code))]
 pub fn verify_observer(p: &[Vec<f64>], l: &[f64], beta: f64) -> Option<f64> {
     if p.len() != l.len() || l.is_empty() || !beta.is_finite() {
         return None;
@@ -168,6 +169,7 @@ fn search_at(a: &Mat<f64>, beta: f64, opts: &CertOptions) -> super::search::Foun
 
 /// Whether the search of [`observer_certificate`] finds an exactly verified certificate at
 /// decay rate `beta` for gains `l` (what its `beta_max` claims; `crate::recheck` re-runs it).
+#[cfg_attr(not(feature = "internals"), allow(dead_code))]
 pub(crate) fn verified_at(l: &[f64], beta: f64, opts: &CertOptions) -> bool {
     !l.is_empty()
         && l.iter().all(|x| x.is_finite())

@@ -230,6 +230,7 @@ fn contracts_exactly(p: &[Vec<f64>], r: f64, vx: &[Vertex], dt: f64) -> bool {
 /// Re-verifies a reported two-phase certificate exactly (docs/MATH.md section 12): `P`, `r`
 /// on the gain curve's enclosure with `pieces` subintervals (without `L`), `P_sat`, `r_sat`
 /// on `L`, both `>= I`, and `P_sat <= kappa P` (`sat.jump`).
+#[cfg_attr(not(feature = "internals"), allow(dead_code))]
 pub fn verify_two_phase(
     (p, r): (&[Vec<f64>], f64),
     sat: &ftofc_document::SaturatedPhase,

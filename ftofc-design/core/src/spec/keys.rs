@@ -47,6 +47,29 @@ fn probe(table: &str) -> Option<Vec<String>> {
     )
 }
 
+/// Every key of the spec format by its dotted path (`dt`, `observer.T`, `plant.x0`), tables
+/// left out, in the definition's order: read from the spec's own definition, so a key added to
+/// the format is listed without a second list to edit.
+///
+/// ```
+/// let keys = ftofc_design_core::spec::keys();
+/// assert!(keys.iter().any(|k| k == "observer.sigma_S") && keys.iter().any(|k| k == "dt"));
+/// assert!(!keys.iter().any(|k| k == "observer"));
+/// ```
+pub fn keys() -> Vec<String> {
+    let all = tables();
+    let is_table = |k: &str| all.iter().any(|(t, _)| t == k);
+    all.iter()
+        .flat_map(|(table, fields)| {
+            fields.iter().filter_map(move |f| match table.as_str() {
+                "" if is_table(f) => None,
+                "" => Some(f.clone()),
+                t => Some(format!("{t}.{f}")),
+            })
+        })
+        .collect()
+}
+
 /// For `key`, unknown in `table` (`""`: the top level), where it does belong, as a sentence
 /// (`` `dt` is a top-level key ``, `` `k2` belongs in [controller] ``); `None` when no table has it.
 pub(super) fn belongs(key: &str, table: &str) -> Option<String> {

@@ -19,6 +19,7 @@ pub(crate) mod types;
 mod validate;
 
 pub use ftofc_document::Profile;
+pub use keys::keys;
 pub use setpoint::{ObserverStart, ReferenceSpec};
 pub use types::{
     ControllerSpec, DisturbanceSpec, GainSource, Integrator, NoiseSpec, Num, ObserverSpec,

@@ -11,7 +11,7 @@
 use super::types::MAX_GAIN;
 use super::validate::Ctx;
 use crate::error::Result;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// Largest `tune.runs`.
@@ -126,11 +126,13 @@ pub struct TuneSpec {
 pub const TUNE_INDICES: [&str; 3] = ["J_x", "J_u", "J_e"];
 
 /// `[tune]` as written.
-#[derive(Deserialize)]
+#[derive(Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawTune {
     vary: BTreeMap<String, Vec<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     weights: Option<BTreeMap<String, f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     runs: Option<i64>,
 }
 

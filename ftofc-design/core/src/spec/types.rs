@@ -266,6 +266,10 @@ pub struct PlantSpec {
 pub struct Spec {
     /// Where it came from (file name or `<string>`), used in messages.
     pub origin: String,
+    /// The spec as canonical TOML text: every key the file set, tables in the definition's
+    /// order, numbers in shortest round-trip form. Parsing it gives this spec again; the design
+    /// document stores it (`spec`) for `check FILE.json` to design again.
+    pub canonical: String,
     /// Name.
     pub name: String,
     /// Relative degree, 1..=8.

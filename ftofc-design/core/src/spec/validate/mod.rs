@@ -89,6 +89,8 @@ impl Ctx<'_> {
 /// Validates every table, in file order (the first broken rule is the one reported).
 pub(super) fn spec(raw: RawSpec, origin: &str) -> Result<Spec> {
     let cx = Ctx { origin };
+    // Serialized before the tables are consumed; an error only matters for a valid spec.
+    let canonical = toml::to_string(&raw);
     if raw.name.trim().is_empty() {
         return cx.err("name", "must not be empty");
     }
@@ -131,8 +133,13 @@ pub(super) fn spec(raw: RawSpec, origin: &str) -> Result<Spec> {
         .tune
         .map(|t| super::tune::validate(&cx, t, plant.is_some()))
         .transpose()?;
+    let canonical = canonical.map_err(|e| Error::Numeric {
+        origin: origin.to_string(),
+        what: format!("cannot write the spec in canonical form: {e}"),
+    })?;
     let spec = Spec {
         origin: origin.to_string(),
+        canonical,
         name: raw.name,
         p,
         m,
