@@ -3,14 +3,15 @@
 
 mod common;
 use common::{root, run, text};
+use serde_json::json;
 
 /// Each bad document, its exit code and what its line must say.
-const BAD: [(&str, i32, &str); 4] = [
-    // L = (1, 1, 6) (unstable) with the digest recomputed: the re-derived design fails.
+const BAD: [(&str, i32, &str); 6] = [
+    // L = (1, 1, 6) (unstable) with the digest recomputed: the spec designs L = (9, 26, 24).
     (
         "tampered-L",
         1,
-        "disagrees with its re-derivation at valid: the document has true, re-derived false",
+        "disagrees with its re-derivation at observer.L[0]: the document has 1.0, re-derived 9.0",
     ),
     // g_2's constant 37.88 (docs/MATH.md section 4, Example 1) changed to 37.9.
     (
@@ -20,13 +21,106 @@ const BAD: [(&str, i32, &str); 4] = [
     ),
     // `name` edited, digest left as written.
     ("wrong-digest", 1, "at digest: the document has \"sha256:"),
-    // Two entries of L for p = 2: a bad input.
+    // Two entries of L for p = 2 (digest recomputed).
     (
         "wrong-L-length",
-        2,
-        "observer.L: needs 3 values for p = 2, got 2",
+        1,
+        "at observer.L: the document has [9.0,26.0], re-derived [9.0,26.0,24.0]",
     ),
+    // The stored spec breaks a rule (digest recomputed): a bad input, exit 2.
+    (
+        "spec-rule-broken",
+        2,
+        "spec: observer.T: must be > 0, got -5",
+    ),
+    // `controller.k2` twice: refused before anything is read.
+    ("duplicate-key", 2, "controller.k2: duplicate key"),
 ];
+
+/// The bad document `name` built from the current design of specs/example1.toml: its edit,
+/// then the digest recomputed (but for `wrong-digest`), pretty-printed as `design` writes.
+fn bad_document(name: &str) -> String {
+    let o = run(&["design", "specs/example1.toml", "--json"]);
+    assert_eq!(o.status.code(), Some(0));
+    let mut v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    match name {
+        "tampered-L" => v["observer"]["L"] = json!([1.0, 1.0, 6.0]),
+        "tampered-gain-polynomial" => v["observer"]["gain_polynomials"][1][0] = json!(37.9),
+        "wrong-digest" => v["name"] = json!("example1-renamed"),
+        "wrong-L-length" => v["observer"]["L"] = json!([9.0, 26.0]),
+        "spec-rule-broken" => {
+            let spec = v["spec"]
+                .as_str()
+                .unwrap()
+                .replacen("T = 5.0", "T = -5.0", 1);
+            v["spec"] = json!(spec);
+        }
+        "duplicate-key" => {}
+        other => panic!("{other}: no edit for it"),
+    }
+    if name != "wrong-digest" {
+        v["digest"] = json!(ftofc_document::digest(&v));
+    }
+    let text = serde_json::to_string_pretty(&v).unwrap() + "\n";
+    if name == "duplicate-key" {
+        return text.replacen("\"k2\": 2.0", "\"k2\": 2.0,\n    \"k2\": 3.0", 1);
+    }
+    text
+}
+
+/// The committed bad documents are the ones [`bad_document`] builds today (so they follow the
+/// design); `FTOFC_REGENERATE=1` writes them.
+#[test]
+fn the_bad_documents_are_current() {
+    let regenerate = std::env::var_os("FTOFC_REGENERATE").is_some();
+    for (name, _, _) in BAD {
+        let path = root().join(format!("specs/invalid/documents/{name}.json"));
+        let want = bad_document(name);
+        if regenerate {
+            std::fs::write(&path, &want).unwrap();
+        }
+        let have = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            have == want,
+            "{}: not the current bad document; run FTOFC_REGENERATE=1 cargo test -p ftofc-design --test documents",
+            path.display()
+        );
+    }
+}
+
+/// Every valid spec under `specs/` (recursively, not `specs/invalid/`): `design --out` writes a
+/// document that `check` accepts with the exit code of the design (the round trip of every
+/// spec key: tests/tests/test_json.rs asserts that these specs set every key).
+#[test]
+fn every_example_spec_round_trips_through_design_and_check() {
+    fn walk(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() && path.file_name().is_some_and(|n| n != "invalid") {
+                walk(&path, out);
+            } else if path.extension().is_some_and(|x| x == "toml") {
+                out.push(path);
+            }
+        }
+    }
+    let mut specs = Vec::new();
+    walk(&root().join("specs"), &mut specs);
+    specs.sort();
+    let dir = tempfile::tempdir().unwrap();
+    let doc = dir.path().join("d.json");
+    let doc = doc.to_str().unwrap();
+    for spec in &specs {
+        let spec = spec.to_str().unwrap();
+        let d = run(&["design", spec, "--out", doc, "--allow-invalid"]);
+        let c = run(&["check", doc]);
+        let (out, err) = text(&c);
+        assert_eq!(c.status.code(), d.status.code(), "{spec}: check {out}{err}");
+        assert!(
+            out.starts_with("ok      ") || d.status.code() == Some(1),
+            "{spec}: {out}"
+        );
+    }
+}
 
 #[test]
 fn a_written_document_passes_and_each_bad_one_fails_naming_the_field() {
@@ -114,16 +208,13 @@ fn an_edited_certificate_p_fails_its_exact_re_verification() {
         .map(|i| (0..n).map(|j| if i == j { 0.5 } else { 0.0 }).collect())
         .collect();
     v["certificates"]["observer"]["P"] = serde_json::json!(half);
+    v["digest"] = serde_json::json!(ftofc_document::digest(&v));
     let dir = tempfile::tempdir().unwrap();
     let f = dir.path().join("p.json");
     std::fs::write(&f, v.to_string()).unwrap();
     let o = run(&["check", f.to_str().unwrap()]);
     let (out, _) = text(&o);
     assert_eq!(o.status.code(), Some(1), "{out}");
-    // The first field in schema order that the failed re-check changes.
-    assert!(
-        out.contains("at valid: the document has true, re-derived false"),
-        "{out}"
-    );
-    assert!(out.contains("Remark 4 certificate"), "{out}");
+    // The re-derivation finds (and exactly verifies) its own P: the document's is named.
+    assert!(out.contains("at certificates.observer.P[0][0]"), "{out}");
 }

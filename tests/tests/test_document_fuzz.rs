@@ -68,7 +68,7 @@ profile = "unbounded"
 T = 2.3
 bandwidth = 2.0
 k2 = 1.5
-theta = 300.0
+theta = 30.0
 phi = 0.01
 profile = "fixed"
 "#,
@@ -230,6 +230,7 @@ fn mutated_documents_keep_both_readers_contracts() {
             }
         }
     }
+    eprintln!("{refused} refused, {errors} errors, {passed} passed");
     // Each outcome occurs, so the mutations reach every stage.
     assert!(
         refused > 0 && errors > 0,

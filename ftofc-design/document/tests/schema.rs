@@ -115,6 +115,8 @@ fn full() -> DesignReport {
                 detail: "d".into(),
             },
         }),
+        search: Some("sdp".into()),
+        spec: Some("name = \"x\"\n".into()),
         digest: Some("sha256:00".into()),
     }
 }
