@@ -10,8 +10,10 @@
 //! bad destination before any work.
 
 use ftofc_design_core::Error;
+use std::fs::File;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard};
 
 /// How many symbolic links a destination chain may hold (Linux's `MAXSYMLINKS`).
 const MAX_SYMLINKS: usize = 40;
@@ -185,6 +187,17 @@ pub fn check_output_dir(dir: &Path) -> Result<(), Error> {
 /// existing target keeps its permissions. A destination that is not a regular file, or whose
 /// folder is missing, is refused with [`Error::Write`] and nothing is written.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), Error> {
+    write_atomic_with(path, |w| w.write_all(contents))
+}
+
+/// [`write_atomic`] of what `write` produces, streamed into the temporary file (buffered), so a
+/// large output needs no copy in memory. An error of `write` is reported as a write error of
+/// `path`, and nothing is written. A Ctrl-C during the write removes the temporary file
+/// ([`exit_interrupted`]).
+pub fn write_atomic_with(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> Result<(), Error> {
     let target = check_destination(path, None)?;
     let dir = parent_of(&target);
     let file_name = target
@@ -192,21 +205,11 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), Error> {
         .map(|f| f.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
     let perms = std::fs::metadata(&target).ok().map(|m| m.permissions());
-    let mut attempt = 0u32;
-    let (tmp, mut f) = loop {
-        let tmp = dir.join(format!(".{file_name}.{}.{attempt}.tmp", std::process::id()));
-        match std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&tmp)
-        {
-            Ok(f) => break (tmp, f),
-            Err(e) if e.kind() == io::ErrorKind::AlreadyExists && attempt < 100 => attempt += 1,
-            Err(e) => return Err(io_err(path, e)),
-        }
-    };
+    let (tmp, f) = create_temp(&dir, &file_name, path)?;
     let result = (|| {
-        f.write_all(contents)?;
+        let mut out = io::BufWriter::new(f);
+        write(&mut out)?;
+        let f = out.into_inner().map_err(|e| e.into_error())?;
         if let Some(p) = perms {
             f.set_permissions(p)?;
         }
@@ -217,7 +220,73 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), Error> {
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
+    forget_temp(&tmp);
     result.map_err(|e| io_err(path, e))
+}
+
+/// Temporary files being written, with the destination each one is for: what
+/// [`exit_interrupted`] removes.
+static PENDING: Mutex<Vec<(PathBuf, PathBuf)>> = Mutex::new(Vec::new());
+
+fn pending() -> MutexGuard<'static, Vec<(PathBuf, PathBuf)>> {
+    PENDING.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Creates a new temporary file for `file_name` in `dir` (`.NAME.PID.N.tmp`, the first free
+/// `N`) and registers it, both under the registry's lock, so that [`exit_interrupted`] (which
+/// holds the lock until the process ends) sees every temporary file that exists. Installs the
+/// Ctrl-C handler first, so an interrupt during the write removes the file.
+fn create_temp(dir: &Path, file_name: &str, shown: &Path) -> Result<(PathBuf, File), Error> {
+    crate::progress::install_handler();
+    let mut list = pending();
+    let mut attempt = 0u32;
+    loop {
+        let tmp = dir.join(format!(".{file_name}.{}.{attempt}.tmp", std::process::id()));
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+        {
+            Ok(f) => {
+                list.push((tmp.clone(), shown.to_path_buf()));
+                return Ok((tmp, f));
+            }
+            Err(e) if e.kind() == io::ErrorKind::AlreadyExists && attempt < 100 => attempt += 1,
+            Err(e) => return Err(io_err(shown, e)),
+        }
+    }
+}
+
+/// Unregisters a temporary file (renamed into place or removed).
+fn forget_temp(tmp: &Path) {
+    pending().retain(|(t, _)| t != tmp);
+}
+
+/// Removes every registered temporary file; returns the destinations whose file it removed (a
+/// file already renamed into place is not among them: that output was written whole).
+fn remove_pending(list: &mut Vec<(PathBuf, PathBuf)>) -> Vec<PathBuf> {
+    list.drain(..)
+        .filter(|(tmp, _)| std::fs::remove_file(tmp).is_ok())
+        .map(|(_, dest)| dest)
+        .collect()
+}
+
+/// Ends the process for a Ctrl-C (exit 130, [`crate::progress::EXIT_INTERRUPTED`]): removes the
+/// temporary files of the writes in progress and names their destinations (not written). Holds
+/// the registry's lock until the end, so no write starts a new temporary file meanwhile.
+pub(crate) fn exit_interrupted() -> ! {
+    let mut list = pending();
+    let lost = remove_pending(&mut list);
+    if lost.is_empty() {
+        eprint(format_args!("error: interrupted (Ctrl-C)\n"));
+    }
+    for dest in lost {
+        eprint(format_args!(
+            "error: interrupted (Ctrl-C) while writing {}: not written (its temporary file is removed)\n",
+            dest.display()
+        ));
+    }
+    std::process::exit(i32::from(crate::progress::EXIT_INTERRUPTED))
 }
 
 /// Prints `args` to stderr; a failing stderr is ignored (there is nowhere left to report it),

@@ -2,17 +2,22 @@
 //! files and exit codes around [`ftofc_sim`].
 
 use crate::exit::{fail, gate_invalid};
-use crate::output::{check_destination, check_output_dir, errln, write_atomic};
-use crate::progress::{interrupt_flag, Progress, EXIT_INTERRUPTED};
+use crate::output::{check_destination, check_output_dir, errln, write_atomic, write_atomic_with};
+use crate::progress::{listen, Progress, EXIT_INTERRUPTED};
 use ftofc_design_core::error::{EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
 use ftofc_design_core::Error;
+use ftofc_sim::band::Surface;
 use ftofc_sim::reproduce::OUTPUTS;
 use ftofc_sim::scenario::{plant_table, render_metrics, Overrides, Scenario};
 use ftofc_sim::shard::shard_range;
 use ftofc_sim::sweep::{run_sweep_range, summary, to_csv, varied, SweepOptions};
+use ftofc_sim::watch::Watch;
+use ftofc_sim::SimResult;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::mpsc;
+use std::time::Duration;
 
 /// The largest `sweep --threads` accepted: more threads than this only cost memory and start-up
 /// (each run is CPU-bound), and a typo such as `--threads 100000` would spawn that many.
@@ -33,8 +38,10 @@ fn load_with_plant(spec_path: &Path, csv: Option<&Path>) -> Result<ftofc_design_
     Ok(spec)
 }
 
-/// The `simulate` subcommand, printing to `w`; returns the exit code. `Err` only when writing to
-/// `w` failed.
+/// The `simulate` subcommand, printing to `w`; returns the exit code: 0, 1 when the run
+/// diverged, 2 for bad input, [`EXIT_INTERRUPTED`] (130) when Ctrl-C stopped it (the CSV and the
+/// lines of the samples simulated so far are written first). `Err` only when writing to `w`
+/// failed.
 pub(crate) fn cmd_simulate(
     w: &mut dyn Write,
     spec_path: &Path,
@@ -63,28 +70,19 @@ pub(crate) fn cmd_simulate(
     if float32 {
         sc.config.shadow_f32 = Some(sc.report.controller.b0);
     }
-    // without a CSV, rows are recorded only for the sliding-band measurement (at most ~200k)
-    let steps = (sc.config.t_final / sc.config.dt).max(1.0) as usize;
-    sc.config.record_every = if csv.is_some() {
-        every
-    } else {
-        (steps / 200_000).max(1)
-    };
-    let r = match sc.run(&origin) {
+    // Every printed metric accumulates per sample in the harness: rows are recorded for the
+    // CSV only.
+    sc.config.surface = Surface::new(&sc.report.controller.a);
+    sc.config.record_every = if csv.is_some() { every } else { usize::MAX };
+    let planned = (sc.config.t_final / sc.config.dt).round().max(1.0) as usize;
+    let r = match run_watched(&mut sc, &origin, planned) {
         Ok(r) => r,
         Err(e) => return Ok(fail(&e)),
     };
     // The CSV is the result: it is written before anything is printed, so a closed stdout
     // cannot lose it.
     if let Some(path) = csv {
-        let mut buf = Vec::new();
-        if let Err(source) = r.trajectory.write_csv(&mut buf) {
-            return Ok(fail(&Error::Write {
-                path: path.to_path_buf(),
-                source,
-            }));
-        }
-        if let Err(e) = write_atomic(path, &buf) {
+        if let Err(e) = write_atomic_with(path, |out| r.trajectory.write_csv(out)) {
             return Ok(fail(&e));
         }
     }
@@ -94,8 +92,15 @@ pub(crate) fn cmd_simulate(
         "simulated {} ({}): p = {}, plant {pl}, {:?} integration, dt = {}, t_final = {} s, {} samples",
         spec.name, origin, spec.p, sc.config.integrator, sc.config.dt, sc.config.t_final, r.metrics.samples
     )?;
+    if r.interrupted {
+        writeln!(
+            w,
+            "interrupted (Ctrl-C): {} of {planned} samples simulated; the lines below cover those",
+            r.metrics.samples
+        )?;
+    }
     write!(w, "{}", render_metrics(&r.metrics))?;
-    writeln!(w, "{}", band_line(&sc, &r.trajectory))?;
+    write_bands(w, &sc, &r)?;
     if let Some(d) = &r.drift {
         writeln!(w, "{}", crate::float32::f32_line(&sc, d))?;
     }
@@ -103,21 +108,79 @@ pub(crate) fn cmd_simulate(
     if let Some(path) = csv {
         writeln!(w, "wrote {} ({} rows)", path.display(), r.trajectory.len())?;
     }
+    if r.interrupted {
+        errln!(
+            "error: {origin}: simulate interrupted after {} of {planned} samples (exit {EXIT_INTERRUPTED})",
+            r.metrics.samples
+        );
+        return Ok(EXIT_INTERRUPTED);
+    }
     Ok(0)
 }
 
-/// `sliding band: measured X (bound Y)`: the largest `|sigmah|` over the last 10 % of the
-/// recorded rows against the discrete sliding band of docs/MATH.md section 12.
-fn band_line(sc: &Scenario, traj: &ftofc_sim::Trajectory) -> String {
+/// How often the progress of a single run is looked at (it prints every
+/// [`crate::progress::LINE_EVERY`] at most).
+const POLL: Duration = Duration::from_millis(100);
+
+/// Runs `sc` with Ctrl-C stopping it early (the result then covers the samples simulated, see
+/// [`ftofc_sim::watch`]) and its progress on stderr, `planned` samples in all.
+fn run_watched(sc: &mut Scenario, origin: &str, planned: usize) -> Result<SimResult, Error> {
+    static DONE: AtomicUsize = AtomicUsize::new(0);
+    DONE.store(0, Ordering::Relaxed);
+    let phase = listen();
+    sc.config.watch = Some(Watch {
+        stop: phase.stop(),
+        done: &DONE,
+    });
+    let progress = Progress::new(planned, "simulate", "samples");
+    let (tx, rx) = mpsc::channel::<()>();
+    let sc = &*sc;
+    let r = std::thread::scope(|s| {
+        let p = &progress;
+        s.spawn(move || {
+            // Until the sender is dropped (the run ended).
+            while rx.recv_timeout(POLL) == Err(mpsc::RecvTimeoutError::Timeout) {
+                p.set(DONE.load(Ordering::Relaxed));
+            }
+        });
+        let r = sc.run(origin);
+        drop(tx);
+        r
+    });
+    drop(phase);
+    progress.finish();
+    r
+}
+
+/// The two band lines: the true sliding variable `sigma` and the switching variable `sigmah`
+/// ([`ftofc_sim::band`]) against the discrete sliding band of docs/MATH.md section 12.
+fn write_bands(w: &mut dyn Write, sc: &Scenario, r: &SimResult) -> io::Result<()> {
     let c = &sc.report.controller;
-    let measured = ftofc_sim::band::measured_band(traj, &c.a)
-        .map_or("n/a".to_string(), |b| format!("{b:.3e}"));
-    let bound = match ftofc_design_core::sliding_band_bound(sc.report.dt, c.k2, c.theta, c.phi) {
+    let bound = ftofc_design_core::sliding_band_bound(sc.report.dt, c.k2, c.theta, c.phi);
+    let band = r.band;
+    writeln!(
+        w,
+        "{}",
+        band_line("sigma", band.map(|b| b.sigma), bound, c.phi)
+    )?;
+    writeln!(
+        w,
+        "{}",
+        band_line("sigmah", band.map(|b| b.sigmah), bound, c.phi)
+    )
+}
+
+/// `band of NAME: measured X (bound Y)`: the largest `|NAME|` over the last 10 % of the run
+/// (`n/a` for a run stopped before it) beside `bound` (`None`: no bound, the reason from the
+/// boundary layer `phi`).
+fn band_line(name: &str, measured: Option<f64>, bound: Option<f64>, phi: f64) -> String {
+    let measured = measured.map_or("n/a".to_string(), |b| format!("{b:.3e}"));
+    let bound = match bound {
         Some(b) => format!("bound {b:.3e}"),
-        None if c.phi > 0.0 => format!("boundary layer phi = {}", c.phi),
+        None if phi > 0.0 => format!("boundary layer phi = {phi}"),
         None => "no bound: dt k2 >= 2".to_string(),
     };
-    format!("sliding band: measured {measured} ({bound})")
+    format!("band of {name}: measured {measured} ({bound})")
 }
 
 /// The `sweep` subcommand, printing to `w`; returns the exit code: 0 when every run stayed
@@ -184,12 +247,10 @@ pub(crate) fn cmd_sweep(
         ),
         None => String::new(),
     };
-    let never = AtomicBool::new(false);
-    let flag = interrupt_flag();
-    let cancel = flag.as_deref().unwrap_or(&never);
-    cancel.store(false, Ordering::SeqCst);
-    let progress = Progress::new(requested);
-    let results = run_sweep_range(&spec, opts, range, &|| progress.inc(), cancel);
+    let phase = listen();
+    let progress = Progress::new(requested, "sweep", "runs");
+    let results = run_sweep_range(&spec, opts, range, &|| progress.inc(), phase.stop());
+    drop(phase);
     progress.finish();
     let results = match results {
         Ok(r) => r,

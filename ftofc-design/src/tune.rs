@@ -3,11 +3,14 @@
 
 use crate::exit::fail;
 use crate::output::{check_destination, errln, write_atomic};
+use crate::progress::{listen, Progress, EXIT_INTERRUPTED};
 use crate::simulation::MAX_THREADS;
 use ftofc_design_core::error::{EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
 use ftofc_design_core::Error;
-use ftofc_sim::tune::{candidates_csv, front, pareto_csv, pareto_svg, Candidate, TuneOptions};
-use std::io::{self, IsTerminal, Write};
+use ftofc_sim::tune::{
+    candidates_csv, front, pareto_csv, pareto_svg, Candidate, TuneOptions, TuneResult,
+};
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 /// Where `tune` writes.
@@ -35,19 +38,6 @@ impl TuneOutputs {
     }
 }
 
-fn bar(len: usize) -> indicatif::ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return indicatif::ProgressBar::hidden();
-    }
-    let b = indicatif::ProgressBar::new(len as u64);
-    if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "{bar:40} {pos}/{len} candidates {elapsed_precise} eta {eta}",
-    ) {
-        b.set_style(style);
-    }
-    b
-}
-
 /// `objective ... (J_x = .., J_u = .., J_e = ..)` or the rejection reasons, with the values.
 fn describe(c: &Candidate, names: &[&str]) -> String {
     let vals: Vec<String> = names
@@ -69,7 +59,9 @@ fn describe(c: &Candidate, names: &[&str]) -> String {
 }
 
 /// The `tune` subcommand; returns the exit code: 0, 1 when no candidate passed every check, 2
-/// for bad input (a spec without `[tune]` included). `Err` only when writing to `w` failed.
+/// for bad input (a spec without `[tune]` included), [`EXIT_INTERRUPTED`] (130) when Ctrl-C
+/// stopped it (the outputs and the summary of the candidates evaluated so far are written
+/// first). `Err` only when writing to `w` failed.
 pub(crate) fn cmd_tune(
     w: &mut dyn Write,
     spec_path: &Path,
@@ -99,15 +91,12 @@ pub(crate) fn cmd_tune(
         .ok()
         .and_then(|s| s.tune.map(|t| t.vary.len()))
         .unwrap_or(1);
-    let b = bar(opts.evaluations(n));
-    let r = match ftofc_sim::tune::tune(&text, &origin, opts, &|| b.inc(1)) {
+    let planned = opts.evaluations(n);
+    let r = match run_interruptible(&text, &origin, opts, planned) {
         Ok(r) => r,
-        Err(e) => {
-            b.abandon();
-            return Ok(fail(&e));
-        }
+        Err(e) => return Ok(fail(&e)),
     };
-    b.finish_and_clear();
+    let interrupted = r.candidates.len() < planned;
     let names: Vec<&str> = r.vars.iter().map(|v| v.param.name()).collect();
     let write = |path: &Path, s: &str| write_atomic(path, s.as_bytes());
     let mut written = Vec::new();
@@ -136,13 +125,25 @@ pub(crate) fn cmd_tune(
         opts.seed,
         r.candidates.len()
     )?;
-    writeln!(
-        w,
-        "start (the spec's values, clamped into the ranges): {}",
-        describe(&r.candidates[0], &names)
-    )?;
+    if interrupted {
+        writeln!(
+            w,
+            "interrupted (Ctrl-C): {} of {planned} candidates evaluated; the summary covers those",
+            r.candidates.len()
+        )?;
+    }
+    if let Some(start) = r.candidates.iter().find(|c| c.index == 0) {
+        writeln!(
+            w,
+            "start (the spec's values, clamped into the ranges): {}",
+            describe(start, &names)
+        )?;
+    }
     let Some(best) = r.best.map(|i| &r.candidates[i]) else {
         report_rejections(w, &r.rejections())?;
+        if interrupted {
+            return Ok(interrupted_exit(&origin, r.candidates.len(), planned));
+        }
         errln!(
             "error: {origin}: no candidate passed every check; {} not written",
             outs.best.display()
@@ -178,7 +179,32 @@ pub(crate) fn cmd_tune(
     for p in written {
         writeln!(w, "wrote {}", p.display())?;
     }
+    if interrupted {
+        return Ok(interrupted_exit(&origin, r.candidates.len(), planned));
+    }
     Ok(0)
+}
+
+/// Runs the tuning with Ctrl-C stopping it early ([`ftofc_sim::tune::tune_until`]) and its
+/// progress on stderr.
+fn run_interruptible(
+    text: &str,
+    origin: &str,
+    opts: &TuneOptions,
+    planned: usize,
+) -> Result<TuneResult, Error> {
+    let phase = listen();
+    let progress = Progress::new(planned, "tune", "candidates");
+    let r = ftofc_sim::tune::tune_until(text, origin, opts, &|| progress.inc(), phase.stop());
+    drop(phase);
+    progress.finish();
+    r
+}
+
+/// Reports an interrupted tuning on stderr; returns [`EXIT_INTERRUPTED`].
+fn interrupted_exit(origin: &str, done: usize, planned: usize) -> u8 {
+    errln!("error: {origin}: tune interrupted after {done} of {planned} candidates (exit {EXIT_INTERRUPTED})");
+    EXIT_INTERRUPTED
 }
 
 fn report_rejections(w: &mut dyn Write, rej: &[(String, usize)]) -> io::Result<()> {

@@ -422,3 +422,130 @@ fn float_f32_measures_beside_the_run_whatever_is_recorded() {
     let (measured, bound) = (num("measured "), num("(bound "));
     assert!(measured > 0.0 && measured <= bound, "{plain}");
 }
+
+/// Every printed line but `wrote ...` of `simulate SPEC --csv FILE --every N` (with `--float
+/// f32`), and the CSV's rows.
+fn simulate_lines(spec: &str, dir: &Path, every: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let path = dir.join(format!("every{every}.csv"));
+    let o = run(&[
+        "simulate",
+        spec,
+        "--float",
+        "f32",
+        "--csv",
+        path.to_str().unwrap(),
+        "--every",
+        every,
+    ]);
+    let (out, err) = text(&o);
+    assert_eq!(o.status.code(), Some(0), "{out}{err}");
+    let lines = out
+        .lines()
+        .filter(|l| !l.starts_with("wrote "))
+        .map(String::from)
+        .collect();
+    (lines, csv(&path).1)
+}
+
+/// The text after `prefix` in the line starting with it, up to `until`.
+fn field<'a>(lines: &'a [String], prefix: &str, until: &str) -> &'a str {
+    let line = lines
+        .iter()
+        .find(|l| l.starts_with(prefix))
+        .unwrap_or_else(|| panic!("no `{prefix}` in {lines:#?}"));
+    let tail = &line[prefix.len()..];
+    &tail[..tail.find(until).unwrap_or(tail.len())]
+}
+
+/// The printed metrics accumulate per sample: `--every 100000` (one row, t = 0) prints the
+/// same lines as `--every 1`; and they equal an independent computation from every recorded
+/// row of the `--every 1` CSV (Example 1: a chain, `y = x1`, no noise, no limits, `a_1 = 1`,
+/// `b0 = 1`, `dt = 1e-4`, 100 000 samples).
+#[test]
+fn printed_metrics_do_not_depend_on_every_and_match_the_full_trajectory() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = "specs/example1.toml";
+    let (lines, rows) = simulate_lines(spec, dir.path(), "1");
+    let (sparse, one) = simulate_lines(spec, dir.path(), "100000");
+    assert_eq!(one.len(), 1);
+    assert_eq!(lines, sparse);
+    let (n, dt, tol) = (rows.len(), 1e-4, 0.05);
+    assert_eq!(n, 100_000);
+    let col = |j: usize| rows.iter().map(move |r| r[j]);
+    let sum = |f: &dyn Fn(&[f64]) -> f64| rows.iter().map(|r| f(r)).sum::<f64>();
+    // Columns: t, y, u, x1, x2, xh1, xh2, xh3, e1, e2, e3.
+    let jx = sum(&|r| r[3] * r[3] + r[4] * r[4]) * dt;
+    let ju = sum(&|r| r[2] * r[2]) * dt;
+    let je = sum(&|r| r[8] * r[8] + r[9] * r[9] + r[10] * r[10]) * dt;
+    let num = |s: &str| -> f64 { s.trim().parse().unwrap() };
+    assert!(rel(num(field(&lines, "J_x = ", " ")), jx) < 1e-6, "{jx}");
+    assert!(rel(num(field(&lines, "J_u = ", " ")), ju) < 1e-6, "{ju}");
+    assert!(rel(num(field(&lines, "J_e = ", " ")), je) < 1e-6, "{je}");
+    let peak_u = col(2).fold(0.0f64, |m, u| m.max(u.abs()));
+    assert_eq!(
+        num(field(&lines, "peak |u| = ", "\n")),
+        peak_u_printed(peak_u)
+    );
+    // Convergence: the sample after the last one with some |e_i| > tol, held >= 10 % of N dt.
+    let t_end = n as f64 * dt;
+    let last_out = rows
+        .iter()
+        .rposition(|r| r[8..11].iter().any(|e| e.abs() > tol));
+    let t0 = last_out.map_or(0.0, |k| rows.get(k + 1).map_or(t_end, |r| r[0]));
+    let conv = if t_end - t0 >= 0.1 * t_end * (1.0 - 1e-12) {
+        format!("{t0:.4} s")
+    } else {
+        "not reached".into()
+    };
+    assert_eq!(
+        field(
+            &lines,
+            "observer convergence time (|e_i| <= 0.05, held over the last 10 % of the run): ",
+            "\n"
+        ),
+        conv
+    );
+    // The last 10 % of the samples.
+    let window = &rows[n - n.div_ceil(10)..];
+    let max_abs = |f: &dyn Fn(&[f64]) -> f64| window.iter().fold(0.0f64, |m, r| m.max(f(r).abs()));
+    let sigma = max_abs(&|r| r[4] + 1.0 * r[3]); // x2 + a1 x1 (the chain's xi = x)
+    let sigmah = max_abs(&|r| r[6] + 1.0 * r[1]); // xih2 + a1 y
+    assert_eq!(
+        field(&lines, "band of sigma: measured ", " "),
+        format!("{sigma:.3e}")
+    );
+    assert_eq!(
+        field(&lines, "band of sigmah: measured ", " "),
+        format!("{sigmah:.3e}")
+    );
+    assert!(
+        sigmah < 1e-2,
+        "the switching variable is in its band: {sigmah}"
+    );
+    // Response of y = x1: settling (2 % of |y(0)|, held over the last 10 %), overshoot, final.
+    let y0 = rows[0][1];
+    let band = 0.02 * y0.abs();
+    let last_outside = rows.iter().rposition(|r| r[1].abs() > band);
+    let ts = last_outside.map_or(0.0, |k| rows[k + 1][0]);
+    assert!(t_end - ts >= 0.1 * t_end, "example1 settles: {ts}");
+    assert_eq!(
+        field(&lines, "settling time (2 %): ", " s"),
+        format!("{ts:.4}")
+    );
+    let excursion = col(1).fold(0.0f64, |m, y| m.max(-y * y0.signum()));
+    assert_eq!(
+        field(&lines, "overshoot: ", " %"),
+        format!("{:.2}", 100.0 * excursion / y0.abs())
+    );
+    let final_max = max_abs(&|r| r[1]);
+    let final_mean = window.iter().map(|r| r[1]).sum::<f64>() / window.len() as f64;
+    assert_eq!(
+        field(&lines, "final error: ", " over"),
+        format!("max |y| = {final_max:.3e}, mean y = {final_mean:.3e}")
+    );
+}
+
+/// `peak |u|` as printed (`{:.6e}`), parsed back.
+fn peak_u_printed(v: f64) -> f64 {
+    format!("{v:.6e}").parse().unwrap()
+}

@@ -14,6 +14,7 @@
 //! while `t_k < t_final - dt/2`, the controller stepped by its `*_with_period(.., h_k)`, the
 //! disturbance evaluated at `t_k`, the plant integrated over `h_k`, the indices weighted by `h_k`.
 
+use super::band::{Band, BandAccumulator, Surface};
 use super::disturbance::{DisturbanceSampler, Signal};
 use super::error::{positive, SimError};
 use super::integrate::Integrate;
@@ -24,6 +25,7 @@ use super::plants::{Plant, MAX_ORDER, MAX_STATES};
 use super::reference::ReferenceSignal;
 use super::summary::{Summary, SummaryAccumulator};
 use super::trajectory::Trajectory;
+use super::watch::{Watch, WATCH_EVERY};
 use ftofc_design_core::spec::{DisturbanceSpec, Integrator, ObserverStart};
 
 /// An observer-based output-feedback controller stepped once per sample.
@@ -112,6 +114,13 @@ pub struct SimConfig {
     /// design's input gain, for the magnitude `|b0 u|`). Only the generated controllers of
     /// [`simulate_generated`](crate::generated::simulate_generated) have one (default `None`).
     pub shadow_f32: Option<f64>,
+    /// The design's sliding surface: measure the band of `sigma` and `sigmah` over the last
+    /// 10 % of the run, per sample ([`SimResult::band`], [`crate::band`]; default `None`).
+    pub surface: Option<Surface>,
+    /// Progress and stop flags the harness looks at every [`WATCH_EVERY`] samples (default
+    /// `None`): a set stop flag ends the run early with the result so far
+    /// ([`SimResult::interrupted`]).
+    pub watch: Option<Watch>,
 }
 
 /// Largest accepted number of steps (guards against `t_final / dt` typos).
@@ -137,6 +146,8 @@ impl SimConfig {
             reference: None,
             jitter: None,
             shadow_f32: None,
+            surface: None,
+            watch: None,
         }
     }
 
@@ -183,6 +194,12 @@ pub struct SimResult {
     pub periods: Option<(f64, f64)>,
     /// What the `f32` observer beside the run measured ([`SimConfig::shadow_f32`]).
     pub drift: Option<crate::shadow::Drift>,
+    /// The measured band ([`SimConfig::surface`]); `None` without a surface or for a run
+    /// stopped before its last 10 %.
+    pub band: Option<Band>,
+    /// Whether [`SimConfig::watch`]'s stop flag ended the run early: everything above then
+    /// covers the samples before the stop ([`Metrics::samples`]).
+    pub interrupted: bool,
 }
 
 /// Runs `plant` in closed loop with `controller` from `x0` (calls `controller.reset()` first).
@@ -397,6 +414,13 @@ where
     let mut traj = Trajectory::new(nx, n, rows);
     let mut acc = MetricsAccumulator::new(dt, config.tol);
     let mut summ = SummaryAccumulator::new(dt, nominal, config.limits);
+    let mut band = config.surface.map(|s| BandAccumulator::new(s, nominal));
+    // With a reference and estimates of the plant's own output, `xi` and `xih` are in plant
+    // coordinates: the band subtracts the reference's derivatives (error coordinates, as the
+    // law reads them); otherwise both are the error's already.
+    let band_shift = config.reference.is_some() && plant_coords;
+    // Samples until the next look at the watch, and the samples done at the last look.
+    let (mut until_watch, mut looked, mut interrupted) = (WATCH_EVERY, 0usize, false);
     let mut until_record = 0usize;
     let bound = divergence_bound(x0);
     let bound_sq = bound * bound;
@@ -474,6 +498,10 @@ where
             acc.push_sums(t, xx, u, ee, within);
         }
         summ.push(t, y_clean, u_plant);
+        if let Some(b) = &mut band {
+            let shift = band_shift.then_some(&rv[..n]);
+            b.push(y, &xi[..n], &xh[..n], shift);
+        }
         // A countdown instead of `k % every`: a 64-bit division per step is measurable.
         if until_record == 0 {
             until_record = every;
@@ -493,8 +521,20 @@ where
             return Err(diverged_state(&x[..nx], bound, t + h));
         }
         xx = sq;
+        until_watch -= 1;
+        if until_watch == 0 {
+            until_watch = WATCH_EVERY;
+            looked += WATCH_EVERY;
+            if config.watch.is_some_and(|w| w.look(looked)) {
+                interrupted = true;
+                break;
+            }
+        }
     }
     let metrics = acc.finish();
+    if let Some(w) = &config.watch {
+        w.look(metrics.samples);
+    }
     finite_indices(&metrics, clock.end())?;
     Ok(SimResult {
         trajectory: traj,
@@ -502,6 +542,8 @@ where
         summary: summ.finish(),
         periods: clock.periods(),
         drift: None,
+        band: band.and_then(|b| b.finish()),
+        interrupted,
     })
 }
 

@@ -42,6 +42,7 @@ pub mod summary;
 pub mod sweep;
 mod trajectory;
 pub mod tune;
+pub mod watch;
 
 pub use closed_loop::{
     divergence_bound, simulate, simulate_observer, OutputFeedback, SimConfig, SimResult,

@@ -34,6 +34,8 @@ pub struct Summary {
     pub final_mean: f64,
     /// Time of the first sample of that window (s).
     pub final_from: f64,
+    /// Samples in that window (0 for a run stopped before it).
+    pub final_samples: usize,
     /// `max |u_plant|` (units of `u_min`/`u_max`).
     pub peak_u_plant: f64,
     /// Fraction of samples with `u_plant` at `u_min` or `u_max` (0 without limits).
@@ -79,7 +81,7 @@ pub struct SummaryAccumulator {
 impl SummaryAccumulator {
     /// For `steps` samples of step `dt` and input limits `(u_min, u_max)` (infinite: none).
     pub fn new(dt: f64, steps: usize, limits: (f64, f64)) -> Self {
-        let final_k = steps - ((steps as f64 * FINAL_WINDOW).ceil() as usize).clamp(1, steps);
+        let final_k = final_start(steps);
         Self {
             dt,
             final_k,
@@ -140,10 +142,17 @@ impl SummaryAccumulator {
             final_error: self.final_max,
             final_mean: self.final_sum / self.final_n.max(1) as f64,
             final_from: self.final_from,
+            final_samples: self.final_n,
             peak_u_plant: self.peak_u,
             saturated: self.at_limit as f64 / self.samples.max(1) as f64,
         }
     }
+}
+
+/// The first sample index of the final window of a run of `steps` samples: the last
+/// `ceil(FINAL_WINDOW steps)` samples (at least one).
+pub(crate) fn final_start(steps: usize) -> usize {
+    steps - ((steps as f64 * FINAL_WINDOW).ceil() as usize).clamp(1, steps)
 }
 
 /// `since` if the quantity stayed settled from `since` over at least the last [`FINAL_WINDOW`]
@@ -170,16 +179,24 @@ pub fn render_summary(s: &Summary) -> String {
         Some(o) => format!("{o:.2} % of |y(0)|"),
         None => "not applicable (y(0) = 0)".into(),
     };
+    let final_error = if s.final_samples > 0 {
+        format!(
+            "max |y| = {:.3e}, mean y = {:.3e} over the last 10 % of the run (t >= {:.4} s)",
+            s.final_error, s.final_mean, s.final_from
+        )
+    } else {
+        format!(
+            "n/a (the run stopped before its last 10 %, t >= {:.4} s)",
+            s.final_from
+        )
+    };
     format!(
         "response of y (noise-free output, error coordinates) and of the applied input u_plant = u / b0:\n\
          settling time (2 %): {settle}\n\
          overshoot: {overshoot}\n\
-         final error: max |y| = {:.3e}, mean y = {:.3e} over the last 10 % of the run (t >= {:.4} s)\n\
+         final error: {final_error}\n\
          peak |u_plant|: {:.6e} (units of u_min/u_max)\n\
          saturated: {:.2} % of samples at u_min or u_max\n",
-        s.final_error,
-        s.final_mean,
-        s.final_from,
         s.peak_u_plant,
         100.0 * s.saturated
     )

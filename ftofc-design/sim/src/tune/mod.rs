@@ -22,6 +22,7 @@ use crate::sweep::draw;
 use ftofc_design_core::spec::tune::{TuneSpec, TuneVar};
 use ftofc_design_core::{parse_spec, Error, Spec};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The largest grid `TuneOptions::grid` evaluates.
 pub const MAX_GRID: usize = 1_000_000;
@@ -82,9 +83,10 @@ pub struct Candidate {
 pub struct TuneResult {
     /// The varied variables.
     pub vars: Vec<TuneVar>,
-    /// Every candidate, in evaluation order.
+    /// Every candidate, in evaluation order (those evaluated before a stop, see
+    /// [`tune_until`]).
     pub candidates: Vec<Candidate>,
-    /// Index of the best accepted candidate, if any.
+    /// Position in `candidates` of the best accepted candidate, if any.
     pub best: Option<usize>,
 }
 
@@ -229,6 +231,20 @@ pub fn tune(
     opts: &TuneOptions,
     progress: &(dyn Fn() + Sync),
 ) -> Result<TuneResult, Error> {
+    tune_until(text, origin, opts, progress, &AtomicBool::new(false))
+}
+
+/// As [`tune`], stopping early once `cancel` is set (checked before each candidate, so a
+/// candidate in progress finishes): the result then holds the candidates evaluated (fewer than
+/// [`TuneOptions::evaluations`], in evaluation order; not a prefix, the workers split each
+/// batch) and the best of those.
+pub fn tune_until(
+    text: &str,
+    origin: &str,
+    opts: &TuneOptions,
+    progress: &(dyn Fn() + Sync),
+    cancel: &AtomicBool,
+) -> Result<TuneResult, Error> {
     let spec = parse_spec(text, origin)?;
     let Some(tune) = &spec.tune else {
         return Err(Error::Invalid {
@@ -244,9 +260,10 @@ pub fn tune(
         tune,
         seed: opts.seed,
     };
+    let run = Run { progress, cancel };
     let work = || match opts.grid {
-        Some(k) => grid(&problem, &spec, k, progress),
-        None => search(&problem, &spec, opts.budget.max(1), opts.seed, progress),
+        Some(k) => grid(&problem, &spec, k, &run),
+        None => search(&problem, &spec, opts.budget.max(1), opts.seed, &run),
     };
     let candidates = match opts.threads {
         None => work(),
@@ -261,7 +278,8 @@ pub fn tune(
     }?;
     let best = candidates
         .iter()
-        .filter_map(|c| c.outcome.as_ref().ok().map(|s| (c.index, s.objective)))
+        .enumerate()
+        .filter_map(|(i, c)| c.outcome.as_ref().ok().map(|s| (i, s.objective)))
         .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
         .map(|(i, _)| i);
     Ok(TuneResult {
@@ -271,30 +289,45 @@ pub fn tune(
     })
 }
 
-/// Evaluates `zs` in parallel as candidates `first..`, in order.
+/// What a search reports to and reads from its caller.
+struct Run<'a> {
+    /// Called once per evaluated candidate.
+    progress: &'a (dyn Fn() + Sync),
+    /// Set: evaluate no further candidate.
+    cancel: &'a AtomicBool,
+}
+
+impl Run<'_> {
+    fn stopped(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+    }
+}
+
+/// Evaluates `zs` in parallel as candidates `first..`, in order (those evaluated before a stop
+/// only).
 fn batch(
     problem: &Problem,
     zs: &[Vec<f64>],
     first: usize,
-    progress: &(dyn Fn() + Sync),
+    run: &Run,
 ) -> Result<Vec<Candidate>, Error> {
-    zs.par_iter()
+    let done: Vec<Option<Candidate>> = zs
+        .par_iter()
         .enumerate()
         .map(|(k, z)| {
-            let c = problem.evaluate(first + k, problem.values(z));
-            progress();
-            c
+            if run.stopped() {
+                return Ok(None);
+            }
+            let c = problem.evaluate(first + k, problem.values(z))?;
+            (run.progress)();
+            Ok(Some(c))
         })
-        .collect()
+        .collect::<Result<_, Error>>()?;
+    Ok(done.into_iter().flatten().collect())
 }
 
 /// The grid baseline: the start, then every point of the `k`-per-variable log grid.
-fn grid(
-    problem: &Problem,
-    spec: &Spec,
-    k: usize,
-    progress: &(dyn Fn() + Sync),
-) -> Result<Vec<Candidate>, Error> {
+fn grid(problem: &Problem, spec: &Spec, k: usize, run: &Run) -> Result<Vec<Candidate>, Error> {
     let n = problem.tune.vary.len();
     let k = k.max(2);
     let total = k.checked_pow(n as u32).unwrap_or(usize::MAX);
@@ -316,8 +349,8 @@ fn grid(
                 .collect()
         })
         .collect();
-    let mut all = batch(problem, &[problem.start(spec)], 0, progress)?;
-    all.extend(batch(problem, &zs, 1, progress)?);
+    let mut all = batch(problem, &[problem.start(spec)], 0, run)?;
+    all.extend(batch(problem, &zs, 1, run)?);
     Ok(all)
 }
 
@@ -353,7 +386,7 @@ fn search(
     spec: &Spec,
     budget: usize,
     seed: u64,
-    progress: &(dyn Fn() + Sync),
+    run: &Run,
 ) -> Result<Vec<Candidate>, Error> {
     let n = problem.tune.vary.len();
     let mut rng = SplitMix64::new(seed ^ 0x5eed_1a75);
@@ -363,10 +396,11 @@ fn search(
         n,
         &mut rng,
     ));
-    let mut all = batch(problem, &zs, 0, progress)?;
+    let mut all = batch(problem, &zs, 0, run)?;
     let mut lambda = cmaes::SepCmaEs::default_lambda(n).max(6);
     let mut restart = 0u64;
-    while all.len() < budget {
+    // After a stop `all` and `zs` no longer pair up: return what was evaluated.
+    while all.len() < budget && !run.stopped() {
         let best = (0..all.len())
             .filter_map(|i| objective(&all[i]).map(|f| (i, f)))
             .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
@@ -377,7 +411,11 @@ fn search(
         while all.len() < budget && es.sigma() > 1e-3 && stale < 10 {
             let count = lambda.min(budget - all.len());
             let gen = es.ask(count);
-            let done = batch(problem, &gen, all.len(), progress)?;
+            let done = batch(problem, &gen, all.len(), run)?;
+            if run.stopped() {
+                all.extend(done);
+                return Ok(all);
+            }
             let f: Vec<Option<f64>> = done.iter().map(objective).collect();
             let gen_best = f.iter().flatten().fold(f64::INFINITY, |a, &b| a.min(b));
             if gen_best < best_f * (1.0 - 1e-9) {
