@@ -526,12 +526,15 @@ fn printed_metrics_do_not_depend_on_every_and_match_the_full_trajectory() {
     let y0 = rows[0][1];
     let band = 0.02 * y0.abs();
     let last_outside = rows.iter().rposition(|r| r[1].abs() > band);
-    let ts = last_outside.map_or(0.0, |k| rows[k + 1][0]);
-    assert!(t_end - ts >= 0.1 * t_end, "example1 settles: {ts}");
-    assert_eq!(
-        field(&lines, "settling time (2 %): ", " s"),
-        format!("{ts:.4}")
-    );
+    let ts = match last_outside {
+        None => Some(0.0),
+        Some(k) => rows.get(k + 1).map(|r| r[0]),
+    };
+    let settle = match ts.filter(|ts| t_end - ts >= 0.1 * t_end * (1.0 - 1e-12)) {
+        Some(ts) => format!("{ts:.4} s"),
+        None => "not reached".into(),
+    };
+    assert_eq!(field(&lines, "settling time (2 %): ", " ("), settle);
     let excursion = col(1).fold(0.0f64, |m, y| m.max(-y * y0.signum()));
     assert_eq!(
         field(&lines, "overshoot: ", " %"),
