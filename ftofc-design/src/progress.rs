@@ -111,7 +111,8 @@ pub(crate) fn install_handler() {
     static INSTALLED: OnceLock<bool> = OnceLock::new();
     INSTALLED.get_or_init(|| {
         ctrlc::set_handler(|| {
-            if !(LISTENING.load(Ordering::SeqCst) && !STOP.swap(true, Ordering::SeqCst)) {
+            // Only the first Ctrl-C of a listening phase returns (having set the flag).
+            if !LISTENING.load(Ordering::SeqCst) || STOP.swap(true, Ordering::SeqCst) {
                 crate::output::exit_interrupted();
             }
         })
