@@ -316,3 +316,44 @@ macro_rules! errln {
     };
 }
 pub(crate) use errln;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What the Ctrl-C exit does with the registry: a temporary file being written is removed
+    /// and its destination named; one already renamed into place is not (it was written whole).
+    #[test]
+    fn pending_temporary_files_are_removed_and_named() {
+        let dir = tempfile::tempdir().unwrap();
+        let (dest_a, dest_b) = (dir.path().join("a.csv"), dir.path().join("b.csv"));
+        let (tmp_a, _fa) = create_temp(dir.path(), "a.csv", &dest_a).unwrap();
+        let (tmp_b, _fb) = create_temp(dir.path(), "b.csv", &dest_b).unwrap();
+        assert!(tmp_a.exists() && tmp_b.exists());
+        assert!(pending().iter().any(|(t, d)| t == &tmp_a && d == &dest_a));
+        std::fs::rename(&tmp_b, &dest_b).unwrap();
+        let mut list = vec![
+            (tmp_a.clone(), dest_a.clone()),
+            (tmp_b.clone(), dest_b.clone()),
+        ];
+        assert_eq!(remove_pending(&mut list), vec![dest_a]);
+        assert!(list.is_empty() && !tmp_a.exists() && dest_b.exists());
+        forget_temp(&tmp_a);
+        forget_temp(&tmp_b);
+        assert!(!pending().iter().any(|(t, _)| t == &tmp_a || t == &tmp_b));
+    }
+
+    /// A streamed write that fails leaves neither the destination nor a temporary file.
+    #[test]
+    fn a_failed_streamed_write_leaves_nothing() {
+        let dir = tempfile::tempdir().unwrap();
+        let dest = dir.path().join("x.csv");
+        let err = write_atomic_with(&dest, |w| {
+            w.write_all(b"partial")?;
+            Err(io::Error::other("formatter failed"))
+        })
+        .unwrap_err();
+        assert!(err.to_string().contains("formatter failed"), "{err}");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+}
