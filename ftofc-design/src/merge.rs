@@ -21,9 +21,9 @@ pub(crate) fn cmd_merge(w: &mut dyn Write, parts: &[PathBuf], out: &Path) -> io:
         match std::fs::read_to_string(p) {
             Ok(t) => texts.push((p.display().to_string(), t)),
             Err(source) => {
-                return Ok(fail(&Error::Read {
-                    path: p.clone(),
-                    source,
+                return Ok(fail(&Error::Parse {
+                    origin: p.display().to_string(),
+                    message: format!("cannot read shard CSV: {source}"),
                 }))
             }
         }

@@ -8,7 +8,7 @@ use ftofc_design_core::error::{EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
 use ftofc_design_core::Error;
 use ftofc_sim::reproduce::OUTPUTS;
 use ftofc_sim::scenario::{plant_table, render_metrics, Overrides, Scenario};
-use ftofc_sim::shard::shard_range;
+use ftofc_sim::shard::{shard_range, SweepId};
 use ftofc_sim::sweep::{run_sweep_range, summary, to_csv, varied, SweepOptions};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -23,14 +23,30 @@ pub(crate) const MAX_THREADS: usize = 1024;
 pub(crate) const MAX_RUNS: usize = 10_000_000;
 
 /// Refuses a bad CSV destination before any work, then loads the spec and requires its
-/// `[plant]` table; `Err` is the exit code (the error is printed).
-fn load_with_plant(spec_path: &Path, csv: Option<&Path>) -> Result<ftofc_design_core::Spec, u8> {
+/// `[plant]` table; returns it with the file's bytes. `Err` is the exit code (the error is
+/// printed).
+fn load_with_plant(
+    spec_path: &Path,
+    csv: Option<&Path>,
+) -> Result<(ftofc_design_core::Spec, Vec<u8>), u8> {
     if let Some(path) = csv {
         check_destination(path, None).map_err(|e| fail(&e))?;
     }
-    let spec = ftofc_design_core::load_spec(spec_path).map_err(|e| fail(&e))?;
+    // One read: the bytes returned are those the spec was parsed from (a sweep CSV's identity).
+    let bytes = std::fs::read(spec_path).map_err(|source| {
+        fail(&Error::Read {
+            path: spec_path.to_path_buf(),
+            source,
+        })
+    })?;
+    let spec = match std::str::from_utf8(&bytes) {
+        Ok(text) => ftofc_design_core::parse_spec(text, &spec_path.display().to_string()),
+        // `load_spec`'s message names the line and column of the first bad byte.
+        Err(_) => ftofc_design_core::load_spec(spec_path),
+    }
+    .map_err(|e| fail(&e))?;
     plant_table(&spec).map_err(|e| fail(&e))?;
-    Ok(spec)
+    Ok((spec, bytes))
 }
 
 /// The `simulate` subcommand, printing to `w`; returns the exit code. `Err` only when writing to
@@ -48,7 +64,7 @@ pub(crate) fn cmd_simulate(
         return Ok(EXIT_BAD_INPUT);
     }
     let spec = match load_with_plant(spec_path, csv) {
-        Ok(s) => s,
+        Ok((s, _)) => s,
         Err(code) => return Ok(code),
     };
     let origin = spec.origin.clone();
@@ -149,7 +165,7 @@ pub(crate) fn cmd_sweep(
         );
         return Ok(EXIT_BAD_INPUT);
     }
-    let spec = match load_with_plant(spec_path, csv) {
+    let (spec, spec_bytes) = match load_with_plant(spec_path, csv) {
         Ok(s) => s,
         Err(code) => return Ok(code),
     };
@@ -205,6 +221,7 @@ pub(crate) fn cmd_sweep(
                 &results,
                 nx,
                 spec.sweep.as_ref().is_some_and(|s| s.dt_jitter.is_some()),
+                &SweepId::new(&spec_bytes, opts.seed, opts.runs, (k, m)),
             )
             .as_bytes(),
         ) {

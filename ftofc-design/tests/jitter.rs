@@ -1,9 +1,10 @@
 //! `[sweep] dt_jitter` through the CLI: shards merged are byte-identical to the unsharded
-//! jittered sweep, a zero jitter is the fixed-period sweep byte for byte, and a declared jitter
+//! jittered sweep, a zero jitter is the fixed-period sweep byte for byte (below the CSV's
+//! identity line, which names the spec's digest), and a declared jitter
 //! adds the `h_min,h_max` columns with the run's periods inside the declared range.
 
 mod common;
-use common::{run, text};
+use common::{run, sweep_table, text};
 
 const SPEC: &str =
     "name = \"jit\"\np = 2\ndt = 1e-3\ndt_range = [5e-4, 2e-3]\n[observer]\nT = 1.0\n\
@@ -61,7 +62,7 @@ fn jittered_shards_merge_byte_identical_to_the_unsharded_sweep() {
     assert_eq!(line(&text(&o).0), line(&whole_out));
 
     // The period columns: each run's extremes inside [0.6 dt, 1.4 dt], and spread over it.
-    let mut lines = whole.lines();
+    let mut lines = sweep_table(&whole).lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     let (lo, hi) = (col("h_min"), col("h_max"));
@@ -90,13 +91,17 @@ fn zero_jitter_is_the_fixed_period_sweep_byte_for_byte() {
         "dt_jitter = { kind = \"uniform\", range = [1e-3, 1e-3] }",
     ] {
         std::fs::write(&spec, format!("{SPEC}{zero}\n")).unwrap();
-        assert_eq!(sweep(&spec, &["--runs", "5"], &p("b.csv")), fixed, "{zero}");
+        // Byte for byte below the identity line, whose spec digest differs (the spec text does).
+        let (out, csv) = sweep(&spec, &["--runs", "5"], &p("b.csv"));
+        assert_eq!(out, fixed.0, "{zero}");
+        assert_eq!(sweep_table(&csv), sweep_table(&fixed.1), "{zero}");
     }
     // A real jitter changes the runs (same x0 draws, other indices).
     std::fs::write(&spec, format!("{SPEC}dt_jitter = 0.1\n")).unwrap();
     let (_, jittered) = sweep(&spec, &["--runs", "5"], &p("c.csv"));
     let x0 = |csv: &str| -> Vec<String> {
-        csv.lines()
+        sweep_table(csv)
+            .lines()
             .skip(1)
             .map(|l| l.split(',').take(3).collect::<Vec<_>>().join(","))
             .collect()

@@ -2,7 +2,7 @@
 //! `[sweep]` ranges, percentiles against the CSV, and `[sweep]` validation errors.
 
 mod common;
-use common::run;
+use common::{run, sweep_table};
 use std::path::{Path, PathBuf};
 
 const SPEC: &str = "name = \"sw\"\np = 2\ndt = 1e-3\n[observer]\nT = 1.0\nbandwidth = 3.0\n[controller]\nT = 1.0\na = [1.0]\n\
@@ -17,7 +17,7 @@ fn spec(dir: &Path, sweep: &str) -> PathBuf {
 
 fn rows(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
     let s = std::fs::read_to_string(path).unwrap();
-    let mut l = s.lines();
+    let mut l = sweep_table(&s).lines();
     let h = l.next().unwrap().split(',').map(String::from).collect();
     (
         h,

@@ -4,7 +4,7 @@
 //! and a spec without `[tune]` is refused naming the table.
 
 mod common;
-use common::{root, run, text};
+use common::{root, run, sweep_table, text};
 use std::path::Path;
 
 const SPEC: &str = "specs/tune/noisy-p2.toml";
@@ -183,11 +183,13 @@ fn runs_above_one_average_the_sweep_runs_of_the_seed() {
     ]);
     assert_eq!(s.status.code(), Some(0), "{}", text(&s).1);
     let sw = std::fs::read_to_string(&sweep_csv).unwrap();
-    let header: Vec<&str> = sw.lines().next().unwrap().split(',').collect();
+    let table = sweep_table(&sw);
+    let header: Vec<&str> = table.lines().next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     let mean = |name: &str| {
         let j = col(name);
-        sw.lines()
+        table
+            .lines()
             .skip(1)
             .map(|l| l.split(',').nth(j).unwrap().parse::<f64>().unwrap())
             .sum::<f64>()

@@ -38,7 +38,7 @@ pub use certificates::{
     SaturatedPhase, SolverOutcome, ThetaBound,
 };
 #[cfg(feature = "json")]
-pub use digest::{canonical, digest, DIGEST_KEY};
+pub use digest::{canonical, digest, sha256, DIGEST_KEY};
 pub use fields::{field, Kind, FIELDS};
 pub use profile::Profile;
 pub use report::{

@@ -2,12 +2,16 @@
 //! shards' CSV files back into the unsharded sweep's CSV (`ftofc-design merge`).
 //!
 //! Run `i` draws from `(seed, i)` alone ([`crate::sweep::draw`]), so shard `K` of `M` computes
-//! exactly the rows `i` in [`shard_range`] of the unsharded sweep, whatever the thread count;
-//! the merge puts the rows back in run order and checks that every run of `0..N` is there once,
-//! which makes its output byte-identical to `sweep --csv` of all `N` runs.
+//! exactly the rows `i` in [`shard_range`] of the unsharded sweep, whatever the thread count.
+//! Every sweep CSV starts with its identity line ([`SweepId`]: format, spec digest, seed, runs,
+//! `K/M`); the merge refuses files whose identities disagree, a shard given twice or missing,
+//! and a file that does not hold exactly its shard's runs, then writes the identity of the
+//! unsharded sweep (`shard=1/1`) and the rows in run order: byte-identical to `sweep --csv` of
+//! all `N` runs (docs/SWEEPS.md).
 
 use crate::sweep::RunResult;
 use crate::Metrics;
+use ftofc_design_core::error::echo_text;
 use ftofc_design_core::Error;
 use std::ops::Range;
 
@@ -32,6 +36,123 @@ pub fn shard_range(runs: usize, k: usize, m: usize) -> Range<usize> {
     at(k.saturating_sub(1))..at(k.min(m))
 }
 
+/// The format of the sweep CSV that this version writes and reads ([`SweepId`]).
+pub const FORMAT: u32 = 1;
+
+/// How the identity line of a sweep CSV starts.
+const TAG: &str = "# ftofc-sweep";
+
+/// What makes a sweep CSV's rows the rows of one sweep: the first line of every sweep CSV,
+///
+/// ```text
+/// # ftofc-sweep format=1 spec=sha256:<64 hex digits> seed=5 runs=11 shard=2/4
+/// ```
+///
+/// `spec` is the SHA-256 of the spec file's bytes as read (any edit, also of a comment, is
+/// another spec), `runs` the sweep's `N` (not the file's row count), `shard` `K/M` (`1/1`
+/// unsharded and for a merge).
+///
+/// ```
+/// use ftofc_sim::shard::SweepId;
+/// let id = SweepId::new(b"name = \"x\"\n", 5, 11, (2, 4));
+/// assert!(id.line().starts_with("# ftofc-sweep format=1 spec=sha256:"));
+/// assert!(id.line().ends_with(" seed=5 runs=11 shard=2/4"));
+/// assert_eq!(SweepId::parse(&id.line()), Ok(id));
+/// ```
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SweepId {
+    /// `sha256:<hex>` of the spec file's bytes.
+    pub spec: String,
+    /// Master seed.
+    pub seed: u64,
+    /// Runs of the whole sweep.
+    pub runs: usize,
+    /// `(K, M)`: shard `K` of `M`.
+    pub shard: (usize, usize),
+}
+
+impl SweepId {
+    /// The identity of shard `shard` of the sweep of `runs` runs with `seed` of the spec whose
+    /// file holds `spec_bytes`.
+    pub fn new(spec_bytes: &[u8], seed: u64, runs: usize, shard: (usize, usize)) -> Self {
+        SweepId {
+            spec: ftofc_document::sha256(spec_bytes),
+            seed,
+            runs,
+            shard,
+        }
+    }
+
+    /// The identity line (no line end).
+    pub fn line(&self) -> String {
+        let (k, m) = self.shard;
+        format!(
+            "{TAG} format={FORMAT} spec={} seed={} runs={} shard={k}/{m}",
+            self.spec, self.seed, self.runs
+        )
+    }
+
+    /// Reads an identity line; `Err` says what is wrong with it.
+    pub fn parse(line: &str) -> Result<Self, String> {
+        let not_one = || {
+            format!(
+                "not a sweep CSV of format {FORMAT}: the first line must be the identity \
+                 `{TAG} format={FORMAT} spec=sha256:... seed=S runs=N shard=K/M` that \
+                 `sweep --csv` writes, got {:?}",
+                echo_text(line)
+            )
+        };
+        let rest = line.strip_prefix(TAG).ok_or_else(not_one)?;
+        let mut fields = rest.split(' ').skip(1);
+        let mut next = |key: &str| {
+            fields
+                .next()
+                .and_then(|f| f.strip_prefix(key)?.strip_prefix('='))
+                .ok_or_else(not_one)
+        };
+        let format = next("format")?;
+        if format != FORMAT.to_string() {
+            return Err(format!(
+                "sweep CSV format {:?}; this version reads format {FORMAT} (merge the files \
+                 with the version that wrote them, or rerun the shards)",
+                echo_text(format)
+            ));
+        }
+        let spec = next("spec")?;
+        let hex = spec.strip_prefix("sha256:").unwrap_or_default();
+        if hex.len() != 64
+            || !hex
+                .bytes()
+                .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
+        {
+            return Err(format!(
+                "spec must be sha256: and 64 lowercase hex digits, got {:?}",
+                echo_text(spec)
+            ));
+        }
+        let whole = |key: &str, v: &str| {
+            v.parse::<u64>()
+                .map_err(|_| format!("{key} must be a whole number, got {:?}", echo_text(v)))
+        };
+        let seed = whole("seed", next("seed")?)?;
+        let runs = whole("runs", next("runs")?)?;
+        let runs = usize::try_from(runs)
+            .ok()
+            .filter(|&r| r >= 1)
+            .ok_or_else(|| format!("runs must be >= 1 (and fit this machine), got {runs}"))?;
+        let shard = parse_shard(next("shard")?).map_err(|e| format!("shard: {e}"))?;
+        if fields.next().is_some() {
+            return Err(not_one());
+        }
+        Ok(SweepId {
+            spec: spec.to_string(),
+            seed,
+            runs,
+            shard,
+        })
+    }
+}
+
 /// The merged sweep: the CSV text and the runs parsed back from it (for the summary).
 #[derive(Debug)]
 pub struct Merged {
@@ -42,126 +163,323 @@ pub struct Merged {
     pub runs: Vec<RunResult>,
 }
 
-/// Merges the CSV files `parts` (`(name, contents)`, any order) written by the shards of one
-/// sweep. Refused (an [`Error::Parse`] naming the file): a file that is not a sweep CSV, a
-/// header that differs from the first file's, a run present twice, or a run missing from
-/// `0..N` (`N` = the number of rows).
-pub fn merge(parts: &[(String, String)]) -> Result<Merged, Error> {
-    let bad = |name: &str, message: String| Error::Parse {
-        origin: name.to_string(),
-        message,
-    };
-    let mut header: Option<(&str, &str)> = None;
-    let mut rows: Vec<(usize, &str, &str)> = Vec::new();
-    for (name, text) in parts {
-        let mut lines = text.lines();
-        let h = lines
-            .next()
-            .filter(|h| h.starts_with("run,"))
-            .ok_or_else(|| {
-                bad(
-                    name,
-                    "not a sweep CSV: the first line must be the header `run,x0_1,...`".into(),
-                )
-            })?;
-        match header {
-            None => header = Some((name, h)),
-            Some((first, h0)) if h0 != h => {
-                return Err(bad(
-                    name,
-                    format!(
-                        "its header differs from {first}'s: the files come from different sweeps"
-                    ),
-                ))
-            }
-            Some(_) => {}
-        }
-        for (n, line) in lines.enumerate() {
-            let run = line
-                .split(',')
-                .next()
-                .and_then(|r| r.parse::<usize>().ok())
-                .ok_or_else(|| bad(name, format!("line {}: no run index", n + 2)))?;
-            rows.push((run, line, name));
-        }
-    }
-    let Some((_, h)) = header else {
-        return Err(bad("merge", "no CSV files given".into()));
-    };
-    let nx = h.split(',').filter(|c| c.starts_with("x0_")).count();
-    let jittered = h.contains(crate::sweep::PERIOD_COLUMNS);
-    rows.sort_by_key(|r| r.0);
-    let mut csv = format!("{h}\n");
-    let mut runs = Vec::with_capacity(rows.len());
-    for (i, &(run, line, name)) in rows.iter().enumerate() {
-        if run != i {
-            let what = if run < i {
-                format!("run {run} is in more than one file (again in {name})")
-            } else {
-                format!(
-                    "run {i} is missing (the files hold runs up to {}: a shard is missing)",
-                    rows[rows.len() - 1].0
-                )
-            };
-            return Err(bad("merge", what));
-        }
-        runs.push(parse_row(line, nx, jittered).map_err(|m| bad(name, format!("run {run}: {m}")))?);
-        csv.push_str(line);
-        csv.push('\n');
-    }
-    Ok(Merged { csv, runs })
+/// One shard's CSV, read and checked on its own.
+struct Part<'a> {
+    /// File name, for messages.
+    name: &'a str,
+    /// Its identity line.
+    id: SweepId,
+    /// Its column names.
+    columns: &'a str,
+    /// `(run, row, line number)`, in run order: exactly the runs of its shard.
+    rows: Vec<(usize, &'a str, usize)>,
 }
 
-/// One row of [`crate::sweep::to_csv`] back to a [`RunResult`].
-fn parse_row(line: &str, nx: usize, jittered: bool) -> Result<RunResult, String> {
-    let mut cells: Vec<&str> = line.split(',').collect();
-    let width = nx + 12 + 2 * usize::from(jittered);
-    if cells.len() != width {
-        return Err(format!("{} columns, expected {width}", cells.len()));
+/// An [`Error::Parse`] naming `name`.
+fn bad(name: &str, message: String) -> Error {
+    Error::Parse {
+        origin: name.to_string(),
+        message,
     }
-    let num = |c: &str| c.parse::<f64>().map_err(|_| format!("not a number: {c:?}"));
-    let opt = |c: &str| (!c.is_empty()).then(|| num(c)).transpose();
-    // `h_min,h_max` (after `noise_seed`), taken out so the rest is the unjittered layout.
-    let periods = if jittered {
-        let hs: Vec<&str> = cells.drain(nx + 3..nx + 5).collect();
-        opt(hs[0])?.zip(opt(hs[1])?)
-    } else {
-        None
-    };
-    let index = cells[0].parse().map_err(|_| "bad run index".to_string())?;
-    let x0 = cells[1..=nx]
-        .iter()
-        .map(|c| num(c))
-        .collect::<Result<_, _>>()?;
-    let r = &cells[nx + 1..];
-    let noise_seed = match r[1] {
-        "" => None,
-        s => Some(s.parse().map_err(|_| format!("bad noise seed {s:?}"))?),
-    };
-    let metrics = match r[2] {
-        "true" => None,
-        "false" => Some(Metrics {
-            j_x: num(r[3])?,
-            j_u: num(r[4])?,
-            j_e: num(r[5])?,
-            sum_x: num(r[6])?,
-            sum_u: num(r[7])?,
-            sum_e: num(r[8])?,
-            peak_u: num(r[9])?,
-            convergence_time: opt(r[10])?,
-            tol: 0.0,
-            samples: 0,
-        }),
-        s => return Err(format!("diverged must be true or false, got {s:?}")),
-    };
-    Ok(RunResult {
-        index,
-        x0,
-        uncertainty: opt(r[0])?,
-        noise_seed,
-        metrics,
-        periods,
+}
+
+/// Reads one shard file: its identity, its columns, and its rows, which must be exactly the
+/// runs of its shard, each once.
+fn read_part<'a>(name: &'a str, text: &'a str) -> Result<Part<'a>, Error> {
+    if text.is_empty() {
+        return Err(bad(name, "empty: not a sweep CSV".into()));
+    }
+    if !text.ends_with('\n') {
+        return Err(bad(
+            name,
+            "the last line has no line end: the file was cut short".into(),
+        ));
+    }
+    let mut lines = text.lines();
+    let id = SweepId::parse(lines.next().unwrap_or_default())
+        .map_err(|m| bad(name, format!("line 1: {m}")))?;
+    let columns = lines
+        .next()
+        .filter(|c| c.starts_with("run,"))
+        .ok_or_else(|| {
+            bad(
+                name,
+                "line 2: the column names `run,x0_1,...` are missing".into(),
+            )
+        })?;
+    let mut rows = Vec::new();
+    for (n, line) in lines.enumerate() {
+        let run = line
+            .split(',')
+            .next()
+            .and_then(|r| r.parse::<usize>().ok())
+            .ok_or_else(|| bad(name, format!("line {}: no run index", n + 3)))?;
+        rows.push((run, line, n + 3));
+    }
+    rows.sort_by_key(|r| r.0);
+    let (k, m) = id.shard;
+    let want = shard_range(id.runs, k, m);
+    let holds = format!(
+        "shard {k}/{m} of {} runs holds runs {}..{}",
+        id.runs, want.start, want.end
+    );
+    for (i, &(run, _, line)) in rows.iter().enumerate() {
+        if !want.contains(&run) {
+            return Err(bad(
+                name,
+                format!("line {line}: run {run} is not in its shard: {holds}"),
+            ));
+        }
+        if i > 0 && rows[i - 1].0 == run {
+            let other = rows[i - 1].2;
+            return Err(bad(
+                name,
+                format!("run {run} is there twice (lines {other} and {line})"),
+            ));
+        }
+    }
+    if rows.len() < want.len() {
+        let missing = (want.start..)
+            .zip(&rows)
+            .find(|(i, r)| *i != r.0)
+            .map_or(want.start + rows.len(), |(i, _)| i);
+        return Err(bad(
+            name,
+            format!(
+                "run {missing} is missing: {holds}, the file has {} of them (cut short, or \
+                 written by an interrupted sweep)",
+                rows.len()
+            ),
+        ));
+    }
+    Ok(Part {
+        name,
+        id,
+        columns,
+        rows,
     })
+}
+
+/// `Err` naming `part` when it is not a shard of the same sweep as `first`.
+fn same_sweep(first: &Part, part: &Part) -> Result<(), Error> {
+    let (a, b) = (&first.id, &part.id);
+    let differs = |what: &str, mine: String, theirs: String| {
+        Err(bad(
+            part.name,
+            format!(
+                "its {what} is {mine}, {}'s is {theirs}: the files are not shards of one sweep",
+                first.name
+            ),
+        ))
+    };
+    let shard = |id: &SweepId| format!("{}/{}", id.shard.0, id.shard.1);
+    if a.spec != b.spec {
+        return differs("spec", b.spec.clone(), a.spec.clone());
+    }
+    if a.seed != b.seed {
+        return differs("seed", b.seed.to_string(), a.seed.to_string());
+    }
+    if a.runs != b.runs {
+        return differs("runs", b.runs.to_string(), a.runs.to_string());
+    }
+    if a.shard.1 != b.shard.1 {
+        return differs("shard", shard(b), shard(a));
+    }
+    if a.shard.0 == b.shard.0 {
+        return Err(bad(
+            part.name,
+            format!("shard {} is given twice (also {})", shard(b), first.name),
+        ));
+    }
+    if first.columns != part.columns {
+        return differs(
+            "column names",
+            format!("{:?}", echo_text(part.columns)),
+            format!("{:?}", echo_text(first.columns)),
+        );
+    }
+    Ok(())
+}
+
+/// Merges the CSV files `parts` (`(name, contents)`, any order) written by the shards of one
+/// sweep. Refused (an [`Error::Parse`] naming the file and the problem): a file that is not a
+/// sweep CSV of [`FORMAT`], identities or columns that differ from the first file's, a shard
+/// given twice or missing, a file that does not hold exactly its shard's runs (a row cut or
+/// missing, a run twice or out of the shard), and a row that `sweep` cannot have written
+/// (a non-finite value, indices in a diverged run, a wrong column count).
+pub fn merge(parts: &[(String, String)]) -> Result<Merged, Error> {
+    let mut read: Vec<Part> = Vec::with_capacity(parts.len());
+    for (name, text) in parts {
+        let part = read_part(name, text)?;
+        for earlier in &read {
+            same_sweep(earlier, &part)?;
+        }
+        read.push(part);
+    }
+    // Each of the (distinct) files holds its shard whole, so the sweep is whole iff all M
+    // shards are there; the first absent K is among the first `files + 1`.
+    read.sort_by_key(|p| p.id.shard.0);
+    let Some(first) = read.first() else {
+        return Err(bad("merge", "no CSV files given".into()));
+    };
+    let (runs, m) = (first.id.runs, first.id.shard.1);
+    let absent = (read.iter().zip(1..))
+        .find(|(p, k)| p.id.shard.0 != *k)
+        .map(|(_, k)| k)
+        .or_else(|| (read.len() < m).then_some(read.len() + 1));
+    if let Some(k) = absent {
+        let r = shard_range(runs, k, m);
+        return Err(bad(
+            "merge",
+            format!(
+                "shard {k}/{m} (runs {}..{} of {runs}) is missing: no file given holds it",
+                r.start, r.end
+            ),
+        ));
+    }
+    let columns = first.columns;
+    let layout = Layout::of(columns).ok_or_else(|| {
+        bad(
+            first.name,
+            format!(
+                "line 2: not the columns of a sweep CSV: {:?}",
+                echo_text(columns)
+            ),
+        )
+    })?;
+    let id = SweepId {
+        shard: (1, 1),
+        ..first.id.clone()
+    };
+    let mut csv = format!("{}\n{columns}\n", id.line());
+    let mut results = Vec::with_capacity(runs);
+    for part in &read {
+        for &(run, line, n) in &part.rows {
+            let r = layout
+                .parse_row(line)
+                .map_err(|m| bad(part.name, format!("line {n} (run {run}): {m}")))?;
+            results.push(r);
+            csv.push_str(line);
+            csv.push('\n');
+        }
+    }
+    Ok(Merged { csv, runs: results })
+}
+
+/// The columns of a sweep CSV: how many `x0_i`, whether the periods are there.
+struct Layout {
+    /// State dimension.
+    nx: usize,
+    /// `h_min,h_max` present (`[sweep] dt_jitter`).
+    jittered: bool,
+    /// The column names.
+    names: Vec<String>,
+}
+
+impl Layout {
+    /// The layout whose column names [`crate::sweep::columns`] writes as `header`, if any.
+    fn of(header: &str) -> Option<Layout> {
+        let nx = header.split(',').filter(|c| c.starts_with("x0_")).count();
+        let jittered = header.contains(crate::sweep::PERIOD_COLUMNS);
+        (crate::sweep::columns(nx, jittered) == header).then(|| Layout {
+            nx,
+            jittered,
+            names: header.split(',').map(String::from).collect(),
+        })
+    }
+
+    /// One row of [`crate::sweep::to_csv`] back to a [`RunResult`]; `Err` for a row that
+    /// `sweep` cannot have written, naming the column.
+    fn parse_row(&self, line: &str) -> Result<RunResult, String> {
+        let cells: Vec<&str> = line.split(',').collect();
+        if cells.len() != self.names.len() {
+            return Err(format!(
+                "{} columns, expected {}",
+                cells.len(),
+                self.names.len()
+            ));
+        }
+        let at = |name: &str| self.names.iter().position(|n| n == name).unwrap_or(0);
+        let diverged = match cells[at("diverged")] {
+            "true" => true,
+            "false" => false,
+            s => {
+                return Err(format!(
+                    "diverged must be true or false, got {:?}",
+                    echo_text(s)
+                ))
+            }
+        };
+        // A finite number, or `None` for an empty cell.
+        let opt = |i: usize| -> Result<Option<f64>, String> {
+            let c = cells[i];
+            if c.is_empty() {
+                return Ok(None);
+            }
+            let v: f64 = c
+                .parse()
+                .map_err(|_| format!("{}: not a number: {:?}", self.names[i], echo_text(c)))?;
+            if !v.is_finite() {
+                let why = if diverged {
+                    ""
+                } else {
+                    " in a run that did not diverge (diverged = false)"
+                };
+                return Err(format!("{}: {c} is not finite{why}", self.names[i]));
+            }
+            Ok(Some(v))
+        };
+        let num = |i: usize| opt(i)?.ok_or_else(|| format!("{}: empty", self.names[i]));
+        let first_metric = at("J_x");
+        let metrics = if diverged {
+            if let Some(i) = (first_metric..cells.len()).find(|&i| !cells[i].is_empty()) {
+                return Err(format!(
+                    "{} is set in a diverged run (diverged = true)",
+                    self.names[i]
+                ));
+            }
+            None
+        } else {
+            let m = |k: usize| num(first_metric + k);
+            Some(Metrics {
+                j_x: m(0)?,
+                j_u: m(1)?,
+                j_e: m(2)?,
+                sum_x: m(3)?,
+                sum_u: m(4)?,
+                sum_e: m(5)?,
+                peak_u: m(6)?,
+                convergence_time: opt(first_metric + 7)?,
+                tol: 0.0,
+                samples: 0,
+            })
+        };
+        let periods = if self.jittered {
+            let (lo, hi) = (opt(at("h_min"))?, opt(at("h_max"))?);
+            if diverged && (lo.is_some() || hi.is_some()) {
+                return Err("h_min, h_max are set in a diverged run (diverged = true)".into());
+            }
+            lo.zip(hi)
+        } else {
+            None
+        };
+        let seed = cells[at("noise_seed")];
+        let noise_seed = match seed {
+            "" => None,
+            s => Some(
+                s.parse()
+                    .map_err(|_| format!("noise_seed: not a whole number: {:?}", echo_text(s)))?,
+            ),
+        };
+        Ok(RunResult {
+            index: cells[0].parse().map_err(|_| "bad run index".to_string())?,
+            x0: (1..=self.nx).map(num).collect::<Result<_, _>>()?,
+            uncertainty: opt(at("uncertainty"))?,
+            noise_seed,
+            metrics,
+            periods,
+        })
+    }
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@
 
 use crate::rng::{splitmix64_at, SplitMix64};
 use crate::scenario::{plant_table, Overrides, Scenario};
+use crate::shard::SweepId;
 use crate::Metrics;
 use ftofc_design_core::{Error, Spec};
 use rayon::prelude::*;
@@ -221,9 +222,9 @@ pub fn summary(results: &[RunResult]) -> String {
 /// The CSV columns of a jittered sweep's `(min h_k, max h_k)`, after `noise_seed`.
 pub(crate) const PERIOD_COLUMNS: &str = ",h_min,h_max";
 
-/// CSV, one row per run; `jittered` (the spec declares `[sweep] dt_jitter`) adds the columns
-/// `h_min,h_max` (the run's shortest and longest sample period; empty if it diverged).
-pub fn to_csv(results: &[RunResult], nx: usize, jittered: bool) -> String {
+/// The column names of a sweep CSV (its second line, no line end): `jittered` adds
+/// [`PERIOD_COLUMNS`] after `noise_seed`.
+pub fn columns(nx: usize, jittered: bool) -> String {
     let mut s = String::from("run");
     for i in 1..=nx {
         let _ = write!(s, ",x0_{i}");
@@ -232,7 +233,16 @@ pub fn to_csv(results: &[RunResult], nx: usize, jittered: bool) -> String {
     if jittered {
         s.push_str(PERIOD_COLUMNS);
     }
-    s.push_str(",diverged,J_x,J_u,J_e,sum_x,sum_u,sum_e,peak_u,convergence_time\n");
+    s.push_str(",diverged,J_x,J_u,J_e,sum_x,sum_u,sum_e,peak_u,convergence_time");
+    s
+}
+
+/// CSV, one row per run, after the identity line of `id` ([`crate::shard::SweepId`], which
+/// `merge` checks) and the column names ([`columns`]); `jittered` (the spec declares
+/// `[sweep] dt_jitter`) adds the columns `h_min,h_max` (the run's shortest and longest sample
+/// period; empty if it diverged).
+pub fn to_csv(results: &[RunResult], nx: usize, jittered: bool, id: &SweepId) -> String {
+    let mut s = format!("{}\n{}\n", id.line(), columns(nx, jittered));
     for r in results {
         let _ = write!(s, "{}", r.index);
         for v in &r.x0 {

@@ -29,3 +29,11 @@ pub fn text(o: &Output) -> (String, String) {
         String::from_utf8_lossy(&o.stderr).into_owned(),
     )
 }
+
+/// A sweep CSV's table: its text after the identity line (`# ftofc-sweep ...`, docs/SWEEPS.md),
+/// which must be there.
+pub fn sweep_table(csv: &str) -> &str {
+    let (id, table) = csv.split_once('\n').unwrap_or_default();
+    assert!(id.starts_with("# ftofc-sweep format=1 "), "{id}");
+    table
+}
