@@ -292,10 +292,15 @@ fn same_sweep(first: &Part, part: &Part) -> Result<(), Error> {
         ));
     }
     if first.columns != part.columns {
+        let mine: Vec<&str> = part.columns.split(',').collect();
+        let theirs: Vec<&str> = first.columns.split(',').collect();
+        // Found: the texts differ, so a column does (or one list is longer).
+        let i = (0..).find(|&i| mine.get(i) != theirs.get(i)).unwrap_or(0);
+        let cell = |c: Option<&&str>| c.map_or("none".into(), |c| format!("{:?}", echo_text(c)));
         return differs(
-            "column names",
-            format!("{:?}", echo_text(part.columns)),
-            format!("{:?}", echo_text(first.columns)),
+            &format!("column {}", i + 1),
+            cell(mine.get(i)),
+            cell(theirs.get(i)),
         );
     }
     Ok(())
@@ -485,6 +490,117 @@ impl Layout {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sweep::to_csv;
+
+    /// Run `i` of a made-up sweep (run 4 diverged), with `tol` and `samples` 0 as a merge
+    /// reads them back.
+    fn result(i: usize) -> RunResult {
+        let x = i as f64;
+        RunResult {
+            index: i,
+            x0: vec![0.5 + x, -1.25],
+            uncertainty: Some(1.0 + x / 64.0),
+            noise_seed: Some(1000 + i as u64),
+            metrics: (i != 4).then(|| Metrics {
+                j_x: 1.5 * x,
+                j_u: 2.0,
+                j_e: 0.25,
+                sum_x: x,
+                sum_u: 3.0,
+                sum_e: 4.0,
+                peak_u: 5.0,
+                convergence_time: (i % 3 != 0).then_some(0.125),
+                tol: 0.0,
+                samples: 0,
+            }),
+            periods: None,
+        }
+    }
+
+    /// The CSV of shard `k/m` of a 9-run sweep with seed 5 of the spec `b"spec"`.
+    fn part(k: usize, m: usize) -> (String, String) {
+        let id = SweepId::new(b"spec", 5, 9, (k, m));
+        let runs: Vec<RunResult> = shard_range(9, k, m).map(result).collect();
+        (format!("part{k}.csv"), to_csv(&runs, 2, false, &id))
+    }
+
+    /// The message of merging `parts`, which must be refused.
+    fn refusal(parts: &[(String, String)]) -> String {
+        merge(parts).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn merged_parts_are_the_unsharded_csv_and_its_runs() {
+        let whole = to_csv(
+            &(0..9).map(result).collect::<Vec<_>>(),
+            2,
+            false,
+            &SweepId::new(b"spec", 5, 9, (1, 1)),
+        );
+        let m = merge(&[part(3, 3), part(1, 3), part(2, 3)]).unwrap();
+        assert_eq!(m.csv, whole);
+        assert_eq!(m.runs, (0..9).map(result).collect::<Vec<_>>());
+        // Empty shards (more shards than runs) are shards too.
+        let many: Vec<_> = (1..=12).map(|k| part(k, 12)).collect();
+        assert_eq!(merge(&many).unwrap().csv, whole);
+        assert!(refusal(&many[1..]).contains("shard 1/12 (runs 0..0 of 9) is missing"));
+    }
+
+    #[test]
+    fn a_part_must_hold_exactly_its_shards_runs() {
+        let (name, text) = part(2, 3);
+        // Runs 3, 4, 5; each edit below is something `sweep` cannot have written.
+        let edited = |from: &str, to: &str| {
+            assert!(text.contains(from), "{from}");
+            let mut parts = vec![part(1, 3), (name.clone(), text.replacen(from, to, 1))];
+            parts.push(part(3, 3));
+            refusal(&parts)
+        };
+        let row3 = text.lines().nth(2).unwrap();
+        let moved = row3.replacen('3', "7", 1);
+        assert!(edited(row3, &moved).contains("part2.csv: line 3: run 7 is not in its shard"));
+        let twice = text.lines().nth(3).unwrap().replacen('4', "3", 1);
+        assert!(edited(text.lines().nth(3).unwrap(), &twice)
+            .contains("part2.csv: run 3 is there twice (lines 3 and 4)"));
+        // Run 4 diverged: its indices are empty, and must be.
+        assert!(
+            edited(",true,,", ",true,1,").contains("line 4 (run 4): J_x is set in a diverged run")
+        );
+        assert!(edited(",false,4.5,", ",false,inf,")
+            .contains("line 3 (run 3): J_x: inf is not finite in a run that did not diverge"));
+        assert!(edited(",false,4.5,", ",false,,").contains("J_x: empty"));
+        assert!(edited(",false,4.5,", ",maybe,4.5,").contains("diverged must be true or false"));
+        assert!(edited(",1003,", ",1003,1,").contains("15 columns, expected 14"));
+        assert!(edited(",1003,", ",-3,").contains("noise_seed: not a whole number"));
+        let e = edited("run,x0_1,", "run,x0_0,");
+        assert!(
+            e.contains("its column 2 is \"x0_0\", part1.csv's is \"x0_1\""),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn the_identity_line_is_read_strictly() {
+        let id = SweepId::new(b"spec", u64::MAX, 9, (2, 3));
+        assert_eq!(SweepId::parse(&id.line()), Ok(id.clone()));
+        let line = id.line();
+        let bad = |from: &str, to: &str| SweepId::parse(&line.replacen(from, to, 1)).unwrap_err();
+        assert!(bad("format=1", "format=2").contains("format \"2\"; this version reads format 1"));
+        assert!(bad("spec=sha256:", "spec=sha1:").contains("spec must be sha256:"));
+        assert!(bad("runs=9", "runs=0").contains("runs must be >= 1"));
+        assert!(bad("seed=", "seed=-").contains("seed must be a whole number"));
+        assert!(bad("shard=2/3", "shard=4/3").contains("shard: expected K/M"));
+        assert!(bad("shard=2/3", "shard=2/3 more=1").contains("not a sweep CSV of format 1"));
+        assert!(bad(" seed", "  seed").contains("not a sweep CSV of format 1"));
+        assert!(SweepId::parse("run,x0_1")
+            .unwrap_err()
+            .contains("not a sweep CSV"));
+        // The spec digest is SHA-256 of the bytes: "abc" from FIPS 180-4, appendix B.1.
+        assert_eq!(
+            SweepId::new(b"abc", 0, 1, (1, 1)).spec,
+            "sha256:ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+    }
 
     #[test]
     fn shards_partition_the_runs_in_order() {
