@@ -102,8 +102,11 @@ impl SweepId {
                 echo_text(line)
             )
         };
-        let rest = line.strip_prefix(TAG).ok_or_else(not_one)?;
-        let mut fields = rest.split(' ').skip(1);
+        let rest = line
+            .strip_prefix(TAG)
+            .and_then(|r| r.strip_prefix(' '))
+            .ok_or_else(not_one)?;
+        let mut fields = rest.split(' ');
         let mut next = |key: &str| {
             fields
                 .next()
@@ -130,9 +133,12 @@ impl SweepId {
                 echo_text(spec)
             ));
         }
+        // Digits only, as `sweep` writes them (`parse` alone would take `+5`).
         let whole = |key: &str, v: &str| {
-            v.parse::<u64>()
-                .map_err(|_| format!("{key} must be a whole number, got {:?}", echo_text(v)))
+            Some(v)
+                .filter(|v| v.bytes().all(|b| b.is_ascii_digit()))
+                .and_then(|v| v.parse::<u64>().ok())
+                .ok_or_else(|| format!("{key} must be a whole number, got {:?}", echo_text(v)))
         };
         let seed = whole("seed", next("seed")?)?;
         let runs = whole("runs", next("runs")?)?;
@@ -209,11 +215,18 @@ fn read_part<'a>(name: &'a str, text: &'a str) -> Result<Part<'a>, Error> {
         })?;
     let mut rows = Vec::new();
     for (n, line) in lines.enumerate() {
-        let run = line
-            .split(',')
-            .next()
-            .and_then(|r| r.parse::<usize>().ok())
-            .ok_or_else(|| bad(name, format!("line {}: no run index", n + 3)))?;
+        // As `sweep` writes it (`parse` alone would take `+3` and `03`).
+        let cell = line.split(',').next().unwrap_or_default();
+        let run = cell
+            .parse::<usize>()
+            .ok()
+            .filter(|r| r.to_string() == cell)
+            .ok_or_else(|| {
+                bad(
+                    name,
+                    format!("line {}: no run index: {:?}", n + 3, echo_text(cell)),
+                )
+            })?;
         rows.push((run, line, n + 3));
     }
     rows.sort_by_key(|r| r.0);
@@ -357,11 +370,11 @@ pub fn merge(parts: &[(String, String)]) -> Result<Merged, Error> {
         ..first.id.clone()
     };
     let mut csv = format!("{}\n{columns}\n", id.line());
-    let mut results = Vec::with_capacity(runs);
+    let mut results = Vec::with_capacity(read.iter().map(|p| p.rows.len()).sum());
     for part in &read {
         for &(run, line, n) in &part.rows {
             let r = layout
-                .parse_row(line)
+                .parse_row(run, line)
                 .map_err(|m| bad(part.name, format!("line {n} (run {run}): {m}")))?;
             results.push(r);
             csv.push_str(line);
@@ -393,9 +406,9 @@ impl Layout {
         })
     }
 
-    /// One row of [`crate::sweep::to_csv`] back to a [`RunResult`]; `Err` for a row that
+    /// Row `run` of [`crate::sweep::to_csv`] back to a [`RunResult`]; `Err` for a row that
     /// `sweep` cannot have written, naming the column.
-    fn parse_row(&self, line: &str) -> Result<RunResult, String> {
+    fn parse_row(&self, run: usize, line: &str) -> Result<RunResult, String> {
         let cells: Vec<&str> = line.split(',').collect();
         if cells.len() != self.names.len() {
             return Err(format!(
@@ -477,7 +490,7 @@ impl Layout {
             ),
         };
         Ok(RunResult {
-            index: cells[0].parse().map_err(|_| "bad run index".to_string())?,
+            index: run,
             x0: (1..=self.nx).map(num).collect::<Result<_, _>>()?,
             uncertainty: opt(at("uncertainty"))?,
             noise_seed,
@@ -572,6 +585,7 @@ mod tests {
         assert!(edited(",false,4.5,", ",maybe,4.5,").contains("diverged must be true or false"));
         assert!(edited(",1003,", ",1003,1,").contains("15 columns, expected 14"));
         assert!(edited(",1003,", ",-3,").contains("noise_seed: not a whole number"));
+        assert!(edited("\n3,", "\n03,").contains("line 3: no run index: \"03\""));
         let e = edited("run,x0_1,", "run,x0_0,");
         assert!(
             e.contains("its column 2 is \"x0_0\", part1.csv's is \"x0_1\""),
@@ -589,6 +603,8 @@ mod tests {
         assert!(bad("spec=sha256:", "spec=sha1:").contains("spec must be sha256:"));
         assert!(bad("runs=9", "runs=0").contains("runs must be >= 1"));
         assert!(bad("seed=", "seed=-").contains("seed must be a whole number"));
+        assert!(bad("seed=", "seed=+").contains("seed must be a whole number"));
+        assert!(bad("sweep ", "sweepx ").contains("not a sweep CSV of format 1"));
         assert!(bad("shard=2/3", "shard=4/3").contains("shard: expected K/M"));
         assert!(bad("shard=2/3", "shard=2/3 more=1").contains("not a sweep CSV of format 1"));
         assert!(bad(" seed", "  seed").contains("not a sweep CSV of format 1"));
