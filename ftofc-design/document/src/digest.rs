@@ -242,10 +242,11 @@ mod tests {
     /// whichever side it is on.
     #[test]
     fn a_tie_goes_to_the_even_digits() {
-        let cases: [(f64, f64, [&str; 2], &str); 4] = [
+        // (the exact decimal of x, x as a dyadic fraction, the two neighbours, what is written)
+        let cases: [(&str, f64, [&str; 2], &str); 4] = [
             // 1824 + 681 / 2^14 = 1824.04156494140625 exactly.
             (
-                -1824.04156494140625,
+                "-1824.04156494140625",
                 -(1824.0 + 681.0 / 16384.0),
                 ["-1824.0415649414062", "-1824.0415649414063"],
                 "-1.8240415649414062e3",
@@ -253,27 +254,28 @@ mod tests {
             // A certificate entry of `design specs/examples/dc-motor.toml --search sdp`:
             // 41059253 / 2^14.
             (
-                -2506.05792236328125,
+                "-2506.05792236328125",
                 -41_059_253.0 / 16384.0,
                 ["-2506.0579223632812", "-2506.0579223632813"],
                 "-2.5060579223632812e3",
             ),
             // 882 + 2213 / 2^14 = 882.13507080078125: the even neighbour is below.
             (
-                882.13507080078125,
+                "882.13507080078125",
                 882.0 + 2213.0 / 16384.0,
                 ["882.1350708007812", "882.1350708007813"],
                 "8.821350708007812e2",
             ),
             // 95 + 13991 / 2^15 = 95.426971435546875: the even neighbour is above.
             (
-                95.426971435546875,
+                "95.426971435546875",
                 95.0 + 13991.0 / 32768.0,
                 ["95.42697143554687", "95.42697143554688"],
                 "9.542697143554688e1",
             ),
         ];
-        for (x, exact, pair, want) in cases {
+        for (decimal, exact, pair, want) in cases {
+            let x: f64 = decimal.parse().unwrap();
             assert_eq!(x, exact);
             for p in pair {
                 assert_eq!(p.parse::<f64>(), Ok(x), "{p} reads back as {x}");
