@@ -146,8 +146,10 @@ enum Command {
     /// Merge the CSV files of a sharded sweep (`sweep --shard K/M --csv`) into the unsharded
     /// sweep's CSV (byte-identical) and print its summary.
     ///
-    /// Exit 2 when a file is unreadable, comes from another sweep (header), or a run is missing
-    /// or twice; 1 when a merged run diverged.
+    /// Exit 2 when a file is unreadable, comes from another sweep (its identity line: spec
+    /// digest, seed, runs, K/M), a shard is missing or given twice, a file does not hold
+    /// exactly its shard's runs, or a row is not one `sweep` writes; 1 when a merged run
+    /// diverged.
     #[command(after_help = EXAMPLES)]
     Merge {
         /// The shards' CSV files, in any order.
