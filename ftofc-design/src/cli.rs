@@ -374,46 +374,8 @@ fn cmd_design(
     Ok(exit_for(&report))
 }
 
-/// Expands folders into their `*.toml` and `*.json` entries (sorted, not recursive). Every entry
-/// whose name ends in `.toml` or `.json` counts: one that is not a readable regular file once links are followed (a
-/// dangling or looping link, a folder, a FIFO) is an error naming it, so that no spec of a
-/// folder is skipped silently (and a FIFO is never opened, which could block).
-fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
-    let unreadable = |path: &Path, source| Error::Read {
-        path: path.to_path_buf(),
-        source,
-    };
-    let mut files = Vec::new();
-    for p in paths {
-        if !p.is_dir() {
-            files.push(p.clone());
-            continue;
-        }
-        let mut found = Vec::new();
-        for entry in std::fs::read_dir(p).map_err(|e| unreadable(p, e))? {
-            let f = entry.map_err(|e| unreadable(p, e))?.path();
-            if f.extension().is_none_or(|x| x != "toml" && x != "json") {
-                continue;
-            }
-            let meta = std::fs::metadata(&f).map_err(|e| unreadable(&f, e))?;
-            if !meta.is_file() {
-                let kind = if meta.is_dir() {
-                    "a folder"
-                } else {
-                    "not a regular file"
-                };
-                return Err(unreadable(&f, io::Error::other(kind)));
-            }
-            found.push(f);
-        }
-        found.sort();
-        files.extend(found);
-    }
-    Ok(files)
-}
-
 fn cmd_check(w: &mut dyn Write, paths: &[PathBuf], search: Search) -> io::Result<u8> {
-    let files = match collect(paths) {
+    let files = match ftofc_design_core::collect_inputs(paths) {
         Ok(f) => f,
         Err(e) => return Ok(fail(&e)),
     };
@@ -423,7 +385,7 @@ fn cmd_check(w: &mut dyn Write, paths: &[PathBuf], search: Search) -> io::Result
     }
     let mut code = 0;
     for f in &files {
-        if crate::document::is_document(f) {
+        if ftofc_design_core::is_document(f) {
             code = code.max(crate::document::check_document(w, f)?);
             continue;
         }

@@ -8,11 +8,6 @@ use ftofc_design_core::Error;
 use std::io::{self, Write};
 use std::path::Path;
 
-/// Whether `path` names a design document (`*.json`) rather than a spec.
-pub(crate) fn is_document(path: &Path) -> bool {
-    path.extension().is_some_and(|x| x == "json")
-}
-
 /// Re-derives the document at `path` and writes its line(s): `ok`, `INVALID` (a field that
 /// disagrees, or a failing check; exit 1) or `ERROR` (unreadable or bad inputs; exit 2).
 pub(crate) fn check_document(w: &mut dyn Write, path: &Path) -> io::Result<u8> {

@@ -14,13 +14,7 @@ use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// The largest `sweep --threads` accepted: more threads than this only cost memory and start-up
-/// (each run is CPU-bound), and a typo such as `--threads 100000` would spawn that many.
-pub(crate) const MAX_THREADS: usize = 1024;
-
-/// The largest `sweep --runs` accepted: each run's result (about 200 bytes) is kept for the
-/// percentiles and the CSV, so 10^7 runs need about 2 GB.
-pub(crate) const MAX_RUNS: usize = 10_000_000;
+pub(crate) use ftofc_sim::sweep::{MAX_RUNS, MAX_THREADS};
 
 /// Refuses a bad CSV destination before any work, then loads the spec and requires its
 /// `[plant]` table; `Err` is the exit code (the error is printed).
@@ -109,12 +103,11 @@ pub(crate) fn cmd_simulate(
 /// `sliding band: measured X (bound Y)`: the largest `|sigmah|` over the last 10 % of the
 /// recorded rows against the discrete sliding band of docs/MATH.md section 12.
 fn band_line(sc: &Scenario, traj: &ftofc_sim::Trajectory) -> String {
-    let c = &sc.report.controller;
-    let measured = ftofc_sim::band::measured_band(traj, &c.a)
-        .map_or("n/a".to_string(), |b| format!("{b:.3e}"));
-    let bound = match ftofc_design_core::sliding_band_bound(sc.report.dt, c.k2, c.theta, c.phi) {
+    let b = ftofc_sim::band::sliding_band(&sc.report, traj);
+    let measured = b.measured.map_or("n/a".to_string(), |b| format!("{b:.3e}"));
+    let bound = match b.bound {
         Some(b) => format!("bound {b:.3e}"),
-        None if c.phi > 0.0 => format!("boundary layer phi = {}", c.phi),
+        None if b.phi > 0.0 => format!("boundary layer phi = {}", b.phi),
         None => "no bound: dt k2 >= 2".to_string(),
     };
     format!("sliding band: measured {measured} ({bound})")

@@ -79,6 +79,29 @@ impl Error {
             _ => EXIT_BAD_INPUT,
         }
     }
+
+    /// The dotted spec field the error names, if any: [`Error::Invalid`]'s field, or the field
+    /// an [`Error::Parse`] message starts with (`observer.T: invalid type ...`; a syntax error
+    /// or a missing top-level key names none).
+    ///
+    /// ```
+    /// use ftofc_design_core::parse_spec;
+    ///
+    /// let bad_type = parse_spec("p = 2\n[observer]\nT = \"five\"", "s.toml").unwrap_err();
+    /// assert_eq!(bad_type.field(), Some("observer.T"));
+    /// assert_eq!(parse_spec("not toml [", "s.toml").unwrap_err().field(), None);
+    /// ```
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            Error::Invalid { field, .. } => Some(field),
+            Error::Parse { message, .. } => {
+                let (head, _) = message.split_once(": ")?;
+                let dotted = |c: char| c.is_ascii_alphanumeric() || "_.[]".contains(c);
+                (!head.is_empty() && head.chars().all(dotted)).then_some(head)
+            }
+            _ => None,
+        }
+    }
 }
 
 /// Longest echo of an input value in a message; longer ones are shortened ([`echo_text`]).

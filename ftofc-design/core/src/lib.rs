@@ -12,11 +12,13 @@
 //! - The design entry points [`design`], [`design_with`], [`design_str`], [`design_str_with`],
 //!   [`design_file`] and their options [`DesignOptions`]; the result [`DesignReport`] (the
 //!   JSON document of `ftofc-design design --json`) and [`report::render_text`].
-//! - The spec: [`parse_spec`], [`load_spec`], [`Spec`] and its table types in [`spec`].
+//! - The spec: [`parse_spec`], [`load_spec`], [`load_spec_text`], [`Spec`] and its table types
+//!   in [`spec`]; the inputs of `check` ([`collect_inputs`], [`is_document`]).
 //! - Errors: [`Error`], [`Result`] and the CLI exit codes in [`error`].
 //! - The certificate search options [`certificate::CertOptions`], [`certificate::CertSearch`].
 //! - [`dense_gains`]: the observer gains at a time `t`, in floating point.
 //! - [`sliding_band_bound`]: the discrete sliding band of the sampled switching law.
+//! - [`linear`]: the constant-gain observer and the loop's linear part as state-space matrices.
 //!
 //! # Cargo features
 //!
@@ -41,6 +43,7 @@ pub mod certificate;
 mod design;
 pub mod error;
 pub mod hint;
+pub mod linear;
 pub mod recheck;
 pub mod report;
 pub mod spec;
@@ -69,7 +72,9 @@ pub use error::{Error, Result};
 pub use gains::dense_gains;
 pub use roundoff::roundoff_bound;
 pub use sampled_controller::sliding_band_bound;
-pub use spec::{load_spec, parse_spec, Profile, Spec};
+pub use spec::{
+    collect_inputs, is_document, load_spec, load_spec_text, parse_spec, Profile, Spec,
+};
 
 /// The embedded example spec (`specs/example1.toml`), designed when the CLI runs without
 /// arguments.

@@ -3,6 +3,31 @@
 //! switching variable of section 5; `p = 1`: `y`), recomputed from the recorded rows.
 
 use crate::trajectory::Trajectory;
+use ftofc_design_core::DesignReport;
+
+/// The measured sliding band of a run beside its bound: what `simulate` prints as
+/// `sliding band: measured X (bound Y)`.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct SlidingBand {
+    /// [`measured_band`] of the recorded rows (`None`: no rows, `p = 1`, a non-finite value).
+    pub measured: Option<f64>,
+    /// The discrete sliding band `2 dt theta / min(1, 2 - dt k2)`
+    /// ([`sliding_band_bound`](ftofc_design_core::sliding_band_bound)); `None` with a boundary
+    /// layer `phi > 0` or when `dt k2 >= 2`.
+    pub bound: Option<f64>,
+    /// The controller's boundary layer `phi` (0: the sign function).
+    pub phi: f64,
+}
+
+/// The [`SlidingBand`] of a run of the design `report` that recorded `traj`.
+pub fn sliding_band(report: &DesignReport, traj: &Trajectory) -> SlidingBand {
+    let c = &report.controller;
+    SlidingBand {
+        measured: measured_band(traj, &c.a),
+        bound: ftofc_design_core::sliding_band_bound(report.dt, c.k2, c.theta, c.phi),
+        phi: c.phi,
+    }
+}
 
 /// The largest `|sigmah|` over the recorded rows with `t >= 0.9 t_last`, for the surface
 /// coefficients `a` (`p - 1` values); `None` without rows (or with a non-finite value there).

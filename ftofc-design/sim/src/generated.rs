@@ -6,7 +6,9 @@
 //! the boundary. [`simulate_generated`] picks the concrete type (and plant) once per run, so the
 //! harness loop calls the generated `step` directly, without a per-sample `match` on `p`.
 
-use crate::shadow::Shadow;
+use crate::shadow::{
+    Ftofc1F32, Ftofc2F32, Ftofc3F32, Ftofc4F32, Ftofc5F32, Ftofc6F32, Ftofc7F32, Ftofc8F32, Shadow,
+};
 use crate::{
     simulate, Chain, DisturbanceSpec, OutputFeedback, Plant, SimConfig, SimError, SimResult,
     StateObserver, MAX_ORDER,
@@ -15,10 +17,10 @@ use ftofc_design_core::spec::ObserverStart;
 use ftofc_runtime::{ftofc, Design, DesignError};
 use std::any::Any;
 
-/// What the harness needs of a generated observer/controller (`f64` state).
+/// What the harness needs of a generated observer/controller (`f64` at the interface).
 ///
-/// Implemented for every `FtofcN` by forwarding to its inherent methods of the same names, and
-/// for [`Controller`] by dispatching on `p`.
+/// Implemented for every `FtofcN` (and `float = f32` `FtofcNF32`) by forwarding to its inherent
+/// methods of the same names, and for [`Controller`] ([`Controller32`]) by dispatching on `p`.
 pub trait Generated: Sized {
     /// Builds it for `design` (see the generated `from_design`).
     ///
@@ -27,6 +29,9 @@ pub trait Generated: Sized {
     fn from_design(design: &Design) -> Result<Self, DesignError>;
     /// The generated `step(y)`: physical control `u_k` (already divided by `b0`).
     fn step(&mut self, y: f64) -> f64;
+    /// The generated `step_tracking(y, r)`: the setpoint `r` tracked (observer and law on
+    /// `y - r`).
+    fn step_tracking(&mut self, y: f64, r: f64) -> f64;
     /// The generated `observe(y, u)`: observer update with the applied physical input `u`.
     fn observe(&mut self, y: f64, u: f64);
     /// Writes the generated `estimates()` into `out[..p + 1]` (fewer if `out` is shorter).
@@ -46,6 +51,174 @@ pub trait Generated: Sized {
     fn p(&self) -> usize;
 }
 
+/// The float type of a generated controller, converted to and from the `f64` of the
+/// [`Generated`] interface at the boundary (the identity for `f64`, so the `f64` types keep their
+/// bits; `as f32` / `f64::from` for `f32`, as [`Shadow`] converts).
+trait Float: Copy {
+    fn from64(v: f64) -> Self;
+    fn to64(self) -> f64;
+}
+
+impl Float for f64 {
+    #[inline(always)]
+    fn from64(v: f64) -> Self {
+        v
+    }
+    #[inline(always)]
+    fn to64(self) -> f64 {
+        self
+    }
+}
+
+impl Float for f32 {
+    #[inline(always)]
+    fn from64(v: f64) -> Self {
+        v as f32
+    }
+    #[inline(always)]
+    fn to64(self) -> f64 {
+        f64::from(self)
+    }
+}
+
+/// `[F; N]` from `r` (missing entries zero), converted to the generated float `F`.
+#[inline(always)]
+fn derivatives<F: Float + Default, const N: usize>(r: &[f64]) -> [F; N] {
+    let mut a = [F::default(); N];
+    for (o, v) in a.iter_mut().zip(r) {
+        *o = F::from64(*v);
+    }
+    a
+}
+
+/// [`Generated`] for the generated type `$name` (relative degree `$p`, float `$f`): every method
+/// forwards to the generated method of the same name, converting at the boundary.
+macro_rules! impl_generated {
+    ($name:ident, $p:literal, $f:ty) => {
+        impl Generated for $name {
+            fn from_design(design: &Design) -> Result<Self, DesignError> {
+                $name::from_design(design)
+            }
+            #[inline]
+            fn step(&mut self, y: f64) -> f64 {
+                $name::step(self, <$f>::from64(y)).to64()
+            }
+            #[inline]
+            fn step_tracking(&mut self, y: f64, r: f64) -> f64 {
+                $name::step_tracking(self, <$f>::from64(y), <$f>::from64(r)).to64()
+            }
+            #[inline]
+            fn observe(&mut self, y: f64, u: f64) {
+                $name::observe(self, <$f>::from64(y), <$f>::from64(u))
+            }
+            #[inline]
+            fn estimates_into(&self, out: &mut [f64]) {
+                for (o, v) in out.iter_mut().zip($name::estimates(self)) {
+                    *o = v.to64();
+                }
+            }
+            fn reset(&mut self) {
+                $name::reset(self)
+            }
+            fn reset_to(&mut self, y: f64) {
+                $name::reset_to(self, <$f>::from64(y))
+            }
+            #[inline]
+            fn step_trajectory(&mut self, y: f64, r: &[f64]) -> f64 {
+                let a: [$f; $p + 1] = derivatives(r);
+                $name::step_trajectory(self, <$f>::from64(y), a).to64()
+            }
+            #[inline]
+            fn with_period(&mut self, y: f64, r: Option<&[f64]>, h: f64) -> f64 {
+                let (y, h) = (<$f>::from64(y), <$f>::from64(h));
+                match r {
+                    None => $name::step_with_period(self, y, h).to64(),
+                    Some(r) => {
+                        let a: [$f; $p + 1] = derivatives(r);
+                        $name::step_trajectory_with_period(self, y, a, h).to64()
+                    }
+                }
+            }
+            fn time(&self) -> f64 {
+                $name::time(self).to64()
+            }
+            fn p(&self) -> usize {
+                $p
+            }
+        }
+    };
+}
+
+/// The enum `$enum` of the generated types `$name` (one per `p`), chosen at run time by the
+/// design's `p`, and its [`Generated`] dispatch.
+macro_rules! dispatch {
+    ($enum:ident, $doc:literal, $($name:ident = $p:literal),* $(,)?) => {
+        #[doc = $doc]
+        #[derive(Debug)]
+        pub enum $enum {
+            $(
+                #[doc = concat!("`p = ", stringify!($p), "`.")]
+                $name($name),
+            )*
+        }
+
+        impl $enum {
+            /// The generated type for `design.p()`, built with its `from_design`.
+            ///
+            /// # Errors
+            /// What the generated constructor reports (`WrongP` cannot happen here).
+            pub fn new(design: &Design) -> Result<Self, DesignError> {
+                Ok(match design.p() {
+                    $($p => $enum::$name($name::from_design(design)?),)*
+                    found => return Err(DesignError::WrongP { expected: 8, found }),
+                })
+            }
+        }
+
+        impl Generated for $enum {
+            fn from_design(design: &Design) -> Result<Self, DesignError> {
+                $enum::new(design)
+            }
+            #[inline]
+            fn step(&mut self, y: f64) -> f64 {
+                match self { $($enum::$name(c) => Generated::step(c, y),)* }
+            }
+            #[inline]
+            fn step_tracking(&mut self, y: f64, r: f64) -> f64 {
+                match self { $($enum::$name(c) => Generated::step_tracking(c, y, r),)* }
+            }
+            #[inline]
+            fn observe(&mut self, y: f64, u: f64) {
+                match self { $($enum::$name(c) => Generated::observe(c, y, u),)* }
+            }
+            #[inline]
+            fn estimates_into(&self, out: &mut [f64]) {
+                match self { $($enum::$name(c) => Generated::estimates_into(c, out),)* }
+            }
+            fn reset(&mut self) {
+                match self { $($enum::$name(c) => Generated::reset(c),)* }
+            }
+            fn reset_to(&mut self, y: f64) {
+                match self { $($enum::$name(c) => Generated::reset_to(c, y),)* }
+            }
+            #[inline]
+            fn step_trajectory(&mut self, y: f64, r: &[f64]) -> f64 {
+                match self { $($enum::$name(c) => Generated::step_trajectory(c, y, r),)* }
+            }
+            #[inline]
+            fn with_period(&mut self, y: f64, r: Option<&[f64]>, h: f64) -> f64 {
+                match self { $($enum::$name(c) => Generated::with_period(c, y, r, h),)* }
+            }
+            fn time(&self) -> f64 {
+                match self { $($enum::$name(c) => Generated::time(c),)* }
+            }
+            fn p(&self) -> usize {
+                match self { $($enum::$name(_) => $p,)* }
+            }
+        }
+    };
+}
+
 macro_rules! generated {
     ($($name:ident = $p:literal),* $(,)?) => {
         $(
@@ -54,119 +227,14 @@ macro_rules! generated {
             #[derive(Debug)]
             pub struct $name;
 
-            impl Generated for $name {
-                fn from_design(design: &Design) -> Result<Self, DesignError> {
-                    $name::from_design(design)
-                }
-                #[inline]
-                fn step(&mut self, y: f64) -> f64 {
-                    $name::step(self, y)
-                }
-                #[inline]
-                fn observe(&mut self, y: f64, u: f64) {
-                    $name::observe(self, y, u)
-                }
-                #[inline]
-                fn estimates_into(&self, out: &mut [f64]) {
-                    for (o, v) in out.iter_mut().zip($name::estimates(self)) {
-                        *o = v;
-                    }
-                }
-                fn reset(&mut self) {
-                    $name::reset(self)
-                }
-                fn reset_to(&mut self, y: f64) {
-                    $name::reset_to(self, y)
-                }
-                #[inline]
-                fn step_trajectory(&mut self, y: f64, r: &[f64]) -> f64 {
-                    let mut a = [0.0; $p + 1];
-                    for (o, v) in a.iter_mut().zip(r) {
-                        *o = *v;
-                    }
-                    $name::step_trajectory(self, y, a)
-                }
-                #[inline]
-                fn with_period(&mut self, y: f64, r: Option<&[f64]>, h: f64) -> f64 {
-                    match r {
-                        None => $name::step_with_period(self, y, h),
-                        Some(r) => {
-                            let mut a = [0.0; $p + 1];
-                            for (o, v) in a.iter_mut().zip(r) {
-                                *o = *v;
-                            }
-                            $name::step_trajectory_with_period(self, y, a, h)
-                        }
-                    }
-                }
-                fn time(&self) -> f64 {
-                    $name::time(self)
-                }
-                fn p(&self) -> usize {
-                    $p
-                }
-            }
+            impl_generated!($name, $p, f64);
         )*
 
-        /// One generated controller, chosen at run time by the design's `p`.
-        #[derive(Debug)]
-        pub enum Controller {
-            $(
-                #[doc = concat!("`p = ", stringify!($p), "`.")]
-                $name($name),
-            )*
-        }
-
-        impl Controller {
-            /// The generated type for `design.p()`, built with [`from_design`](Ftofc1::from_design).
-            ///
-            /// # Errors
-            /// What the generated constructor reports (`WrongP` cannot happen here).
-            pub fn new(design: &Design) -> Result<Self, DesignError> {
-                Ok(match design.p() {
-                    $($p => Controller::$name($name::from_design(design)?),)*
-                    found => return Err(DesignError::WrongP { expected: 8, found }),
-                })
-            }
-        }
-
-        impl Generated for Controller {
-            fn from_design(design: &Design) -> Result<Self, DesignError> {
-                Controller::new(design)
-            }
-            #[inline]
-            fn step(&mut self, y: f64) -> f64 {
-                match self { $(Controller::$name(c) => c.step(y),)* }
-            }
-            #[inline]
-            fn observe(&mut self, y: f64, u: f64) {
-                match self { $(Controller::$name(c) => c.observe(y, u),)* }
-            }
-            #[inline]
-            fn estimates_into(&self, out: &mut [f64]) {
-                match self { $(Controller::$name(c) => Generated::estimates_into(c, out),)* }
-            }
-            fn reset(&mut self) {
-                match self { $(Controller::$name(c) => c.reset(),)* }
-            }
-            fn reset_to(&mut self, y: f64) {
-                match self { $(Controller::$name(c) => c.reset_to(y),)* }
-            }
-            #[inline]
-            fn step_trajectory(&mut self, y: f64, r: &[f64]) -> f64 {
-                match self { $(Controller::$name(c) => Generated::step_trajectory(c, y, r),)* }
-            }
-            #[inline]
-            fn with_period(&mut self, y: f64, r: Option<&[f64]>, h: f64) -> f64 {
-                match self { $(Controller::$name(c) => c.with_period(y, r, h),)* }
-            }
-            fn time(&self) -> f64 {
-                match self { $(Controller::$name(c) => c.time(),)* }
-            }
-            fn p(&self) -> usize {
-                match self { $(Controller::$name(_) => $p,)* }
-            }
-        }
+        dispatch!(
+            Controller,
+            "One generated controller, chosen at run time by the design's `p`.",
+            $($name = $p),*
+        );
 
         /// [`simulate`] with the generated type for `design.p()` and the concrete plant type
         /// `P`, chosen once per run (a chain whose order is `design.p()` runs as
@@ -223,6 +291,30 @@ generated!(
     Ftofc6 = 6,
     Ftofc7 = 7,
     Ftofc8 = 8
+);
+
+impl_generated!(Ftofc1F32, 1, f32);
+impl_generated!(Ftofc2F32, 2, f32);
+impl_generated!(Ftofc3F32, 3, f32);
+impl_generated!(Ftofc4F32, 4, f32);
+impl_generated!(Ftofc5F32, 5, f32);
+impl_generated!(Ftofc6F32, 6, f32);
+impl_generated!(Ftofc7F32, 7, f32);
+impl_generated!(Ftofc8F32, 8, f32);
+
+dispatch!(
+    Controller32,
+    "One generated `float = f32` controller ([`crate::shadow`]'s types), chosen at run time by \
+     the design's `p`; its [`Generated`] methods take and return `f64`, converted at the \
+     boundary (`as f32` in, exact widening out).",
+    Ftofc1F32 = 1,
+    Ftofc2F32 = 2,
+    Ftofc3F32 = 3,
+    Ftofc4F32 = 4,
+    Ftofc5F32 = 5,
+    Ftofc6F32 = 6,
+    Ftofc7F32 = 7,
+    Ftofc8F32 = 8
 );
 
 /// The generated controller in the closed-loop harness.

@@ -8,6 +8,8 @@
 //! update per sample and the memory is constant for any run length.
 
 use crate::MAX_ORDER;
+use ftofc_design_core::roundoff::{drift_bound as roundoff_drift, U_F32, U_F64};
+use ftofc_design_core::DesignReport;
 use ftofc_runtime::{ftofc, Design, DesignError};
 
 macro_rules! observers_f32 {
@@ -82,6 +84,19 @@ pub struct Drift {
     pub magnitudes: Vec<f64>,
     /// Samples observed.
     pub samples: usize,
+}
+
+/// The a-priori bound on a run's measured [`Drift::deviation`]: the sum of the `f32` and the
+/// `f64` round-off bounds ([`roundoff_drift`]) of the design `report` for the run's magnitudes
+/// (each bounds that observer against exact arithmetic, so their difference is within the sum);
+/// `None` when the sampled observer certificate is not verified (docs/MATH.md section 12).
+pub fn drift_bound(report: &DesignReport, d: &Drift) -> Option<f64> {
+    let c = report.certificates.as_ref()?;
+    let at = |u| {
+        let o = &report.observer;
+        roundoff_drift(&c.sampled, &o.gain_polynomials, &o.l, report.dt, u, &d.magnitudes)
+    };
+    Some(at(U_F32)? + at(U_F64)?)
 }
 
 /// The `f32` generated observer of a design and the running maxima of its [`Drift`].

@@ -13,6 +13,15 @@ use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicBool, Ordering};
 
+/// The largest number of runs a sweep accepts (`sweep --runs`): each run's result (about 200
+/// bytes) is kept for the percentiles and the CSV, so 10^7 runs need about 2 GB.
+pub const MAX_RUNS: usize = 10_000_000;
+
+/// The largest number of worker threads accepted (`sweep --threads`, `tune --threads`): more
+/// threads than this only cost memory and start-up (each run is CPU-bound), and a typo such as
+/// `--threads 100000` would spawn that many.
+pub const MAX_THREADS: usize = 1024;
+
 /// Options of one sweep.
 #[derive(Clone, Debug)]
 pub struct SweepOptions {
@@ -164,30 +173,42 @@ pub fn percentile(sorted: &[f64], q: f64) -> f64 {
     sorted[rank - 1]
 }
 
-/// The summary table: min, p5, p50, p95, max of each index.
-pub fn summary(results: &[RunResult]) -> String {
+/// The percentiles of one index over the converged runs of a sweep.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct IndexPercentiles {
+    /// The index's name as the summary table prints it (`J_x`, ..., `convergence t [s]`).
+    pub name: &'static str,
+    /// min, p5, p50, p95, max ([`percentile`]); `None` when no converged run has a value
+    /// (an observer convergence time never reached).
+    pub percentiles: Option<[f64; 5]>,
+    /// Converged runs without a value (convergence time not reached).
+    pub missing: usize,
+}
+
+/// What the summary table of a sweep says, as data ([`summary`] prints it).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct SweepSummary {
+    /// Runs in all.
+    pub runs: usize,
+    /// Runs that diverged.
+    pub diverged: usize,
+    /// `(min h_k, max h_k)` over the converged runs with `[sweep] dt_jitter`.
+    pub periods: Option<(f64, f64)>,
+    /// One entry per index (`J_x`, `J_u`, `J_e`, `sum_x`, `sum_u`, `sum_e`, `peak |u|`,
+    /// `convergence t [s]`); empty when every run diverged.
+    pub indices: Vec<IndexPercentiles>,
+}
+
+/// The percentiles `summary` prints: min, p5, p50, p95, max.
+pub const SUMMARY_QUANTILES: [f64; 5] = [0.0, 0.05, 0.5, 0.95, 1.0];
+
+/// The summary of `results` as data: min, p5, p50, p95, max of each index.
+pub fn summary_data(results: &[RunResult]) -> SweepSummary {
     let ok: Vec<&Metrics> = results.iter().filter_map(|r| r.metrics.as_ref()).collect();
-    let mut out = String::new();
-    let diverged = results.len() - ok.len();
-    let _ = writeln!(out, "{} runs, {} diverged", results.len(), diverged);
-    if let Some((lo, hi)) = results
+    let periods = results
         .iter()
         .filter_map(|r| r.periods)
-        .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)))
-    {
-        let _ = writeln!(
-            out,
-            "sample periods h_k (dt_jitter) in [{lo:.6e}, {hi:.6e}] s over the converged runs"
-        );
-    }
-    if ok.is_empty() {
-        return out;
-    }
-    let _ = writeln!(
-        out,
-        "{:<18} {:>12} {:>12} {:>12} {:>12} {:>12}",
-        "index", "min", "p5", "p50", "p95", "max"
-    );
+        .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)));
     type Get = fn(&Metrics) -> Option<f64>;
     let rows: [(&str, Get); 8] = [
         ("J_x", |m| Some(m.j_x)),
@@ -199,19 +220,61 @@ pub fn summary(results: &[RunResult]) -> String {
         ("peak |u|", |m| Some(m.peak_u)),
         ("convergence t [s]", |m| m.convergence_time),
     ];
-    for (name, get) in rows {
-        let mut v: Vec<f64> = ok.iter().filter_map(|m| get(m)).collect();
-        if v.is_empty() {
+    let indices = if ok.is_empty() {
+        Vec::new()
+    } else {
+        rows.iter()
+            .map(|&(name, get)| {
+                let mut v: Vec<f64> = ok.iter().filter_map(|m| get(m)).collect();
+                v.sort_by(f64::total_cmp);
+                IndexPercentiles {
+                    name,
+                    percentiles: (!v.is_empty())
+                        .then(|| SUMMARY_QUANTILES.map(|q| percentile(&v, q))),
+                    missing: ok.len() - v.len(),
+                }
+            })
+            .collect()
+    };
+    SweepSummary {
+        runs: results.len(),
+        diverged: results.len() - ok.len(),
+        periods,
+        indices,
+    }
+}
+
+/// The summary table: min, p5, p50, p95, max of each index ([`summary_data`]).
+pub fn summary(results: &[RunResult]) -> String {
+    let s = summary_data(results);
+    let mut out = String::new();
+    let _ = writeln!(out, "{} runs, {} diverged", s.runs, s.diverged);
+    if let Some((lo, hi)) = s.periods {
+        let _ = writeln!(
+            out,
+            "sample periods h_k (dt_jitter) in [{lo:.6e}, {hi:.6e}] s over the converged runs"
+        );
+    }
+    if s.indices.is_empty() {
+        return out;
+    }
+    let _ = writeln!(
+        out,
+        "{:<18} {:>12} {:>12} {:>12} {:>12} {:>12}",
+        "index", "min", "p5", "p50", "p95", "max"
+    );
+    for row in &s.indices {
+        let name = row.name;
+        let Some(values) = row.percentiles else {
             let _ = writeln!(out, "{name:<18} never reached");
             continue;
-        }
-        v.sort_by(f64::total_cmp);
+        };
         let _ = write!(out, "{name:<18}");
-        for q in [0.0, 0.05, 0.5, 0.95, 1.0] {
-            let _ = write!(out, " {:>12.5e}", percentile(&v, q));
+        for v in values {
+            let _ = write!(out, " {v:>12.5e}");
         }
-        if v.len() < ok.len() {
-            let _ = write!(out, "   ({} runs never converged)", ok.len() - v.len());
+        if row.missing > 0 {
+            let _ = write!(out, "   ({} runs never converged)", row.missing);
         }
         out.push('\n');
     }

@@ -77,3 +77,30 @@ fn open_loop_runs_the_generated_observe() {
         x = [x[0] + dt * x[1], x[1] + dt * (v(t) + d)];
     }
 }
+
+/// The `f32` dispatch is the `float = f32` generated code: inputs rounded to `f32`, results
+/// widened exactly, bit for bit the concrete type's; `step_tracking` is the generated one.
+#[test]
+fn f32_dispatch_is_the_f32_generated_code() {
+    use ftofc_sim::generated::{Controller32, Generated};
+    use ftofc_sim::shadow::Ftofc2F32;
+    let sc = scenario(
+        include_str!("../../../specs/example1.toml"),
+        "example1.toml",
+    );
+    let mut dynamic = Controller32::new(&sc.design).unwrap();
+    let mut own = Ftofc2F32::from_design(&sc.design).unwrap();
+    let mut f64_dyn = Controller::new(&sc.design).unwrap();
+    let mut f64_own = Ftofc2::from_design(&sc.design).unwrap();
+    for k in 0..500 {
+        let y = 0.8 * (k as f64 * 0.01).cos();
+        let u = Generated::step(&mut dynamic, y);
+        assert_eq!(u.to_bits(), f64::from(own.step(y as f32)).to_bits(), "{k}");
+        let mut xh = [0.0; 3];
+        dynamic.estimates_into(&mut xh);
+        let want = own.estimates().map(f64::from);
+        assert_eq!(xh.map(f64::to_bits), want.map(f64::to_bits));
+        let t = Generated::step_tracking(&mut f64_dyn, y, 0.1);
+        assert_eq!(t.to_bits(), f64_own.step_tracking(y, 0.1).to_bits());
+    }
+}

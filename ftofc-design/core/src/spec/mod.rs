@@ -58,11 +58,59 @@ pub fn parse_spec(text: &str, origin: &str) -> Result<Spec> {
 /// # Ok::<(), ftofc_design_core::Error>(())
 /// ```
 pub fn load_spec(path: &Path) -> Result<Spec> {
+    parse_spec(&load_spec_text(path)?, &path.display().to_string())
+}
+
+/// Reads a spec file's text (what [`load_spec`] parses, as `tune` edits it): an unreadable file
+/// is [`Error::Read`], one that is not UTF-8 an [`Error::Parse`] naming the first bad byte.
+pub fn load_spec_text(path: &Path) -> Result<String> {
     let bytes = std::fs::read(path).map_err(|source| Error::Read {
         path: path.to_path_buf(),
         source,
     })?;
-    let origin = path.display().to_string();
-    let text = String::from_utf8(bytes).map_err(|e| parse::utf8_error(&origin, &e))?;
-    parse_spec(&text, &origin)
+    String::from_utf8(bytes).map_err(|e| parse::utf8_error(&path.display().to_string(), &e))
+}
+
+/// The inputs of `check PATHS`: files as given, and each folder's entries whose name ends in
+/// `.toml` or `.json`, sorted (subfolders are not searched). Such an entry that is not a
+/// readable regular file once links are followed (a dangling or looping link, a folder, a FIFO)
+/// is an [`Error::Read`] naming it, so that no spec of a folder is skipped silently (and a FIFO
+/// is never opened, which could block).
+pub fn collect_inputs(paths: &[std::path::PathBuf]) -> Result<Vec<std::path::PathBuf>> {
+    let unreadable = |path: &Path, source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut files = Vec::new();
+    for p in paths {
+        if !p.is_dir() {
+            files.push(p.clone());
+            continue;
+        }
+        let mut found = Vec::new();
+        for entry in std::fs::read_dir(p).map_err(|e| unreadable(p, e))? {
+            let f = entry.map_err(|e| unreadable(p, e))?.path();
+            if f.extension().is_none_or(|x| x != "toml" && x != "json") {
+                continue;
+            }
+            let meta = std::fs::metadata(&f).map_err(|e| unreadable(&f, e))?;
+            if !meta.is_file() {
+                let kind = if meta.is_dir() {
+                    "a folder"
+                } else {
+                    "not a regular file"
+                };
+                return Err(unreadable(&f, std::io::Error::other(kind)));
+            }
+            found.push(f);
+        }
+        found.sort();
+        files.extend(found);
+    }
+    Ok(files)
+}
+
+/// Whether an input of [`collect_inputs`] is a design document (`*.json`) rather than a spec.
+pub fn is_document(path: &Path) -> bool {
+    path.extension().is_some_and(|x| x == "json")
 }
