@@ -46,7 +46,12 @@ impl NativeController {
     /// `valid = false`, unstable gains...; with `allow_invalid` only the digest and the ranges
     /// are checked, as `Design::from_json_allow_invalid`), `float` `"f64"` or `"f32"`.
     #[new]
-    fn new(py: Python<'_>, design: &NativeDesign, float: &str, allow_invalid: bool) -> PyResult<Self> {
+    fn new(
+        py: Python<'_>,
+        design: &NativeDesign,
+        float: &str,
+        allow_invalid: bool,
+    ) -> PyResult<Self> {
         let json = design.report.to_json();
         let float = float.to_string();
         guard_held(py, move || {
@@ -57,7 +62,8 @@ impl NativeController {
             };
             let d = read(&json)
                 .map_err(|e| Failure::Design(format!("the runtime refuses the design: {e}")))?;
-            let refused = |e| Failure::Design(format!("the generated code refuses the design: {e}"));
+            let refused =
+                |e| Failure::Design(format!("the generated code refuses the design: {e}"));
             let ctl = match float.as_str() {
                 "f64" => Ctl::F64(Controller::new(&d).map_err(refused)?),
                 "f32" => Ctl::F32(Controller32::new(&d).map_err(refused)?),
@@ -95,7 +101,10 @@ impl NativeController {
             if r.len() != n {
                 return Err(Failure::argument(
                     "r_derivs",
-                    format!("must hold p + 1 = {n} values [r, r', ..., r^(p)], got {}", r.len()),
+                    format!(
+                        "must hold p + 1 = {n} values [r, r', ..., r^(p)], got {}",
+                        r.len()
+                    ),
                 ));
             }
             Ok(with!(self, c => c.step_trajectory(y, &r)))

@@ -23,11 +23,11 @@ pub(crate) fn spec_text(
         }
         "text" => Ok((value.extract()?, "<string>".to_string())),
         "dict" => {
-            let table = to_toml(value, "").map_err(|(field, message)| {
-                Failure::Spec(Some(field), message).into_py_err(py)
-            })?;
+            let table = to_toml(value, "")
+                .map_err(|(field, message)| Failure::Spec(Some(field), message).into_py_err(py))?;
             let text = toml::to_string(&table).map_err(|e| {
-                Failure::Spec(None, format!("<dict>: cannot be written as TOML: {e}")).into_py_err(py)
+                Failure::Spec(None, format!("<dict>: cannot be written as TOML: {e}"))
+                    .into_py_err(py)
             })?;
             Ok((text, "<dict>".to_string()))
         }

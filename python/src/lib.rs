@@ -99,10 +99,7 @@ pub(crate) fn guard_held<T>(py: Python<'_>, f: impl FnOnce() -> Result<T, Failur
     settle(py, catch_unwind(AssertUnwindSafe(f)))
 }
 
-fn settle<T>(
-    py: Python<'_>,
-    outcome: std::thread::Result<Result<T, Failure>>,
-) -> PyResult<T> {
+fn settle<T>(py: Python<'_>, outcome: std::thread::Result<Result<T, Failure>>) -> PyResult<T> {
     match outcome {
         Ok(Ok(v)) => Ok(v),
         Ok(Err(f)) => Err(f.into_py_err(py)),
@@ -176,21 +173,27 @@ impl NativeDesign {
 /// `design SPEC [--search sdp]`: the spec `(kind, value)` (see [`convert::spec_text`]) designed
 /// with every check.
 #[pyfunction]
-fn design(py: Python<'_>, kind: &str, value: &Bound<'_, PyAny>, search: &str) -> PyResult<NativeDesign> {
+fn design(
+    py: Python<'_>,
+    kind: &str,
+    value: &Bound<'_, PyAny>,
+    search: &str,
+) -> PyResult<NativeDesign> {
     let (text, origin) = convert::spec_text(py, kind, value)?;
     let search = search.to_string();
     guard(py, move || {
         let mut opts = DesignOptions::default();
-        opts.cert.search = match search.as_str() {
-            "default" | "lyapunov" => CertSearch::LyapunovFirst,
-            "sdp" => CertSearch::Sdp,
-            other => {
-                return Err(Failure::argument(
+        opts.cert.search =
+            match search.as_str() {
+                "default" | "lyapunov" => CertSearch::LyapunovFirst,
+                "sdp" => CertSearch::Sdp,
+                other => return Err(Failure::argument(
                     "search",
-                    format!("must be \"default\" (Lyapunov equation first) or \"sdp\", got {other:?}"),
-                ))
-            }
-        };
+                    format!(
+                        "must be \"default\" (Lyapunov equation first) or \"sdp\", got {other:?}"
+                    ),
+                )),
+            };
         let report = design_with(&parse_spec(&text, &origin)?, &opts)?;
         Ok(NativeDesign { report, origin })
     })

@@ -143,8 +143,11 @@ pub(crate) fn simulate<'py>(
         "f64" => false,
         "f32" => true,
         other => {
-            return Err(Failure::argument("float", format!("must be \"f64\" or \"f32\", got {other:?}"))
-                .into_py_err(py))
+            return Err(Failure::argument(
+                "float",
+                format!("must be \"f64\" or \"f32\", got {other:?}"),
+            )
+            .into_py_err(py))
         }
     };
     let (bytes, header, results) = guard(py, move || {
@@ -152,7 +155,10 @@ pub(crate) fn simulate<'py>(
             return Err(Failure::argument("every", "must be >= 1"));
         }
         if !(tol.is_finite() && tol > 0.0) {
-            return Err(Failure::argument("tol", format!("must be a finite number > 0, got {tol}")));
+            return Err(Failure::argument(
+                "tol",
+                format!("must be a finite number > 0, got {tol}"),
+            ));
         }
         let spec = spec_with_plant(&text, &origin)?;
         let mut sc = Scenario::new(&spec, &Overrides::default())?;
@@ -198,7 +204,10 @@ pub(crate) fn sweep(
     let (text, origin) = spec_text(py, kind, value)?;
     guard(py, move || {
         if runs == 0 || runs > MAX_RUNS {
-            return Err(Failure::argument("runs", format!("must be in 1..={MAX_RUNS}, got {runs}")));
+            return Err(Failure::argument(
+                "runs",
+                format!("must be in 1..={MAX_RUNS}, got {runs}"),
+            ));
         }
         check_threads(threads)?;
         let spec = spec_with_plant(&text, &origin)?;
@@ -256,7 +265,10 @@ pub(crate) fn tune(
     let (text, origin) = spec_text(py, kind, value)?;
     guard(py, move || {
         if budget == 0 || budget > 1_000_000 {
-            return Err(Failure::argument("budget", format!("must be in 1..=1000000, got {budget}")));
+            return Err(Failure::argument(
+                "budget",
+                format!("must be in 1..=1000000, got {budget}"),
+            ));
         }
         check_threads(threads)?;
         let opts = ftofc_sim::tune::TuneOptions {

@@ -72,9 +72,7 @@ pub use error::{Error, Result};
 pub use gains::dense_gains;
 pub use roundoff::roundoff_bound;
 pub use sampled_controller::sliding_band_bound;
-pub use spec::{
-    collect_inputs, is_document, load_spec, load_spec_text, parse_spec, Profile, Spec,
-};
+pub use spec::{collect_inputs, is_document, load_spec, load_spec_text, parse_spec, Profile, Spec};
 
 /// The embedded example spec (`specs/example1.toml`), designed when the CLI runs without
 /// arguments.

@@ -94,7 +94,14 @@ pub fn drift_bound(report: &DesignReport, d: &Drift) -> Option<f64> {
     let c = report.certificates.as_ref()?;
     let at = |u| {
         let o = &report.observer;
-        roundoff_drift(&c.sampled, &o.gain_polynomials, &o.l, report.dt, u, &d.magnitudes)
+        roundoff_drift(
+            &c.sampled,
+            &o.gain_polynomials,
+            &o.l,
+            report.dt,
+            u,
+            &d.magnitudes,
+        )
     };
     Some(at(U_F32)? + at(U_F64)?)
 }
