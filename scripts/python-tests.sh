@@ -25,6 +25,12 @@ echo "python-tests: environment ready after $((SECONDS - start)) s"
 # The package's own workspace builds into its own folder beside the root's artifacts.
 CARGO_TARGET_DIR=$target/python "${pip[@]}" install --no-build-isolation --force-reinstall --no-deps ./python
 echo "python-tests: package built and installed after $((SECONDS - start)) s"
+# The CLI the tests agree with: the one `cargo test --workspace` built (.ci/run runs it first),
+# else built here (dev profile, like the tests' binaries).
+export FTOFC_CLI=${FTOFC_CLI:-$target/debug/ftofc-design}
+if [ ! -x "$FTOFC_CLI" ]; then
+    cargo build --quiet -p ftofc-design --bin ftofc-design
+fi
 set +e
 (cd python && "$py" -m pytest -q tests)
 rc=$?

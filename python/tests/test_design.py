@@ -77,7 +77,7 @@ def test_from_json_refuses_a_tampered_document(tmp_path):
 def test_spec_errors_name_the_field():
     with pytest.raises(ftofc.SpecError) as e:
         ftofc.design(SPECS / "invalid" / "negative-T.toml")
-    assert e.value.field == "observer.T" and "observer.T" in e.value.message
+    assert e.value.field == "controller.T" and "controller.T: must be > 0" in e.value.message
     spec = chain_spec(2)
     spec["observer"]["T"] = "five"
     with pytest.raises(ftofc.SpecError) as e:
@@ -124,7 +124,7 @@ def test_check_agrees_with_the_cli(cli, tmp_path):
     assert by["gains.json"]["kind"] == "document" and by["gains.json"]["status"] == "ok"
     assert by["example1.toml"]["checks"] == len(d.checks)
     assert [c["name"] for c in by["check-remark4.toml"]["failed"]] == ["Remark 4"]
-    assert by["negative-T.toml"]["error"]["field"] == "observer.T"
+    assert by["negative-T.toml"]["error"]["field"] == "controller.T"
     assert by["negative-T.toml"]["error"]["message"] in out
     for c in by["check-theta.toml"]["failed"]:
         assert f"{c['name']}: {c['detail']}" in out

@@ -1,5 +1,5 @@
-"""Design.observer_ss / loop_ss as python-control systems: their poles against the polynomials
-the design placed (the loop's by the separation principle)."""
+"""Design.observer_ss / loop_ss as python-control systems: their characteristic polynomials
+against the polynomials the design placed (the loop's by the separation principle)."""
 
 import numpy as np
 import pytest
@@ -10,30 +10,32 @@ from conftest import SPECS, chain_spec
 control = pytest.importorskip("control")
 
 
-def _sorted(z):
-    z = np.asarray(z, dtype=complex)
-    return z[np.lexsort((z.imag, z.real))]
-
-
-@pytest.mark.parametrize("spec", [SPECS / "example1.toml", chain_spec(1), chain_spec(4)], ids=["example1", "p1", "p4"])
-def test_poles_are_the_placed_polynomials(spec):
+@pytest.mark.parametrize(
+    "spec", [SPECS / "example1.toml", chain_spec(1), chain_spec(4)], ids=["example1", "p1", "p4"]
+)
+def test_characteristic_polynomials_are_the_placed_ones(spec):
     d = ftofc.design(spec)
     obs = d.observer_ss()
     assert isinstance(obs, control.StateSpace)
-    want_obs = np.roots(np.concatenate([[1.0], d.L]))
-    np.testing.assert_allclose(_sorted(control.poles(obs)), _sorted(want_obs), rtol=1e-6, atol=1e-6)
     assert obs.ninputs == 2 and obs.noutputs == d.p + 1
+    observer_poly = np.concatenate([[1.0], d.L])  # s^{p+1} + L_1 s^p + ... + L_{p+1}
+    np.testing.assert_allclose(np.poly(obs.A), observer_poly, rtol=1e-9, atol=1e-9)
     loop = d.loop_ss()
+    assert loop.ninputs == 1 and loop.noutputs == 2 and loop.nstates == 2 * d.p + 1
     k2 = d.document["controller"]["k2"]
-    surface = np.roots(np.concatenate([[1.0], d.a[::-1]])) if d.p > 1 else []
-    want = np.concatenate([want_obs, [-k2], surface])
-    np.testing.assert_allclose(_sorted(control.poles(loop)), _sorted(want), rtol=1e-5, atol=1e-5)
-    assert loop.ninputs == 1 and loop.noutputs == 2
+    surface = np.concatenate([[1.0], d.a[::-1]])  # s^{p-1} + a_{p-1} s^{p-2} + ... + a_1
+    want = np.polymul(np.polymul(observer_poly, [1.0, k2]), surface)
+    np.testing.assert_allclose(np.poly(loop.A), want, rtol=1e-8, atol=1e-8)
+
+
+def test_example1_loop_poles():
+    d = ftofc.design(SPECS / "example1.toml")
+    poles = np.sort(control.poles(d.loop_ss()).real)
+    np.testing.assert_allclose(poles, [-4.0, -3.0, -2.0, -2.0, -1.0], atol=1e-6)
 
 
 def test_observer_tracks_a_constant_output():
     # a constant y with u = 0: the steady estimate is xh1 = y, and the rest zero
     d = ftofc.design(SPECS / "example1.toml")
-    obs = d.observer_ss()
-    g = control.dcgain(obs)
-    np.testing.assert_allclose(g[:, 0], [1.0, 0.0, 0.0], atol=1e-9)
+    g = control.dcgain(d.observer_ss())
+    np.testing.assert_allclose(np.asarray(g)[:, 0], [1.0, 0.0, 0.0], atol=1e-9)
