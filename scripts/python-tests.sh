@@ -32,7 +32,8 @@ if [ ! -x "$FTOFC_CLI" ]; then
     cargo build --quiet -p ftofc-design --bin ftofc-design
 fi
 set +e
-(cd python && "$py" -m pytest -q tests)
+# From the root: python/ on sys.path would shadow the installed package with its sources.
+"$py" -m pytest -q python/tests
 rc=$?
 set -e
 if [ "$rc" -eq 5 ]; then

@@ -49,7 +49,7 @@ def chain_spec(p, *, t_final=0.3, observer_start="zero", dt=1e-3):
         "name": f"chain-p{p}",
         "p": p,
         "dt": dt,
-        "observer": {"T": 2.0, "bandwidth": 2.0},
+        "observer": {"T": float(p + 1), "bandwidth": 2.0},
         "controller": controller,
         "plant": {
             "model": "chain",

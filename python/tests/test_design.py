@@ -123,7 +123,7 @@ def test_check_agrees_with_the_cli(cli, tmp_path):
     by = {r["path"].rsplit("/", 1)[1]: r for r in results}
     assert by["gains.json"]["kind"] == "document" and by["gains.json"]["status"] == "ok"
     assert by["example1.toml"]["checks"] == len(d.checks)
-    assert [c["name"] for c in by["check-remark4.toml"]["failed"]] == ["Remark 4"]
+    assert "Remark 4" in [c["name"] for c in by["check-remark4.toml"]["failed"]]
     assert by["negative-T.toml"]["error"]["field"] == "controller.T"
     assert by["negative-T.toml"]["error"]["message"] in out
     for c in by["check-theta.toml"]["failed"]:

@@ -13,6 +13,15 @@ from conftest import SPECS, chain_spec
 EXAMPLE1 = SPECS / "example1.toml"
 
 
+def rs(v, spec):
+    """``v`` formatted as Rust's ``{:.Ne}`` / ``{:.Nf}`` prints it (``2.891e-6``, no padding)."""
+    text = format(v, spec)
+    if "e" not in text:
+        return text
+    mantissa, exponent = text.split("e")
+    return f"{mantissa}e{int(exponent)}"
+
+
 def _cli_numbers(out):
     """name -> printed text of the CLI's simulate lines."""
     nums = {}
@@ -20,7 +29,8 @@ def _cli_numbers(out):
         nums[key] = re.search(rf"^{key} = (\S+)", out, re.M).group(1)
     nums["peak_u"] = re.search(r"^peak \|u\| = (\S+)", out, re.M).group(1)
     nums["peak_u_plant"] = re.search(r"^peak \|u_plant\|: (\S+)", out, re.M).group(1)
-    nums["settling"] = re.search(r"^settling time \(2 %\): (\S+) s", out, re.M).group(1)
+    m = re.search(r"^settling time \(2 %\): (\S+) s", out, re.M)
+    nums["settling"] = m.group(1) if m else None
     nums["overshoot"] = re.search(r"^overshoot: (\S+) %", out, re.M).group(1)
     m = re.search(r"^final error: max \|y\| = (\S+), mean y = (\S+) over", out, re.M)
     nums["final_error"], nums["final_mean"] = m.group(1), m.group(2)
@@ -38,15 +48,18 @@ def test_indices_agree_with_the_cli_to_the_last_digit(cli, tmp_path):
     assert code == 0
     n, s = _cli_numbers(out), run.summary
     for key in ["J_x", "J_u", "J_e", "peak_u"]:
-        assert f"{s[key]:.6e}" == n[key], key
-    assert f"{s['peak_u_plant']:.6e}" == n["peak_u_plant"]
-    assert f"{s['settling_time']:.4f}" == n["settling"]
-    assert f"{s['overshoot_percent']:.2f}" == n["overshoot"]
-    assert f"{s['final_error']:.3e}" == n["final_error"]
-    assert f"{s['final_mean']:.3e}" == n["final_mean"]
-    assert f"{s['saturated_percent']:.2f}" == n["saturated"]
-    assert f"{s['sliding_band']:.3e}" == n["band"] and f"{s['sliding_band_bound']:.3e}" == n["band_bound"]
-    assert f"{s['convergence_time']:.4f}" == n["convergence"]
+        assert rs(s[key], ".6e") == n[key], key
+    assert rs(s["peak_u_plant"], ".6e") == n["peak_u_plant"]
+    assert (s["settling_time"] and rs(s["settling_time"], ".4f")) == n["settling"]
+    assert rs(s["overshoot_percent"], ".2f") == n["overshoot"]
+    assert rs(s["final_error"], ".3e") == n["final_error"]
+    assert rs(s["final_mean"], ".3e") == n["final_mean"]
+    assert rs(s["saturated_percent"], ".2f") == n["saturated"]
+    assert rs(s["sliding_band"], ".3e") == n["band"]
+    assert rs(s["sliding_band_bound"], ".3e") == n["band_bound"]
+    assert (s["convergence_time"] and rs(s["convergence_time"], ".4f")) == n["convergence"]
+    # example1 settles neither y nor the estimation errors within 10 s (the disturbance moves)
+    assert s["settling_time"] is None and s["convergence_time"] is None
     # The CSV is the same trajectory, value for value.
     csv = tmp_path / "run.csv"
     code, _, _ = cli("simulate", EXAMPLE1, "--csv", csv, "--every", 50)
@@ -94,7 +107,7 @@ def test_f32_deviation_against_its_bound(cli):
     assert 0 < s["f32_deviation"] <= s["f32_deviation_bound"]
     code, out, _ = cli("simulate", EXAMPLE1, "--float", "f32")
     m = re.search(r"measured (\S+) \(bound (\S+)\)\s*$", out.split("f32 deviation")[1].splitlines()[0])
-    assert (m.group(1), m.group(2)) == (f"{s['f32_deviation']:.3e}", f"{s['f32_deviation_bound']:.3e}")
+    assert (m.group(1), m.group(2)) == (rs(s["f32_deviation"], ".3e"), rs(s["f32_deviation_bound"], ".3e"))
 
 
 def test_invalid_design_and_bad_arguments():

@@ -33,8 +33,8 @@ def test_sweep_columns_are_the_cli_csv(cli, tmp_path):
         col = r[name]
         if name == "diverged":
             assert list(col) == [v == "true" for v in (x[name] for x in rows)]
-        elif col.dtype == np.uint64:
-            assert list(col) == [int(x[name]) for x in rows]
+        elif col.dtype in (np.uint64, object):
+            assert list(col) == [None if x[name] == "" else int(x[name]) for x in rows]
         else:
             want = np.array([_as_float(x[name]) for x in rows])
             assert np.array_equal(col, want, equal_nan=True), name
@@ -63,6 +63,12 @@ def test_sweep_argument_errors():
     assert e.value.field == "threads"
 
 
+def rs(v):
+    """``v`` as Rust's ``{:.6e}`` prints it."""
+    mantissa, exponent = f"{v:.6e}".split("e")
+    return f"{mantissa}e{int(exponent)}"
+
+
 def test_tune_agrees_with_the_cli(cli, tmp_path):
     best_path, all_csv = tmp_path / "best.toml", tmp_path / "all.csv"
     code, out, _ = cli("tune", TUNE, "--budget", 12, "--seed", 2, "--out", best_path, "--csv", all_csv)
@@ -78,7 +84,8 @@ def test_tune_agrees_with_the_cli(cli, tmp_path):
     # The best spec, designed and simulated again, gives the printed objective's indices.
     i = int(np.nanargmin(np.where(table["accepted"], table["objective"], np.nan)))
     run = ftofc.simulate(best, every=1000)
-    assert f"{run.summary['J_x']:.6e}" == f"{table['J_x'][i]:.6e}"
+    assert rs(run.summary["J_x"]) == rs(table["J_x"][i])
+    assert f"J_x = {rs(table['J_x'][i])}" in out.split("best (candidate")[1]
     assert f"best (candidate {table['candidate'][i]})" in out
     assert best["observer"]["bandwidth"] == table["observer_bandwidth"][i]
     assert best["controller"]["theta"] == table["theta"][i]
