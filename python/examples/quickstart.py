@@ -29,7 +29,8 @@ def main() -> None:
     run = ftofc.simulate(spec, every=10)
     s = run.summary
     print(f"J_x = {s['J_x']:.6e}, J_u = {s['J_u']:.6e}, J_e = {s['J_e']:.6e}")
-    print(f"settling time (2 %): {s['settling_time']} s, peak |u_plant| = {s['peak_u_plant']:.4g}")
+    settling = "not reached" if s["settling_time"] is None else f"{s['settling_time']:.4f} s"
+    print(f"settling time (2 %): {settling}, peak |u_plant| = {s['peak_u_plant']:.4g}")
 
     fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 7))
     axes[0].plot(run.t, run.x[:, 0], label="x1 = y")

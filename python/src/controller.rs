@@ -8,10 +8,11 @@ use ftofc_runtime::Design;
 use ftofc_sim::generated::{Controller, Controller32, Generated};
 use pyo3::prelude::*;
 
-/// The generated type for the design's `p`, in the chosen float.
+/// The generated type for the design's `p`, in the chosen float (boxed: the two differ in size,
+/// and one pointer per Python call costs nothing beside the call).
 enum Ctl {
-    F64(Controller),
-    F32(Controller32),
+    F64(Box<Controller>),
+    F32(Box<Controller32>),
 }
 
 /// `$body` with `$c` bound to the generated controller, whichever float it is.
@@ -65,8 +66,8 @@ impl NativeController {
             let refused =
                 |e| Failure::Design(format!("the generated code refuses the design: {e}"));
             let ctl = match float.as_str() {
-                "f64" => Ctl::F64(Controller::new(&d).map_err(refused)?),
-                "f32" => Ctl::F32(Controller32::new(&d).map_err(refused)?),
+                "f64" => Ctl::F64(Box::new(Controller::new(&d).map_err(refused)?)),
+                "f32" => Ctl::F32(Box::new(Controller32::new(&d).map_err(refused)?)),
                 other => {
                     return Err(Failure::argument(
                         "float",
@@ -118,12 +119,18 @@ impl NativeController {
 
     /// The generated `reset()`.
     fn reset(&mut self, py: Python<'_>) -> PyResult<()> {
-        guard_held(py, || Ok(with!(self, c => c.reset())))
+        guard_held(py, || {
+            with!(self, c => c.reset());
+            Ok(())
+        })
     }
 
     /// The generated bumpless `reset_to(y)`.
     fn reset_to(&mut self, py: Python<'_>, y: f64) -> PyResult<()> {
-        guard_held(py, || Ok(with!(self, c => c.reset_to(y))))
+        guard_held(py, || {
+            with!(self, c => c.reset_to(y));
+            Ok(())
+        })
     }
 
     /// The generated `estimates()`: `[xih_1, ..., xih_{p+1}]`.

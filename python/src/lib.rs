@@ -183,17 +183,18 @@ fn design(
     let search = search.to_string();
     guard(py, move || {
         let mut opts = DesignOptions::default();
-        opts.cert.search =
-            match search.as_str() {
-                "default" | "lyapunov" => CertSearch::LyapunovFirst,
-                "sdp" => CertSearch::Sdp,
-                other => return Err(Failure::argument(
+        opts.cert.search = match search.as_str() {
+            "default" | "lyapunov" => CertSearch::LyapunovFirst,
+            "sdp" => CertSearch::Sdp,
+            other => {
+                return Err(Failure::argument(
                     "search",
                     format!(
                         "must be \"default\" (Lyapunov equation first) or \"sdp\", got {other:?}"
                     ),
-                )),
-            };
+                ))
+            }
+        };
         let report = design_with(&parse_spec(&text, &origin)?, &opts)?;
         Ok(NativeDesign { report, origin })
     })
