@@ -107,7 +107,7 @@ fn law_row(report: &DesignReport) -> Vec<f64> {
 ///
 /// ```
 /// // p = 1, k2 = 2, L = (3, 2): eigenvalues -2 (the law) and -1, -2 (the observer).
-/// let spec = "p = 1\ndt = 1e-3\n[observer]\nT = 1.0\nL = [3.0, 2.0]\n\
+/// let spec = "name = \"p1\"\np = 1\ndt = 1e-3\n[observer]\nT = 1.0\nL = [3.0, 2.0]\n\
 ///             [controller]\nT = 1.0\na = []\nk2 = 2.0\ntheta = 0.5";
 /// let r = ftofc_design_core::design_str(spec, "p1.toml")?;
 /// let ss = ftofc_design_core::linear::loop_ss(&r);
