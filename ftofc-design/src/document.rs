@@ -9,11 +9,6 @@ use ftofc_design_core::Error;
 use std::io::{self, Read, Write};
 use std::path::Path;
 
-/// Whether `path` names a design document (`*.json`) rather than a spec.
-pub(crate) fn is_document(path: &Path) -> bool {
-    path.extension().is_some_and(|x| x == "json")
-}
-
 /// The text of the document at `path`, at most [`MAX_DOCUMENT_BYTES`] + 1 bytes read (a longer
 /// file is refused by the reader without reading the rest).
 fn read_bounded(path: &Path, shown: &str) -> Result<String, Error> {

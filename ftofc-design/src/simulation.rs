@@ -19,13 +19,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
 
-/// The largest `sweep --threads` accepted: more threads than this only cost memory and start-up
-/// (each run is CPU-bound), and a typo such as `--threads 100000` would spawn that many.
-pub(crate) const MAX_THREADS: usize = 1024;
-
-/// The largest `sweep --runs` accepted: each run's result (about 200 bytes) is kept for the
-/// percentiles and the CSV, so 10^7 runs need about 2 GB.
-pub(crate) const MAX_RUNS: usize = 10_000_000;
+pub(crate) use ftofc_sim::sweep::{MAX_RUNS, MAX_THREADS};
 
 /// Refuses a bad CSV destination before any work, then loads the spec and requires its
 /// `[plant]` table; returns it with the file's bytes. `Err` is the exit code (the error is
@@ -171,19 +165,9 @@ fn run_watched(sc: &mut Scenario, origin: &str, planned: usize) -> Result<SimRes
 /// The two band lines: the true sliding variable `sigma` and the switching variable `sigmah`
 /// ([`ftofc_sim::band`]) against the discrete sliding band of docs/MATH.md section 12.
 fn write_bands(w: &mut dyn Write, sc: &Scenario, r: &SimResult) -> io::Result<()> {
-    let c = &sc.report.controller;
-    let bound = ftofc_design_core::sliding_band_bound(sc.report.dt, c.k2, c.theta, c.phi);
-    let band = r.band;
-    writeln!(
-        w,
-        "{}",
-        band_line("sigma", band.map(|b| b.sigma), bound, c.phi)
-    )?;
-    writeln!(
-        w,
-        "{}",
-        band_line("sigmah", band.map(|b| b.sigmah), bound, c.phi)
-    )
+    let b = ftofc_sim::band::sliding_band(&sc.report, r.band.as_ref());
+    writeln!(w, "{}", band_line("sigma", b.sigma, b.sigma_bound, b.phi))?;
+    writeln!(w, "{}", band_line("sigmah", b.sigmah, b.sigmah_bound, b.phi))
 }
 
 /// `band of NAME: measured X (bound Y)`: the largest `|NAME|` over the last 10 % of the run

@@ -13,6 +13,37 @@
 //! the band does not depend on what is recorded (`--every`).
 
 use crate::MAX_ORDER;
+use ftofc_design_core::DesignReport;
+
+/// The measured bands of a run beside their bounds: what `simulate` prints as
+/// `band of sigma: measured X (bound Y)` and `band of sigmah: measured X (bound Y)`.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct SlidingBand {
+    /// `max |sigma|` over the last 10 % of the run (`None`: the run stopped before it).
+    pub sigma: Option<f64>,
+    /// `max |sigmah|` over the same window.
+    pub sigmah: Option<f64>,
+    /// The bound on `|sigma|` after the reaching phase (docs/MATH.md section 12); `None` where
+    /// no bound is proven (a boundary layer `phi > 0`, `dt k2 >= 2`).
+    pub sigma_bound: Option<f64>,
+    /// The bound on `|sigmah|`, likewise.
+    pub sigmah_bound: Option<f64>,
+    /// The controller's boundary layer `phi` (0: the sign function).
+    pub phi: f64,
+}
+
+/// The [`SlidingBand`] of a run of the design `report` whose harness measured `band`.
+pub fn sliding_band(report: &DesignReport, band: Option<&Band>) -> SlidingBand {
+    let c = &report.controller;
+    let bound = ftofc_design_core::sliding_band_bound(report.dt, c.k2, c.theta, c.phi);
+    SlidingBand {
+        sigma: band.map(|b| b.sigma),
+        sigmah: band.map(|b| b.sigmah),
+        sigma_bound: bound,
+        sigmah_bound: bound,
+        phi: c.phi,
+    }
+}
 
 /// The sliding surface `s^{p-1} + a_{p-1} s^{p-2} + ... + a_1` of a design: its coefficients
 /// `a_1, ..., a_{p-1}` (`Copy`, so a [`SimConfig`](crate::SimConfig) can carry it).
