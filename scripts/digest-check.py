@@ -149,17 +149,26 @@ def main():
     ap.add_argument("paths", nargs="+", type=Path, help="documents or directories")
     ap.add_argument("--mismatch", action="append", default=[], type=Path,
                     help="a document whose stored digest must disagree (repeatable)")
+    ap.add_argument("--unreadable", action="append", default=[], type=Path,
+                    help="a document that must be refused as JSON, e.g. for a duplicate key (repeatable)")
     args = ap.parse_args()
     expect = {p.resolve() for p in args.mismatch}
+    refuse = {p.resolve() for p in args.unreadable}
     code, checked = 0, 0
     for path in documents(args.paths + args.mismatch):
         checked += 1
         try:
             doc = load(path)
         except (OSError, ValueError) as e:
-            print(f"ERROR    {path}: {e}")
-            code = 2
+            if path.resolve() in refuse:
+                print(f"refused  {path}: {e}")
+            else:
+                print(f"ERROR    {path}: {e}")
+                code = 2
             continue
+        if path.resolve() in refuse:
+            print(f"error: {path}: expected it to be refused")
+            code = max(code, 1)
         stored, mine = doc[DIGEST_KEY], digest(doc)
         agrees = stored == mine
         if agrees:
