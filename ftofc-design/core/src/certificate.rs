@@ -28,6 +28,7 @@ mod sampled_search;
 pub(crate) mod sdp;
 mod search;
 mod small;
+mod theta_sampled;
 mod types;
 mod verify;
 mod wide;
@@ -74,5 +75,6 @@ pub(crate) use sampled::{sampled_certificate, verify_two_phase};
 pub(crate) use sampled::{sampled_certificate_on, verify_sampled_on, Span};
 #[cfg(not(feature = "internals"))]
 pub(crate) use theta::theta_bound;
+pub(crate) use theta_sampled::{sampled_theta, SampledThetaInput};
 #[cfg(not(feature = "internals"))]
 pub(crate) use types::SolverOutcome;

@@ -12,7 +12,7 @@ use crate::discretize::{check_euler_range, sampled_periods, Discretization};
 use crate::eig::{companion_matrix, eigenvalues, format_eigenvalues, CompanionForm, Eigenvalue};
 use crate::error::{Error, Result};
 use crate::gains::{dense_gains, derive, gains_from_polynomials, GainDerivation};
-use crate::hint::{euler_hint, hurwitz_hint, theta_hint, CertTarget, Observer, Target};
+use crate::hint::{euler_hint, hurwitz_hint, CertTarget, Observer, Target};
 use crate::place::{observer_gains, surface_gains, PlacedGains};
 use crate::profile::{
     beta_printed, beta_printed_q, certified_schedule, observer_exponent, rho_max_printed,
@@ -207,8 +207,9 @@ const CHECKS: &[CheckFn] = &[
 const CERTIFICATE_CHECKS: &[fn(&Analysis<'_>, &CertificatesReport) -> Check] = &[
     theorem1_certificate,
     remark4_certificate,
-    theta_bound_check,
+    |x, c| crate::theta_check::theta_bound_check(x.spec, c),
     sampled_observer_certificate,
+    |x, c| crate::theta_check::sampled_theta_check(x.spec, c),
 ];
 
 /// `A_o` Hurwitz: exact Routh-Hurwitz, cross-checked by the eigenvalues.
@@ -406,15 +407,6 @@ fn sampled_controller(x: &Analysis<'_>) -> Option<Check> {
     Some(crate::sampled_controller::sampled_controller_check(x.spec))
 }
 
-/// `sigma_S`, plus the `[reference]`'s bound on `|r^(p+1)|` (docs/MATH.md section 13).
-fn sigma_s(spec: &Spec) -> Option<f64> {
-    let extra = spec.reference.as_ref().map(|r| r.sigma_s_increment());
-    spec.observer.sigma_s.as_ref().map(|s| match extra {
-        Some(e) => s.value + e,
-        None => s.value,
-    })
-}
-
 /// Searches and exactly re-verifies the controller, observer and theta certificates.
 fn certify(x: &Analysis<'_>, opts: &CertOptions) -> CertificatesReport {
     let c = &x.spec.controller;
@@ -427,7 +419,7 @@ fn certify(x: &Analysis<'_>, opts: &CertOptions) -> CertificatesReport {
             a,
             c.k2.value,
             x.rho_exact,
-            sigma_s(x.spec),
+            crate::theta_check::sigma_s(x.spec),
             c.theta.value,
             opts,
         ),
@@ -514,36 +506,6 @@ fn remark4_certificate(x: &Analysis<'_>, c: &CertificatesReport) -> Check {
     Check::new("Remark 4 certificate", oc.verified, oc.detail.clone()).with_hint(hint)
 }
 
-/// `theta` above the certified bound (passes, unchecked, without `observer.sigma_S`).
-fn theta_bound_check(x: &Analysis<'_>, c: &CertificatesReport) -> Check {
-    let theta = &c.theta;
-    let hint = match (theta.verified, theta.passes, theta.bound) {
-        (true, Some(false), Some(b)) => theta_hint(b),
-        _ => None,
-    };
-    let (ok, detail) = match sigma_s(x.spec) {
-        _ if x.spec.observer.profile == crate::spec::Profile::Unbounded => (
-            true,
-            format!(
-                "not applicable (information): observer profile unbounded, the gains never settle at L and the bound is a statement about the constant-gain error after T_o (docs/MATH.md section 14); {}",
-                theta.detail
-            ),
-        ),
-        Some(_) => (
-            theta.verified && theta.passes == Some(true),
-            theta.detail.clone(),
-        ),
-        None => (
-            true,
-            format!(
-                "observer.sigma_S not given, theta not checked; {}",
-                theta.detail
-            ),
-        ),
-    };
-    Check::new("theta bound", ok, detail).with_hint(hint.filter(|_| !ok))
-}
-
 /// The explicit-Euler observer over the whole gain schedule (docs/MATH.md section 12).
 fn sampled_observer_certificate(x: &Analysis<'_>, c: &CertificatesReport) -> Check {
     let sc = &c.sampled;
@@ -569,7 +531,12 @@ fn sampled_observer_certificate(x: &Analysis<'_>, c: &CertificatesReport) -> Che
 /// ```
 pub fn design_with(spec: &Spec, opts: &DesignOptions) -> Result<DesignReport> {
     let x = analyse(spec)?;
-    let certificates = opts.certificates.then(|| certify(&x, &opts.cert));
+    let certificates = opts.certificates.then(|| {
+        let mut c = certify(&x, &opts.cert);
+        let gains = (&x.l.values[..], &x.a.values[..]);
+        crate::theta_check::attach_sampled_theta(spec, gains, x.rho_exact, &mut c);
+        c
+    });
     Ok(checked_report(x, certificates))
 }
 
@@ -610,6 +577,7 @@ fn report(
         dt_range: spec.dt_range,
         valid: checks.iter().all(|c| c.passed),
         checks,
+        assumptions: crate::assumptions::assumptions(spec),
         observer: ObserverReport {
             t: spec.observer.t.value,
             w: spec.observer.w.value,

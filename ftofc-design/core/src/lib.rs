@@ -16,7 +16,9 @@
 //! - Errors: [`Error`], [`Result`] and the CLI exit codes in [`error`].
 //! - The certificate search options [`certificate::CertOptions`], [`certificate::CertSearch`].
 //! - [`dense_gains`]: the observer gains at a time `t`, in floating point.
-//! - [`sliding_band_bound`]: the discrete sliding band of the sampled switching law.
+//! - [`band_bounds`] ([`BandBounds`]): the discrete sliding bands of `sigma` and `sigmah` under
+//!   the sampled switching law (docs/MATH.md section 12), from a design document; [`band`] has
+//!   the lemma behind them.
 //!
 //! # Cargo features
 //!
@@ -37,6 +39,7 @@ macro_rules! internal_mods {
     };
 }
 
+pub mod band;
 pub mod certificate;
 mod design;
 pub mod error;
@@ -54,13 +57,16 @@ internal_mods! {
     rational;
 }
 
+mod assumptions;
 mod int;
 mod place;
 mod profile;
 pub mod roundoff;
 mod routh;
 mod sampled_controller;
+mod theta_check;
 
+pub use band::{band_bounds, sliding_band_bound, BandBounds};
 pub use checks::Check;
 pub use design::{
     design, design_file, design_str, design_str_with, design_with, DesignOptions, DesignReport,
@@ -68,7 +74,6 @@ pub use design::{
 pub use error::{Error, Result};
 pub use gains::dense_gains;
 pub use roundoff::roundoff_bound;
-pub use sampled_controller::sliding_band_bound;
 pub use spec::{load_spec, parse_spec, Profile, Spec};
 
 /// The embedded example spec (`specs/example1.toml`), designed when the CLI runs without

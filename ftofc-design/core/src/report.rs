@@ -62,6 +62,12 @@ pub fn render_text(r: &DesignReport, origin: &str) -> String {
     if let Some(cert) = &r.certificates {
         certificates_section(&mut s, cert);
     }
+    if !r.assumptions.is_empty() {
+        let _ = writeln!(s, "\nassumptions (docs/MATH.md section 11):");
+        for a in &r.assumptions {
+            let _ = writeln!(s, "  - {a}");
+        }
+    }
     checks_section(&mut s, r);
     s
 }
@@ -205,6 +211,13 @@ fn certificates_section(s: &mut String, cert: &ftofc_document::CertificatesRepor
     let th = &cert.theta;
     let _ = writeln!(s, "  theta (eq. 45 bound): {}", th.detail);
     let _ = writeln!(s, "    found by: {}", search_name(&th.method, &th.solver));
+    if let Some(st) = &th.sampled {
+        let _ = writeln!(
+            s,
+            "  theta (sampled loop, docs/MATH.md section 12): {}",
+            st.detail
+        );
+    }
     let sc = &cert.sampled;
     let _ = writeln!(
         s,

@@ -88,6 +88,38 @@ pub struct ThetaBound {
     pub solver: SolverOutcome,
     /// One line for the report.
     pub detail: String,
+    /// The bounds for the sampled loop from the sampled observer certificate's ISS ball
+    /// (docs/MATH.md section 12); absent in documents written before it existed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sampled: Option<SampledTheta>,
+}
+
+/// The sampled theta bound: from the sampled observer certificate's `P`, `r` (the saturated
+/// phase's for a two-phase certificate) and the per-step increments
+/// `|Delta_{k+1} - Delta_k| <= h (sigma_S + rate_bounds[p])`, bounds on `limsup` of the
+/// estimation-error terms that drive the sampled sliding loop, computed in exact rational
+/// arithmetic and rounded up (docs/MATH.md section 12, "The sampled theta bound").
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SampledTheta {
+    /// Bound on `limsup |E_k|`, the term that moves the true sliding variable `sigma`, over
+    /// the whole `rho_c` range (`None` without `sigma_S` or a verified certificate).
+    #[serde(rename = "bound_E")]
+    pub bound_e: Option<f64>,
+    /// Bound on `limsup |Ehat_k|`, the output-injection term that moves the switching
+    /// variable `sigmah` (with `g = L`).
+    #[serde(rename = "bound_Ehat")]
+    pub bound_ehat: Option<f64>,
+    /// Bound on `limsup |sigma_k - sigmah_k|` (0 for `p = 1`, where `sigmah = y = sigma`).
+    pub eta: Option<f64>,
+    /// The time (s) from which the bounds' constants apply: `T_o` (the saturated gains `L`;
+    /// the first sample at or after it), 0 for the fixed profile; `None` when not applicable.
+    /// From there the excess over each bound decays geometrically, by `r` per step.
+    pub after: Option<f64>,
+    /// True when computed from a verified sampled certificate in exact arithmetic.
+    pub verified: bool,
+    /// One line for the report.
+    pub detail: String,
 }
 
 /// The Lyapunov certificates (Lyapunov equation or Clarabel SDP, re-verified exactly; each

@@ -20,6 +20,8 @@ pub enum Kind {
     Number,
     /// An array of numbers.
     Numbers,
+    /// An array of strings (`assumptions`).
+    Strings,
     /// An array of arrays of numbers (rows of a matrix, eigenvalue pairs, gain polynomials).
     Rows,
 }
@@ -42,6 +44,7 @@ impl Kind {
             Kind::Count => "a non-negative integer",
             Kind::Number => "a number",
             Kind::Numbers => "an array of numbers",
+            Kind::Strings => "an array of strings",
             Kind::Rows if entry => "an array of numbers",
             Kind::Rows => "an array of arrays of numbers",
         }
@@ -50,7 +53,7 @@ impl Kind {
 
 /// Every field: the dotted path (array indices left out, so `checks.name` is the `name` of any
 /// check) and its [`Kind`].
-pub const FIELDS: [(&str, Kind); 104] = [
+pub const FIELDS: [(&str, Kind); 112] = [
     ("name", Kind::String),
     ("p", Kind::Count),
     ("m", Kind::Count),
@@ -62,6 +65,7 @@ pub const FIELDS: [(&str, Kind); 104] = [
     ("checks.passed", Kind::Bool),
     ("checks.detail", Kind::String),
     ("checks.hint", Kind::String),
+    ("assumptions", Kind::Strings),
     ("observer", Kind::Object),
     ("observer.T", Kind::Number),
     ("observer.w", Kind::Number),
@@ -133,6 +137,13 @@ pub const FIELDS: [(&str, Kind); 104] = [
     ("certificates.theta.solver.status", Kind::String),
     ("certificates.theta.solver.iterations", Kind::Count),
     ("certificates.theta.detail", Kind::String),
+    ("certificates.theta.sampled", Kind::Object),
+    ("certificates.theta.sampled.bound_E", Kind::Number),
+    ("certificates.theta.sampled.bound_Ehat", Kind::Number),
+    ("certificates.theta.sampled.eta", Kind::Number),
+    ("certificates.theta.sampled.after", Kind::Number),
+    ("certificates.theta.sampled.verified", Kind::Bool),
+    ("certificates.theta.sampled.detail", Kind::String),
     ("certificates.sampled", Kind::Object),
     ("certificates.sampled.P", Kind::Rows),
     ("certificates.sampled.r", Kind::Number),

@@ -35,7 +35,7 @@ mod report;
 
 pub use certificates::{
     CertificatesReport, ControllerCertificate, ObserverCertificate, Roundoff, SampledCertificate,
-    SaturatedPhase, SolverOutcome, ThetaBound,
+    SampledTheta, SaturatedPhase, SolverOutcome, ThetaBound,
 };
 #[cfg(feature = "json")]
 pub use digest::{canonical, digest, DIGEST_KEY};

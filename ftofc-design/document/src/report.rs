@@ -176,6 +176,10 @@ pub struct DesignReport {
     /// All checks, in order.
     #[serde(default)]
     pub checks: Vec<Check>,
+    /// The hypotheses the claims rest on, and, where this spec makes one false, which claim
+    /// no longer applies (docs/MATH.md section 11; informational).
+    #[serde(default)]
+    pub assumptions: Vec<String>,
     /// Observer.
     pub observer: ObserverReport,
     /// Controller.

@@ -21,6 +21,7 @@ fn full() -> DesignReport {
         dt_range: Some([5e-5, 2e-4]),
         valid: true,
         checks: vec![Check::new("A_o Hurwitz", true, "d").with_hint(Some("h".into()))],
+        assumptions: vec!["a".into()],
         observer: ObserverReport {
             t: 5.0,
             w: 1.0,
@@ -91,6 +92,14 @@ fn full() -> DesignReport {
                 method: "m".into(),
                 solver: solver(),
                 detail: "d".into(),
+                sampled: Some(SampledTheta {
+                    bound_e: Some(1.7),
+                    bound_ehat: Some(1.2),
+                    eta: Some(0.01),
+                    after: Some(5.0),
+                    verified: true,
+                    detail: "d".into(),
+                }),
             },
             sampled: SampledCertificate {
                 p: Some(vec![vec![2.0]]),
@@ -129,6 +138,7 @@ fn kind_of(v: &Value) -> Kind {
         Value::Array(a) => match a.first() {
             Some(Value::Object(_)) => Kind::Objects,
             Some(Value::Array(_)) => Kind::Rows,
+            Some(Value::String(_)) => Kind::Strings,
             _ => Kind::Numbers,
         },
         Value::Null => panic!("the full document has no null"),

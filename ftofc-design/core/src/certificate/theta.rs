@@ -57,7 +57,7 @@ pub fn error_functional(a: &[f64], k2: f64, rho: f64) -> Vec<f64> {
 
 /// [`error_functional`] in any arithmetic (`f64` for the search, exact rationals for the
 /// re-check), with the same operations in the same order.
-fn error_functional_in<T>(a: &[T], k2: T, rho: T, zero: T, one: T) -> Vec<T>
+pub(super) fn error_functional_in<T>(a: &[T], k2: T, rho: T, zero: T, one: T) -> Vec<T>
 where
     T: Clone + core::ops::Add<Output = T> + core::ops::Mul<Output = T>,
 {
@@ -375,6 +375,7 @@ pub fn theta_bound(
         method: "invariant ellipsoid (not searched)".into(),
         solver: sdp::not_run(None),
         detail,
+        sampled: None,
     };
     if n != a.len() + 2 {
         return fail(format!(
@@ -388,8 +389,9 @@ pub fn theta_bound(
         return fail("L, a, k2 >= 0 and rho_max >= 0 must be finite".into());
     }
     if let Some(s) = sigma_s {
-        if !s.is_finite() || s <= 0.0 {
-            return fail(format!("observer.sigma_S must be finite and > 0, got {s}"));
+        // sigma_S = 0 (a constant Delta): the ellipsoid shrinks to e = 0, bound 0
+        if !s.is_finite() || s < 0.0 {
+            return fail(format!("observer.sigma_S must be finite and >= 0, got {s}"));
         }
     }
     let ao = observer_companion(l);
@@ -472,6 +474,7 @@ exact rational LDL^T",
         method,
         solver,
         detail,
+        sampled: None,
     }
 }
 
