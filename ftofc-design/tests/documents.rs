@@ -39,7 +39,7 @@ fn a_written_document_passes_and_each_bad_one_fails_naming_the_field() {
     let (out, err) = text(&o);
     assert_eq!(o.status.code(), Some(0), "{out}{err}");
     assert!(
-        out.starts_with(&format!("ok      {path}: example1 (12 checks pass")),
+        out.starts_with(&format!("ok      {path}: example1 (13 checks pass")),
         "{out}"
     );
     let mut listed = 0;

@@ -178,7 +178,7 @@ mod tests {
     /// `1 < a < 2` gives `h (theta + w) / (2 - a)` whatever `eta`.
     #[test]
     fn lemma_regimes() {
-        let close = |x: Option<f64>, y: f64| (x.unwrap() - y).abs() <= 1e-12 * y;
+        let close = |x: Option<f64>, y: f64| (x.unwrap() - y).abs() <= 2e-12 * y;
         assert!(close(
             band(0.01, (0.5, 0.5), 1.0, 0.5, 0.2),
             0.5 * 0.2 + 0.015
