@@ -531,12 +531,7 @@ fn sampled_observer_certificate(x: &Analysis<'_>, c: &CertificatesReport) -> Che
 /// ```
 pub fn design_with(spec: &Spec, opts: &DesignOptions) -> Result<DesignReport> {
     let x = analyse(spec)?;
-    let certificates = opts.certificates.then(|| {
-        let mut c = certify(&x, &opts.cert);
-        let gains = (&x.l.values[..], &x.a.values[..]);
-        crate::theta_check::attach_sampled_theta(spec, gains, x.rho_exact, &mut c);
-        c
-    });
+    let certificates = opts.certificates.then(|| certify(&x, &opts.cert));
     Ok(checked_report(x, certificates))
 }
 
@@ -551,6 +546,13 @@ pub(crate) fn design_with_certificates(
 
 /// The checks of [`CHECKS`] (and [`CERTIFICATE_CHECKS`] with certificates) and the document.
 fn checked_report(x: Analysis<'_>, certificates: Option<CertificatesReport>) -> DesignReport {
+    // The sampled theta bound is a function of the sampled certificate (docs/MATH.md
+    // section 12): derived here, so given certificates get it the same way as searched ones.
+    let certificates = certificates.map(|mut c| {
+        let gains = (&x.l.values[..], &x.a.values[..]);
+        crate::theta_check::attach_sampled_theta(x.spec, gains, x.rho_exact, &mut c);
+        c
+    });
     let mut checks: Vec<Check> = CHECKS.iter().filter_map(|check| check(&x)).collect();
     if let Some(c) = &certificates {
         checks.extend(CERTIFICATE_CHECKS.iter().map(|check| check(&x, c)));
