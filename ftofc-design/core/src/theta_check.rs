@@ -133,3 +133,30 @@ pub(crate) fn sampled_theta_check(spec: &Spec, c: &CertificatesReport) -> Check 
     let hint = (!ok).then(|| theta_hint(be.max(bh))).flatten();
     Check::new(NAME, ok, format!("{}; {verdict}{bands}", st.detail)).with_hint(hint)
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::design_str;
+
+    /// `sigma_S = 0` (a constant `Delta`): both theta bounds are 0 and pass (the increments of
+    /// `Delta` vanish, so the ISS ball and the ellipsoid shrink to `e = 0`).
+    #[test]
+    fn sigma_s_zero_is_the_constant_delta_bound() {
+        let spec = crate::EXAMPLE1_SPEC.replace("sigma_S = 0.7072", "sigma_S = 0.0");
+        assert_ne!(spec, crate::EXAMPLE1_SPEC);
+        let r = design_str(&spec, "zero.toml").unwrap();
+        let c = r.certificates.as_ref().unwrap();
+        assert_eq!(c.theta.bound, Some(0.0));
+        let st = c.theta.sampled.as_ref().unwrap();
+        assert_eq!(
+            (st.bound_e, st.bound_ehat, st.eta),
+            (Some(0.0), Some(0.0), Some(0.0))
+        );
+        for name in ["theta bound", "sampled theta bound"] {
+            assert!(
+                r.checks.iter().any(|k| k.name == name && k.passed),
+                "{name}"
+            );
+        }
+    }
+}

@@ -88,8 +88,16 @@ fn check(p: usize, dt: f64, bw: f64, sigma_s: f64, k2: f64, theta: f64) -> (Band
     let steps = (40.0 / dt) as usize;
     let (ms, mh) = run(&r, sigma_s, bw, steps);
     let (bs, bh) = (b.sigma.unwrap(), b.sigmah.unwrap());
-    assert!(ms <= bs, "sigma: measured {ms:e} > bound {bs:e} (p = {p}, a = {})", dt * k2);
-    assert!(mh <= bh, "sigmah: measured {mh:e} > bound {bh:e} (p = {p}, a = {})", dt * k2);
+    assert!(
+        ms <= bs,
+        "sigma: measured {ms:e} > bound {bs:e} (p = {p}, a = {})",
+        dt * k2
+    );
+    assert!(
+        mh <= bh,
+        "sigmah: measured {mh:e} > bound {bh:e} (p = {p}, a = {})",
+        dt * k2
+    );
     (b, ms, mh)
 }
 
@@ -100,7 +108,11 @@ fn check(p: usize, dt: f64, bw: f64, sigma_s: f64, k2: f64, theta: f64) -> (Band
 fn near_one_and_near_two() {
     for (k2, tight) in [(98.0, 0.5), (190.0, 0.5)] {
         let (b, _, mh) = check(2, 1e-2, 20.0, 0.02, k2, 5.0);
-        assert!(mh >= tight * b.sigmah.unwrap(), "a = {}: {mh:e} vs {b:?}", 1e-2 * k2);
+        assert!(
+            mh >= tight * b.sigmah.unwrap(),
+            "a = {}: {mh:e} vs {b:?}",
+            1e-2 * k2
+        );
     }
     // p = 1 (sigma = sigmah) and p = 3
     check(1, 1e-2, 20.0, 0.02, 150.0, 5.0);
