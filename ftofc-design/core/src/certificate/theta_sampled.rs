@@ -112,16 +112,27 @@ fn sqrt_up(q: &Q) -> f64 {
     while let Some(vq) = rational(v) {
         if &vq * &vq >= *q {
             // one step down may still be enough when the nearest root was above
-            let down = v.next_down();
+            let down = step(v, false);
             match rational(down) {
                 Some(dq) if down >= 0.0 && &dq * &dq >= *q => v = down,
                 _ => return v,
             }
         } else {
-            v = v.next_up();
+            v = step(v, true);
         }
     }
     f64::INFINITY
+}
+
+/// The adjacent `f64` above (`up`) or below a finite `v >= 0` (`f64::next_up` is newer than
+/// the crate's MSRV).
+fn step(v: f64, up: bool) -> f64 {
+    let bits = v.to_bits();
+    match (up, bits) {
+        (false, 0) => 0.0,
+        (true, _) => f64::from_bits(bits + 1),
+        (false, _) => f64::from_bits(bits - 1),
+    }
 }
 
 /// The `P`, `r` of the phase that holds from `T_o` on: the saturated phase of a two-phase
@@ -276,7 +287,7 @@ mod tests {
             let v = sqrt_up(&q);
             let vq = rational(v).unwrap();
             assert!(&vq * &vq >= q);
-            let d = rational(v.next_down()).unwrap();
+            let d = rational(step(v, false)).unwrap();
             assert!(&d * &d < q);
         }
         assert_eq!(sqrt_up(&q_int(0)), 0.0);
