@@ -166,19 +166,31 @@ fn run_watched(sc: &mut Scenario, origin: &str, planned: usize) -> Result<SimRes
 /// ([`ftofc_sim::band`]) against the discrete sliding band of docs/MATH.md section 12.
 fn write_bands(w: &mut dyn Write, sc: &Scenario, r: &SimResult) -> io::Result<()> {
     let b = ftofc_sim::band::sliding_band(&sc.report, r.band.as_ref());
-    writeln!(w, "{}", band_line("sigma", b.sigma, b.sigma_bound, b.phi))?;
-    writeln!(w, "{}", band_line("sigmah", b.sigmah, b.sigmah_bound, b.phi))
+    for (name, measured, bound) in [
+        ("sigma", b.sigma, b.sigma_bound),
+        ("sigmah", b.sigmah, b.sigmah_bound),
+    ] {
+        writeln!(w, "{}", band_line(name, measured, bound, b.certified, b.phi))?;
+    }
+    Ok(())
 }
 
 /// `band of NAME: measured X (bound Y)`: the largest `|NAME|` over the last 10 % of the run
 /// (`n/a` for a run stopped before it) beside `bound` (`None`: no bound, the reason from the
 /// boundary layer `phi`).
-fn band_line(name: &str, measured: Option<f64>, bound: Option<f64>, phi: f64) -> String {
+fn band_line(
+    name: &str,
+    measured: Option<f64>,
+    bound: Option<f64>,
+    certified: bool,
+    phi: f64,
+) -> String {
     let measured = measured.map_or("n/a".to_string(), |b| format!("{b:.3e}"));
     let bound = match bound {
-        Some(b) => format!("bound {b:.3e}"),
+        Some(b) if certified => format!("bound {b:.3e}"),
+        Some(b) => format!("bound {b:.3e} if |E|, |Ehat| <= theta: not certified"),
         None if phi > 0.0 => format!("boundary layer phi = {phi}"),
-        None => "no bound: dt k2 >= 2".to_string(),
+        None => "no bound proven for this design, docs/MATH.md section 12".to_string(),
     };
     format!("band of {name}: measured {measured} ({bound})")
 }

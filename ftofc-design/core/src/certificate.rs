@@ -28,6 +28,7 @@ mod sampled_search;
 pub(crate) mod sdp;
 mod search;
 mod small;
+mod theta_sampled;
 mod types;
 mod verify;
 mod wide;
@@ -71,5 +72,6 @@ pub(crate) use sampled::sampled_certificate;
 pub(crate) use sampled::{sampled_certificate_on, Span};
 #[cfg(not(feature = "internals"))]
 pub(crate) use theta::theta_bound;
+pub(crate) use theta_sampled::{sampled_theta, SampledThetaInput};
 #[cfg(not(feature = "internals"))]
 pub(crate) use types::SolverOutcome;

@@ -37,7 +37,7 @@ mod strict;
 
 pub use certificates::{
     CertificatesReport, ControllerCertificate, ObserverCertificate, Roundoff, SampledCertificate,
-    SaturatedPhase, SolverOutcome, ThetaBound,
+    SampledTheta, SaturatedPhase, SolverOutcome, ThetaBound,
 };
 #[cfg(feature = "json")]
 pub use digest::{canonical, digest, sha256, DIGEST_KEY};

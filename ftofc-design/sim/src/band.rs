@@ -28,20 +28,23 @@ pub struct SlidingBand {
     pub sigma_bound: Option<f64>,
     /// The bound on `|sigmah|`, likewise.
     pub sigmah_bound: Option<f64>,
+    /// True when the bounds rest on the certified sampled theta bound; false when they assume
+    /// `|E|, |Ehat| <= theta` ([`ftofc_design_core::BandBounds::certified`]).
+    pub certified: bool,
     /// The controller's boundary layer `phi` (0: the sign function).
     pub phi: f64,
 }
 
 /// The [`SlidingBand`] of a run of the design `report` whose harness measured `band`.
 pub fn sliding_band(report: &DesignReport, band: Option<&Band>) -> SlidingBand {
-    let c = &report.controller;
-    let bound = ftofc_design_core::sliding_band_bound(report.dt, c.k2, c.theta, c.phi);
+    let bounds = ftofc_design_core::band_bounds(report);
     SlidingBand {
         sigma: band.map(|b| b.sigma),
         sigmah: band.map(|b| b.sigmah),
-        sigma_bound: bound,
-        sigmah_bound: bound,
-        phi: c.phi,
+        sigma_bound: bounds.sigma,
+        sigmah_bound: bounds.sigmah,
+        certified: bounds.certified,
+        phi: report.controller.phi,
     }
 }
 
