@@ -2,7 +2,7 @@
 //! `check`); the simulation commands are in [`crate::simulation`].
 
 use crate::exit::{exit_for, fail, failed_names};
-use crate::output::{check_destination, errln, stdout_failure, write_atomic};
+use crate::output::{check_destination, errln, refuse_clobber, stdout_failure, write_atomic};
 use crate::simulation::{cmd_reproduce, cmd_simulate, cmd_sweep};
 use clap::{Parser, Subcommand, ValueEnum};
 use ftofc_design_core::certificate::CertSearch;
@@ -338,6 +338,9 @@ fn cmd_design(
     if let Some(path) = out {
         if let Err(e) = check_destination(path, Some("--json without --out")) {
             return Ok(fail(&e));
+        }
+        if let Err(code) = refuse_clobber(&[("SPEC", spec)], &[("--out", path)]) {
+            return Ok(code);
         }
     }
     let report = match design_path(spec, search) {

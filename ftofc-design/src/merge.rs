@@ -2,7 +2,7 @@
 //! into the unsharded sweep's CSV and summary ([`ftofc_sim::shard::merge`]).
 
 use crate::exit::fail;
-use crate::output::{check_destination, errln, write_atomic};
+use crate::output::{check_destination, errln, refuse_clobber, write_atomic};
 use ftofc_design_core::error::EXIT_CHECK_FAILED;
 use ftofc_design_core::Error;
 use ftofc_sim::sweep::summary;
@@ -15,6 +15,10 @@ use std::path::{Path, PathBuf};
 pub(crate) fn cmd_merge(w: &mut dyn Write, parts: &[PathBuf], out: &Path) -> io::Result<u8> {
     if let Err(e) = check_destination(out, None) {
         return Ok(fail(&e));
+    }
+    let inputs: Vec<(&str, &Path)> = parts.iter().map(|p| ("PARTS", p.as_path())).collect();
+    if let Err(code) = refuse_clobber(&inputs, &[("--out", out)]) {
+        return Ok(code);
     }
     let mut texts = Vec::with_capacity(parts.len());
     for p in parts {

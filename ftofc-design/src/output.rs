@@ -13,6 +13,14 @@ use ftofc_design_core::Error;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
+/// `eprintln!` that ignores a failing stderr instead of panicking (see [`eprint`]).
+macro_rules! errln {
+    ($($arg:tt)*) => {
+        $crate::output::eprint(format_args!("{}\n", format_args!($($arg)*)))
+    };
+}
+pub(crate) use errln;
+
 /// How many symbolic links a destination chain may hold (Linux's `MAXSYMLINKS`).
 const MAX_SYMLINKS: usize = 40;
 
@@ -148,8 +156,15 @@ pub fn check_destination(path: &Path, stdout_hint: Option<&str>) -> Result<PathB
     }
 }
 
+/// Whether `path` itself is a symbolic link (not followed).
+fn is_link(path: &Path) -> bool {
+    std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink())
+}
+
 /// Checks that `dir` can be used as an output folder without creating anything: it is a folder,
-/// or it does not exist and its nearest existing ancestor is a folder (so it can be created).
+/// or it does not exist and its nearest existing ancestor is a folder (so it can be created). A
+/// dangling symbolic link on the way is refused by name (creating the folder would fail with a
+/// bare "File exists").
 pub fn check_output_dir(dir: &Path) -> Result<(), Error> {
     let mut p = dir.to_path_buf();
     loop {
@@ -169,6 +184,21 @@ pub fn check_output_dir(dir: &Path) -> Result<(), Error> {
                     ),
                 ));
             }
+            Err(e) if missing(&e) && is_link(&p) => {
+                let to =
+                    std::fs::read_link(&p).map_or_else(|_| "?".into(), |t| t.display().to_string());
+                let what = if p == dir {
+                    String::new()
+                } else {
+                    format!("{}: ", p.display())
+                };
+                return Err(write_err(
+                    dir,
+                    format!(
+                        "{what}a dangling symbolic link (to {to}, which does not exist); the output folder must be a folder or a path that can be created: remove the link or create its target"
+                    ),
+                ));
+            }
             Err(e) if missing(&e) => match p.parent() {
                 Some(up) if !up.as_os_str().is_empty() => p = up.to_path_buf(),
                 // A relative path whose first component is missing: created in ".".
@@ -177,6 +207,103 @@ pub fn check_output_dir(dir: &Path) -> Result<(), Error> {
             Err(e) => return Err(io_err(dir, e)),
         }
     }
+}
+
+/// Where a path leads once links and `..` are resolved: the canonical path (of the file, or of
+/// its folder joined with its name when the file does not exist yet) and, when it exists, its
+/// `(device, inode)`, so that two hard links to one file are recognised too.
+struct Place {
+    path: PathBuf,
+    node: Option<(u64, u64)>,
+}
+
+impl Place {
+    fn of(path: &Path) -> Place {
+        let target = resolve(path).unwrap_or_else(|_| path.to_path_buf());
+        let meta = std::fs::metadata(&target).ok();
+        let canonical = std::fs::canonicalize(&target).ok().or_else(|| {
+            let name = target.file_name()?;
+            std::fs::canonicalize(parent_of(&target))
+                .ok()
+                .map(|d| d.join(name))
+        });
+        Place {
+            path: canonical.unwrap_or(target),
+            node: meta.as_ref().and_then(node_of),
+        }
+    }
+
+    fn is(&self, other: &Place) -> bool {
+        self.path == other.path || (self.node.is_some() && self.node == other.node)
+    }
+}
+
+/// `(device, inode)` of a file (Unix only).
+fn node_of(meta: &std::fs::Metadata) -> Option<(u64, u64)> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        Some((meta.dev(), meta.ino()))
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = meta;
+        None
+    }
+}
+
+/// Refuses, before any work and before anything is written, a command whose output would
+/// replace one of its inputs or another of its outputs: each of `outputs` is compared with every
+/// input and every earlier output, as the same file after following symbolic links and `..`
+/// (also when the output does not exist yet: its folder is resolved), or as hard links to one
+/// file. Each entry is `(the option that names it, its path)`, e.g. `("--out", "gains.json")`,
+/// `("SPEC", "spec.toml")`. `Err` is the exit code ([`EXIT_BAD_INPUT`], after the message
+/// naming both options on stderr).
+///
+/// [`EXIT_BAD_INPUT`]: ftofc_design_core::error::EXIT_BAD_INPUT
+pub(crate) fn refuse_clobber(
+    inputs: &[(&str, &Path)],
+    outputs: &[(&str, &Path)],
+) -> Result<(), u8> {
+    let places =
+        |list: &[(&str, &Path)]| -> Vec<Place> { list.iter().map(|(_, p)| Place::of(p)).collect() };
+    let (ins, outs) = (places(inputs), places(outputs));
+    for (i, (name, path)) in outputs.iter().enumerate() {
+        let earlier = inputs
+            .iter()
+            .zip(&ins)
+            .map(|(entry, place)| (entry, place, "input"))
+            .chain(
+                outputs[..i]
+                    .iter()
+                    .zip(&outs)
+                    .map(|(e, p)| (e, p, "output")),
+            );
+        for ((other, other_path), place, kind) in earlier {
+            if !place.is(&outs[i]) {
+                continue;
+            }
+            let shown = |p: &Path| p.display().to_string();
+            let how = if place.path != outs[i].path {
+                format!(
+                    " ({} and {} are hard links to one file)",
+                    shown(&outs[i].path),
+                    shown(&place.path)
+                )
+            } else if shown(path) != shown(other_path) {
+                format!(" (both lead to {})", shown(&place.path))
+            } else {
+                String::new()
+            };
+            errln!(
+                "error: {name} {} is the same file as the {kind} {other} {}{how}: an output never replaces an input or another output of the same command; give them different paths (nothing was written)",
+                shown(path),
+                shown(other_path),
+            );
+            return Err(ftofc_design_core::error::EXIT_BAD_INPUT);
+        }
+    }
+    Ok(())
 }
 
 /// Writes `contents` to `path` atomically (temp file in the same folder + rename).
@@ -239,11 +366,3 @@ pub fn stdout_failure(e: &io::Error) -> u8 {
         ftofc_design_core::error::EXIT_BAD_INPUT
     }
 }
-
-/// `eprintln!` that ignores a failing stderr instead of panicking (see [`eprint`]).
-macro_rules! errln {
-    ($($arg:tt)*) => {
-        $crate::output::eprint(format_args!("{}\n", format_args!($($arg)*)))
-    };
-}
-pub(crate) use errln;

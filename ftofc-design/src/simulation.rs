@@ -2,7 +2,7 @@
 //! files and exit codes around [`ftofc_sim`].
 
 use crate::exit::{fail, gate_invalid};
-use crate::output::{check_destination, check_output_dir, errln, write_atomic};
+use crate::output::{check_destination, check_output_dir, errln, refuse_clobber, write_atomic};
 use crate::progress::{interrupt_flag, Progress, EXIT_INTERRUPTED};
 use ftofc_design_core::error::{EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
 use ftofc_design_core::Error;
@@ -27,6 +27,7 @@ pub(crate) const MAX_RUNS: usize = 10_000_000;
 fn load_with_plant(spec_path: &Path, csv: Option<&Path>) -> Result<ftofc_design_core::Spec, u8> {
     if let Some(path) = csv {
         check_destination(path, None).map_err(|e| fail(&e))?;
+        refuse_clobber(&[("SPEC", spec_path)], &[("--csv", path)])?;
     }
     let spec = ftofc_design_core::load_spec(spec_path).map_err(|e| fail(&e))?;
     plant_table(&spec).map_err(|e| fail(&e))?;
@@ -280,6 +281,12 @@ fn write_reproduction(out: &Path) -> Result<Vec<PathBuf>, Error> {
 
 /// The `reproduce` subcommand: regenerates the reproduction report in `dir`.
 pub(crate) fn cmd_reproduce(w: &mut dyn Write, dir: &Path) -> io::Result<u8> {
+    // Two of the files may be links to one (nothing is read: the specs are embedded).
+    let files: Vec<PathBuf> = OUTPUTS.iter().map(|name| dir.join(name)).collect();
+    let outputs: Vec<(&str, &Path)> = files.iter().map(|f| ("--out", f.as_path())).collect();
+    if let Err(code) = refuse_clobber(&[], &outputs) {
+        return Ok(code);
+    }
     match write_reproduction(dir) {
         Ok(files) => {
             for f in files {

@@ -2,7 +2,7 @@
 //! [`ftofc_sim::tune`].
 
 use crate::exit::fail;
-use crate::output::{check_destination, errln, write_atomic};
+use crate::output::{check_destination, errln, refuse_clobber, write_atomic};
 use crate::simulation::MAX_THREADS;
 use ftofc_design_core::error::{EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
 use ftofc_design_core::Error;
@@ -25,12 +25,15 @@ impl TuneOutputs {
         self.pareto.as_ref().map(|p| p.with_extension("csv"))
     }
 
-    /// Every destination, for the checks before any work.
-    fn all(&self) -> Vec<PathBuf> {
-        let mut v = vec![self.best.clone()];
-        v.extend(self.csv.clone());
-        v.extend(self.pareto.clone());
-        v.extend(self.pareto_csv());
+    /// Every destination with the option that names it, for the checks before any work.
+    fn all(&self) -> Vec<(&'static str, PathBuf)> {
+        let mut v = vec![("--out", self.best.clone())];
+        v.extend(self.csv.clone().map(|p| ("--csv", p)));
+        v.extend(self.pareto.clone().map(|p| ("--pareto", p)));
+        v.extend(
+            self.pareto_csv()
+                .map(|p| ("the CSV beside --pareto (its path with extension .csv)", p)),
+        );
         v
     }
 }
@@ -80,10 +83,15 @@ pub(crate) fn cmd_tune(
         errln!("error: --threads: must be in 1..={MAX_THREADS}, got {t}");
         return Ok(EXIT_BAD_INPUT);
     }
-    for p in outs.all() {
-        if let Err(e) = check_destination(&p, None) {
+    let all = outs.all();
+    for (_, p) in &all {
+        if let Err(e) = check_destination(p, None) {
             return Ok(fail(&e));
         }
+    }
+    let outputs: Vec<(&str, &Path)> = all.iter().map(|(o, p)| (*o, p.as_path())).collect();
+    if let Err(code) = refuse_clobber(&[("SPEC", spec_path)], &outputs) {
+        return Ok(code);
     }
     let text = match std::fs::read_to_string(spec_path) {
         Ok(t) => t,
