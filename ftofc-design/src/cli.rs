@@ -6,7 +6,7 @@ use crate::output::{check_destination, errln, refuse_clobber, stdout_failure, wr
 use crate::simulation::{cmd_reproduce, cmd_simulate, cmd_sweep};
 use clap::{Parser, Subcommand, ValueEnum};
 use ftofc_design_core::certificate::CertSearch;
-use ftofc_design_core::error::{EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
+use ftofc_design_core::error::{echo_name, EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
 use ftofc_design_core::report::render_text;
 use ftofc_design_core::{
     design_str, design_with, load_spec, DesignOptions, DesignReport, Error, EXAMPLE1_SPEC,
@@ -90,7 +90,7 @@ enum Command {
         #[arg(long, value_name = "FILE")]
         csv: Option<PathBuf>,
         /// Write one CSV row every N steps.
-        #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+        #[arg(long, value_name = "N", default_value_t = 1, value_parser = at_least_one)]
         every: u64,
         /// Tolerance of the observer convergence time (|e_i| <= X for all later samples, held
         /// over at least the last 10 % of the run).
@@ -124,7 +124,7 @@ enum Command {
         spec: PathBuf,
         /// Number of runs, 1..=10000000. Ctrl-C stops early: the summary and CSV of the runs
         /// completed so far are written and the exit code is 130.
-        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+        #[arg(long, value_name = "N", value_parser = at_least_one)]
         runs: u64,
         /// Master seed; run i draws from a stream derived from (S, i).
         #[arg(long, value_name = "S", default_value_t = 0)]
@@ -133,7 +133,7 @@ enum Command {
         #[arg(long, value_name = "FILE")]
         csv: Option<PathBuf>,
         /// Worker threads, 1..=1024 (default: rayon's, the number of cores).
-        #[arg(long, value_name = "T", value_parser = clap::value_parser!(u64).range(1..))]
+        #[arg(long, value_name = "T", value_parser = thread_count)]
         threads: Option<u64>,
         /// Run gains that fail a design check.
         #[arg(long)]
@@ -183,7 +183,7 @@ enum Command {
         #[arg(long, value_name = "S", default_value_t = 0)]
         seed: u64,
         /// Worker threads, 1..=1024 (default: the number of cores); results do not depend on it.
-        #[arg(long, value_name = "T", value_parser = clap::value_parser!(u64).range(1..))]
+        #[arg(long, value_name = "T", value_parser = thread_count)]
         threads: Option<u64>,
         /// Write every candidate (values, indices, rejection reasons) as CSV to FILE.
         #[arg(long, value_name = "FILE")]
@@ -304,6 +304,27 @@ fn dispatch(command: Option<Command>, out: &mut dyn Write) -> io::Result<u8> {
             let outs = crate::tune::TuneOutputs { best, csv, pareto };
             crate::tune::cmd_tune(out, &spec, &opts, &outs)
         }
+    }
+}
+
+/// The parser of a count option (`--runs`, `--every`): a whole number >= 1. (clap's own range
+/// parser names the unbounded range `1..18446744073709551615`.)
+fn at_least_one(arg: &str) -> Result<u64, String> {
+    match arg.parse::<u64>() {
+        Ok(0) => Err("must be at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(format!("must be a whole number >= 1 ({e})")),
+    }
+}
+
+/// The parser of `--threads`: a whole number in `1..=MAX_THREADS`.
+fn thread_count(arg: &str) -> Result<u64, String> {
+    let max = crate::simulation::MAX_THREADS;
+    match arg.parse::<usize>() {
+        Ok(n) if (1..=max).contains(&n) => Ok(n as u64),
+        _ => Err(format!(
+            "must be a whole number in 1..={max} (one per core is the useful maximum)"
+        )),
     }
 }
 
@@ -436,7 +457,7 @@ fn cmd_check(w: &mut dyn Write, paths: &[PathBuf], search: Search) -> io::Result
                     w,
                     "ok      {}: {} ({} checks pass)",
                     f.display(),
-                    r.name,
+                    echo_name(&r.name),
                     r.checks.len()
                 )?;
                 if let Some(warning) = ftofc_design_core::hint::noise_warning(&r) {
@@ -448,7 +469,7 @@ fn cmd_check(w: &mut dyn Write, paths: &[PathBuf], search: Search) -> io::Result
                     w,
                     "INVALID {}: {}: failed {}",
                     f.display(),
-                    r.name,
+                    echo_name(&r.name),
                     failed_names(&r)
                 )?;
                 for c in r.failed() {

@@ -4,7 +4,7 @@
 use crate::exit::{fail, gate_invalid};
 use crate::output::{check_destination, check_output_dir, errln, refuse_clobber, write_atomic};
 use crate::progress::{interrupt_flag, Progress, EXIT_INTERRUPTED};
-use ftofc_design_core::error::{EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
+use ftofc_design_core::error::{echo_name, EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
 use ftofc_design_core::Error;
 use ftofc_sim::reproduce::OUTPUTS;
 use ftofc_sim::scenario::{plant_table, render_metrics, Overrides, Scenario};
@@ -93,7 +93,7 @@ pub(crate) fn cmd_simulate(
     writeln!(
         w,
         "simulated {} ({}): p = {}, plant {pl}, {:?} integration, dt = {}, t_final = {} s, {} samples",
-        spec.name, origin, spec.p, sc.config.integrator, sc.config.dt, sc.config.t_final, r.metrics.samples
+        echo_name(&spec.name), origin, spec.p, sc.config.integrator, sc.config.dt, sc.config.t_final, r.metrics.samples
     )?;
     write!(w, "{}", render_metrics(&r.metrics))?;
     writeln!(w, "{}", band_line(&sc, &r.trajectory))?;
@@ -215,7 +215,9 @@ pub(crate) fn cmd_sweep(
     writeln!(
         w,
         "sweep of {} ({}): seed {}{shown}, {randomised}",
-        spec.name, spec.origin, opts.seed
+        echo_name(&spec.name),
+        spec.origin,
+        opts.seed
     )?;
     if interrupted {
         writeln!(

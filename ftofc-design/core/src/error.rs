@@ -117,10 +117,54 @@ pub fn echo_text(s: &str) -> String {
     echo_text_max(s, MAX_ECHO)
 }
 
+/// A name from the input (a spec's or a document's `name`) as reports and messages print it:
+/// at most [`MAX_ECHO`] bytes of it, cut as [`echo_text`] cuts, with every control character (a
+/// terminal escape `ESC [ 3 1 m`, a bell, a carriage return, a newline) and every
+/// bidirectional-override character written as its escape `\u{1b}`, so that printing a name
+/// cannot drive the terminal or reorder the line.
+///
+/// ```
+/// use ftofc_design_core::error::echo_name;
+/// assert_eq!(echo_name("example1"), "example1");
+/// assert_eq!(echo_name("a\u{1b}[31mred\u{7}"), "a\\u{1b}[31mred\\u{7}");
+/// let long = "n".repeat(1_000_000);
+/// assert_eq!(echo_name(&long), format!("{}... (999940 more bytes)", "n".repeat(60)));
+/// ```
+pub fn echo_name(s: &str) -> String {
+    let (kept, more) = cut(s, MAX_ECHO);
+    let mut out = escape_controls(kept, &[]);
+    if more > 0 {
+        out.push_str(&format!("... ({more} more bytes)"));
+    }
+    out
+}
+
+/// `s` with each control or bidirectional-override character except those in `keep` written
+/// as `\u{..}` (its code point in hex).
+fn escape_controls(s: &str, keep: &[char]) -> String {
+    let unsafe_char = |c: char| {
+        (c.is_control() || matches!(c, '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}'))
+            && !keep.contains(&c)
+    };
+    if !s.contains(unsafe_char) {
+        return s.to_string();
+    }
+    let mut out = String::with_capacity(s.len() + 16);
+    for c in s.chars() {
+        if unsafe_char(c) {
+            out.push_str(&format!("\\u{{{:x}}}", u32::from(c)));
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
 /// `text` with every echo in it shortened: a run of digits longer than 24 characters (a
 /// `1e300` printed in full) becomes its scientific form, a `backquoted` or "quoted" segment
 /// longer than [`MAX_ECHO`] is cut ([`echo_text`]), and so is every line longer than
-/// `16 * MAX_ECHO` (a 10 MB line of the input). Applied to every message that echoes input.
+/// `16 * MAX_ECHO` (a 10 MB line of the input); control characters other than tabs and the
+/// line breaks are escaped as in [`echo_name`]. Applied to every message that echoes input.
 ///
 /// ```
 /// use ftofc_design_core::error::shorten_echoes;
@@ -131,7 +175,7 @@ pub fn echo_text(s: &str) -> String {
 /// ```
 pub fn shorten_echoes(text: &str) -> String {
     text.split('\n')
-        .map(shorten_line)
+        .map(|line| escape_controls(&shorten_line(line), &['\t']))
         .collect::<Vec<_>>()
         .join("\n")
 }
@@ -180,14 +224,23 @@ fn shorten_line(line: &str) -> String {
 
 /// [`echo_text`] with the limit `max`.
 fn echo_text_max(s: &str, max: usize) -> String {
+    match cut(s, max) {
+        (kept, 0) => kept.to_string(),
+        (kept, more) => format!("{kept}... ({more} more bytes)"),
+    }
+}
+
+/// The longest head of `s` of at most `max` bytes that ends on a character boundary, and the
+/// number of bytes left out.
+fn cut(s: &str, max: usize) -> (&str, usize) {
     if s.len() <= max {
-        return s.to_string();
+        return (s, 0);
     }
-    let mut cut = max;
-    while !s.is_char_boundary(cut) {
-        cut -= 1;
+    let mut end = max;
+    while !s.is_char_boundary(end) {
+        end -= 1;
     }
-    format!("{}... ({} more bytes)", &s[..cut], s.len() - cut)
+    (&s[..end], s.len() - end)
 }
 
 /// Shorthand result type.

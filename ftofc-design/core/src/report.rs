@@ -42,7 +42,11 @@ fn poly(c: &[f64]) -> String {
 /// ```
 pub fn render_text(r: &DesignReport, origin: &str) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "ftofc design report: {} ({origin})", r.name);
+    let _ = writeln!(
+        s,
+        "ftofc design report: {} ({origin})",
+        crate::error::echo_name(&r.name)
+    );
     let _ = writeln!(
         s,
         "  p = {}, m = {}, k = p + m + 1 = {}, dt = {:e} s",
