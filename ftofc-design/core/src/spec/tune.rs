@@ -10,7 +10,7 @@
 
 use super::types::MAX_GAIN;
 use super::validate::Ctx;
-use crate::error::Result;
+use crate::error::{echo_num, Error, Result};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -94,6 +94,25 @@ impl TuneParam {
         self.row().3
     }
 
+    /// Checks `v` against every rule of the spec field the variable sets, in a spec sampled with
+    /// `dt` (and `dt_range`'s upper end `dt_max`): the same rules as the table's validation,
+    /// so that a range end no candidate could take is refused before the search. `Err` names
+    /// the spec field.
+    fn check(self, cx: &Ctx, v: f64, (dt, dt_max): (f64, Option<f64>)) -> Result<()> {
+        let (table, key) = self.key();
+        let field = format!("{table}.{key}");
+        match self {
+            TuneParam::ObserverBandwidth | TuneParam::ControllerBandwidth => {
+                cx.bandwidth(&field, v).map(drop)
+            }
+            TuneParam::ObserverT | TuneParam::ControllerT => {
+                super::validate::time_constant_for(cx, &field, v, dt, dt_max)
+            }
+            TuneParam::Theta | TuneParam::K2 => cx.gain(&field, v).map(drop),
+            TuneParam::Phi => cx.phi(&field, v).map(drop),
+        }
+    }
+
     /// The variable called `name` in `tune.vary`, if any.
     pub fn from_name(name: &str) -> Option<TuneParam> {
         TuneParam::ALL.into_iter().find(|p| p.name() == name)
@@ -134,8 +153,14 @@ pub(super) struct RawTune {
     runs: Option<i64>,
 }
 
-/// Validates `[tune]`; `has_plant` says whether the spec has the `[plant]` it simulates.
-pub(super) fn validate(cx: &Ctx, raw: RawTune, has_plant: bool) -> Result<TuneSpec> {
+/// Validates `[tune]`; `has_plant` says whether the spec has the `[plant]` it simulates,
+/// `periods` are its `dt` and `dt_range`'s upper end (the rules of a varied `T`).
+pub(super) fn validate(
+    cx: &Ctx,
+    raw: RawTune,
+    has_plant: bool,
+    periods: (f64, Option<f64>),
+) -> Result<TuneSpec> {
     if !has_plant {
         return cx.err("tune", "needs a [plant] table to simulate the candidates");
     }
@@ -151,6 +176,16 @@ pub(super) fn validate(cx: &Ctx, raw: RawTune, has_plant: bool) -> Result<TuneSp
         };
         match range[..] {
             [lo, hi] if lo > 0.0 && lo <= hi && hi <= MAX_GAIN => {
+                for (end, v) in [("lo", lo), ("hi", hi)] {
+                    match param.check(cx, v, periods) {
+                        Ok(()) => {}
+                        Err(Error::Invalid { field: of, rule, .. }) => {
+                            let rule = format!("{end} = {} breaks the rule of {of}: {rule}", echo_num(v));
+                            return cx.err(field, rule);
+                        }
+                        Err(e) => return Err(e),
+                    }
+                }
                 vary.push(TuneVar { param, lo, hi })
             }
             _ => {

@@ -3,9 +3,14 @@
 
 use super::Ctx;
 use crate::error::Result;
-use crate::spec::types::{GainSource, Pole, MAX_GAIN, MAX_POLE};
+use crate::spec::types::{GainSource, Num, Pole, MAX_GAIN, MAX_POLE};
 
 impl Ctx<'_> {
+    /// A bandwidth (`observer.bandwidth`, `controller.bandwidth`): `0 < w <= MAX_POLE` (rad/s).
+    pub(in crate::spec) fn bandwidth(&self, field: &str, v: f64) -> Result<Num> {
+        self.positive(field, v, MAX_POLE)
+    }
+
     fn poles(&self, table: &str, raw: &[toml::Value]) -> Result<Vec<Pole>> {
         let mut poles = Vec::with_capacity(raw.len());
         for (i, v) in raw.iter().enumerate() {
@@ -130,11 +135,9 @@ impl Ctx<'_> {
             return Ok(GainSource::Poles(poles));
         }
         if let Some(bw) = bandwidth {
-            return Ok(GainSource::Bandwidth(self.positive(
-                &format!("{table}.bandwidth"),
-                bw,
-                MAX_POLE,
-            )?));
+            return Ok(GainSource::Bandwidth(
+                self.bandwidth(&format!("{table}.bandwidth"), bw)?,
+            ));
         }
         if count == 0 {
             return Ok(GainSource::Coefficients(Vec::new()));

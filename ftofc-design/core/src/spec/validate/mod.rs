@@ -10,6 +10,8 @@ mod range;
 mod setpoint;
 mod sweep;
 
+pub(super) use range::time_constant_for;
+
 use super::raw::RawSpec;
 use super::types::{Num, Spec, MAX_M, MAX_TIME};
 use crate::error::{echo_num, shorten_echoes, Error, Result};
@@ -129,7 +131,10 @@ pub(super) fn spec(raw: RawSpec, origin: &str) -> Result<Spec> {
     };
     let tune = raw
         .tune
-        .map(|t| super::tune::validate(&cx, t, plant.is_some()))
+        .map(|t| {
+            let periods = (dt.value, dt_range.map(|[_, hi]| hi));
+            super::tune::validate(&cx, t, plant.is_some(), periods)
+        })
         .transpose()?;
     let spec = Spec {
         origin: origin.to_string(),
