@@ -7,9 +7,11 @@ N=${1:-200000}
 cd "$(dirname "$0")/.."
 # shellcheck source=scripts/lib/callgrind.sh
 . scripts/lib/callgrind.sh
+# shellcheck source=scripts/lib/target-dir.sh
+. scripts/lib/target-dir.sh
 # No `spec` feature: the bench needs no compile-time design, so the design library is not built.
 cargo build --release -q -p ftofc-runtime --no-default-features --example callgrind_step --example step_probe
-BIN="${CARGO_TARGET_DIR:-target}/release/examples/callgrind_step"
+BIN="$(cargo_target_dir)/release/examples/callgrind_step"
 # No panic path in the generated step: the release machine code of `Gen2::step`, `Gen4::step`
 # (p = 1, 2, 4, 8, f32; out-of-line copies in examples/step_probe.rs) contains no call or jump into a panic function (the
 # optimizer keeps every reachable panic as such a call).

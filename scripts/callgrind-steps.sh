@@ -12,10 +12,12 @@ ONLY=${2:-.}
 cd "$(dirname "$0")/.."
 # shellcheck source=scripts/lib/callgrind.sh
 . scripts/lib/callgrind.sh
+# shellcheck source=scripts/lib/target-dir.sh
+. scripts/lib/target-dir.sh
 command -v valgrind >/dev/null || { echo "valgrind not installed (apt-get install -y valgrind)" >&2; exit 2; }
 # No `spec` feature: the designs are built from parts, so the design library is not built.
 cargo build --release -q -p ftofc-runtime --no-default-features --example callgrind_setpoint
-BIN="${CARGO_TARGET_DIR:-target}/release/examples/callgrind_setpoint"
+BIN="$(cargo_target_dir)/release/examples/callgrind_setpoint"
 echo "valgrind $(valgrind --version | sed 's/valgrind-//'), N = $N, $(rustc --version)"
 printf '| %s | %s |\n|---|---|\n' variant "Ir/step"
 "$BIN" list | grep -E -- "$ONLY" | while IFS= read -r v; do

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The generated f32 controller on a Cortex-M4F (issue 12 item 4): builds examples/cortex-m4f
+# The generated f32 controller on a Cortex-M4F: builds examples/cortex-m4f
 # (release, thumbv7em-none-eabihf), runs it under QEMU (mps2-an386: Cortex-M4 with FPU,
 # semihosting), runs the same library code on the host, and prints exactly three lines:
 #   bit-identical: yes|no                       every line of the QEMU output vs the host's
@@ -20,6 +20,8 @@
 # Usage: scripts/firmware-m4f.sh        (installs what is missing; idempotent)
 set -euo pipefail
 cd "$(dirname "$0")/../examples/cortex-m4f"
+# shellcheck source=scripts/lib/target-dir.sh
+. ../../scripts/lib/target-dir.sh
 log() { echo "$@" >&2; }
 
 # --- what is missing, installed idempotently ---------------------------------------------
@@ -44,8 +46,10 @@ HOST=$(rustc -vV | sed -n 's/^host: //p')
 log "building the firmware (thumbv7em-none-eabihf) and the host binary ($HOST)"
 cargo build --release --locked >&2
 cargo build --release --locked --target "$HOST" >&2
-ELF=target/thumbv7em-none-eabihf/release/ftofc-m4f
-HOSTBIN=target/$HOST/release/ftofc-m4f
+# Wherever cargo put them (CARGO_TARGET_DIR, a config's target-dir, or ./target).
+TARGET_DIR=$(cargo_target_dir) || exit 2
+ELF=$TARGET_DIR/thumbv7em-none-eabihf/release/ftofc-m4f
+HOSTBIN=$TARGET_DIR/$HOST/release/ftofc-m4f
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 

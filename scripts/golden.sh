@@ -7,10 +7,13 @@
 set -uo pipefail
 OUT=${1:?usage: scripts/golden.sh OUT [BIN]}
 cd "$(dirname "$0")/.."
+# shellcheck source=scripts/lib/target-dir.sh
+. scripts/lib/target-dir.sh
 BIN=${2:-}
 if [ -z "$BIN" ]; then
   cargo build --release -q -p ftofc-design || exit 2
-  BIN="${CARGO_TARGET_DIR:-target}/release/ftofc-design"
+  TARGET_DIR=$(cargo_target_dir) || exit 2
+  BIN="$TARGET_DIR/release/ftofc-design"
 fi
 BIN=$(realpath "$BIN")
 mkdir -p "$OUT"; OUT=$(realpath "$OUT")
