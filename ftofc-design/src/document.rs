@@ -42,7 +42,7 @@ pub(crate) fn check_document(w: &mut dyn Write, path: &Path) -> io::Result<u8> {
             return Ok(EXIT_BAD_INPUT);
         }
     };
-    let name = &r.name;
+    let name = ftofc_design_core::error::echo_name(&r.name);
     let Some(d) = r.derived.as_ref().filter(|_| r.disagreement.is_none()) else {
         if let Some(dis) = &r.disagreement {
             writeln!(

@@ -2,9 +2,11 @@
 //! files and exit codes around [`ftofc_sim`].
 
 use crate::exit::{fail, gate_invalid};
-use crate::output::{check_destination, check_output_dir, errln, write_atomic, write_atomic_with};
+use crate::output::{
+    check_destination, check_output_dir, errln, refuse_clobber, write_atomic, write_atomic_with,
+};
 use crate::progress::{listen, Progress, EXIT_INTERRUPTED};
-use ftofc_design_core::error::{EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
+use ftofc_design_core::error::{echo_name, EXIT_BAD_INPUT, EXIT_CHECK_FAILED};
 use ftofc_design_core::Error;
 use ftofc_sim::band::Surface;
 use ftofc_sim::reproduce::OUTPUTS;
@@ -30,6 +32,7 @@ fn load_with_plant(
 ) -> Result<(ftofc_design_core::Spec, Vec<u8>), u8> {
     if let Some(path) = csv {
         check_destination(path, None).map_err(|e| fail(&e))?;
+        refuse_clobber(&[("SPEC", spec_path)], &[("--csv", path)])?;
     }
     // One read: the bytes returned are those the spec was parsed from (a sweep CSV's identity).
     let bytes = std::fs::read(spec_path).map_err(|source| {
@@ -100,7 +103,7 @@ pub(crate) fn cmd_simulate(
     writeln!(
         w,
         "simulated {} ({}): p = {}, plant {pl}, {:?} integration, dt = {}, t_final = {} s, {} samples",
-        spec.name, origin, spec.p, sc.config.integrator, sc.config.dt, sc.config.t_final, r.metrics.samples
+        echo_name(&spec.name), origin, spec.p, sc.config.integrator, sc.config.dt, sc.config.t_final, r.metrics.samples
     )?;
     if r.interrupted {
         writeln!(
@@ -288,7 +291,9 @@ pub(crate) fn cmd_sweep(
     writeln!(
         w,
         "sweep of {} ({}): seed {}{shown}, {randomised}",
-        spec.name, spec.origin, opts.seed
+        echo_name(&spec.name),
+        spec.origin,
+        opts.seed
     )?;
     if interrupted {
         writeln!(
@@ -354,6 +359,12 @@ fn write_reproduction(out: &Path) -> Result<Vec<PathBuf>, Error> {
 
 /// The `reproduce` subcommand: regenerates the reproduction report in `dir`.
 pub(crate) fn cmd_reproduce(w: &mut dyn Write, dir: &Path) -> io::Result<u8> {
+    // Two of the files may be links to one (nothing is read: the specs are embedded).
+    let files: Vec<PathBuf> = OUTPUTS.iter().map(|name| dir.join(name)).collect();
+    let outputs: Vec<(&str, &Path)> = files.iter().map(|f| ("--out", f.as_path())).collect();
+    if let Err(code) = refuse_clobber(&[], &outputs) {
+        return Ok(code);
+    }
     match write_reproduction(dir) {
         Ok(files) => {
             for f in files {
