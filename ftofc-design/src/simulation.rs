@@ -173,7 +173,11 @@ fn write_bands(w: &mut dyn Write, sc: &Scenario, r: &SimResult) -> io::Result<()
         ("sigma", b.sigma, b.sigma_bound),
         ("sigmah", b.sigmah, b.sigmah_bound),
     ] {
-        writeln!(w, "{}", band_line(name, measured, bound, b.certified, b.phi))?;
+        writeln!(
+            w,
+            "{}",
+            band_line(name, measured, bound, b.certified, b.phi)
+        )?;
     }
     Ok(())
 }

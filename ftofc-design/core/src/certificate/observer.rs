@@ -166,15 +166,3 @@ fn search_at(a: &Mat<f64>, beta: f64, opts: &CertOptions) -> super::search::Foun
         opts,
     )
 }
-
-/// Whether the search of [`observer_certificate`] finds an exactly verified certificate at
-/// decay rate `beta` for gains `l` (what its `beta_max` claims; `crate::recheck` re-runs it).
-#[cfg_attr(not(feature = "internals"), allow(dead_code))]
-pub(crate) fn verified_at(l: &[f64], beta: f64, opts: &CertOptions) -> bool {
-    !l.is_empty()
-        && l.iter().all(|x| x.is_finite())
-        && beta.is_finite()
-        && search_at(&observer_companion(l), beta, opts)
-            .margin
-            .is_some()
-}
