@@ -28,6 +28,7 @@ Examples:
   ftofc-design sweep specs/example1-sweep.toml --runs 1000 --seed 1 --csv sweep.csv
   ftofc-design sweep specs/example1-sweep.toml --runs 1000 --seed 1 --shard 2/4 --csv part2.csv
   ftofc-design merge part1.csv part2.csv part3.csv part4.csv --out sweep.csv
+  ftofc-design export-c specs/example1.toml --prefix ctl --float f32 --out firmware/
   ftofc-design tune specs/tune/noisy-p2.toml --budget 300 --out best.toml --pareto pareto.svg
 
 Exit codes: 0 all valid, 1 a check failed (simulate, sweep: a run diverged), 2 a spec or argument could not
@@ -142,6 +143,26 @@ enum Command {
         /// as the unsharded sweep; join the shards' CSV files with `merge`.
         #[arg(long, value_name = "K/M", value_parser = ftofc_sim::shard::parse_shard)]
         shard: Option<(usize, usize)>,
+    },
+    /// Write the C99 controller of a design that passes every check: DIR/NAME.h and DIR/NAME.c.
+    ///
+    /// A spec is designed; a design document (*.json) is verified first as `check FILE.json`
+    /// does. The C performs the operations of the generated Rust in the same order and gives
+    /// the same bits when compiled with -ffp-contract=off (no -ffast-math). Exit 1 (nothing
+    /// written) when the design fails a check or the document disagrees with its re-derivation.
+    #[command(name = "export-c", after_help = EXAMPLES)]
+    ExportC {
+        /// The spec (TOML) or design document (*.json).
+        input: PathBuf,
+        /// Prefix of every exported name (NAME_t, NAME_step, ...): a C identifier.
+        #[arg(long, value_name = "NAME")]
+        prefix: String,
+        /// The C float type: f32 (float) or f64 (double).
+        #[arg(long, value_name = "TYPE", value_parser = crate::export_c::parse_float)]
+        float: ftofc_cgen::CFloat,
+        /// Output folder (created if missing).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
     },
     /// Merge the CSV files of a sharded sweep (`sweep --shard K/M --csv`) into the unsharded
     /// sweep's CSV (byte-identical) and print its summary.
@@ -285,6 +306,20 @@ fn dispatch(command: Option<Command>, out: &mut dyn Write) -> io::Result<u8> {
             cmd_sweep(out, &spec, &opts, shard, csv.as_deref())
         }
         Some(Command::Merge { parts, out: file }) => crate::merge::cmd_merge(out, &parts, &file),
+        Some(Command::ExportC {
+            input,
+            prefix,
+            float,
+            out: dir,
+        }) => crate::export_c::cmd_export_c(
+            out,
+            &crate::export_c::ExportArgs {
+                input: &input,
+                prefix: &prefix,
+                float,
+                out: &dir,
+            },
+        ),
         Some(Command::Tune {
             spec,
             budget,
@@ -314,6 +349,11 @@ enum Search {
     Lyapunov,
     /// Clarabel SDP only (maximizes the controller's alpha; slower).
     Sdp,
+}
+
+/// Reads, validates and designs `path` with the default certificate search.
+pub(crate) fn design_spec(path: &Path) -> Result<DesignReport, Error> {
+    design_path(path, Search::Lyapunov)
 }
 
 /// Reads, validates and designs `path` with the certificate search `search`.

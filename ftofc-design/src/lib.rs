@@ -8,6 +8,7 @@
 pub mod cli;
 mod document;
 mod exit;
+mod export_c;
 mod float32;
 mod merge;
 pub mod output;

@@ -246,6 +246,26 @@ pub fn export(report: &DesignReport, float: CFloat, prefix: &str) -> Result<CFil
     emit(&design, &Provenance::of(report, float), float, prefix)
 }
 
+/// Exports a design document as written (`ftofc-design design --out`), after the caller
+/// verified it (the CLI runs `recheck_document` first): its own numbers, read by
+/// `Design::from_json` exactly as a Rust firmware reading the same file would.
+///
+/// # Errors
+/// As [`export`]; a document that does not parse is [`ExportError::Design`].
+pub fn export_document(json: &str, float: CFloat, prefix: &str) -> Result<CFiles, ExportError> {
+    check_prefix(prefix)?;
+    // The runtime's reader first: its errors name the field (and the digest).
+    let design = Design::from_json_allow_invalid(json).map_err(ExportError::Design)?;
+    let report: DesignReport =
+        serde_json::from_str(json).map_err(|_| ExportError::Design(DesignError::Invalid))?;
+    if !report.valid || !design.valid() {
+        return Err(ExportError::Invalid {
+            failed: report.failed().iter().map(|c| c.name.clone()).collect(),
+        });
+    }
+    emit(&design, &Provenance::of(&report, float), float, prefix)
+}
+
 /// Emits the C of `design` without checking that it passed its checks (the layer under
 /// [`export`]; the tests use it for gains that need not pass).
 ///

@@ -48,17 +48,29 @@ pub(crate) fn source(k: &Constants, float: CFloat, prefix: &str) -> String {
         p: k.p,
         n: k.p + 1,
     };
+    let mut body = String::new();
+    numeric_helpers(&mut body, &cx);
+    law(&mut body, &cx, false);
+    law(&mut body, &cx, true);
+    next(&mut body, &cx);
+    advance(&mut body, &cx);
+    entry_points(&mut body, &cx);
+    accessors(&mut body, &cx);
     let mut s = String::new();
     preamble(&mut s, &cx);
-    constants(&mut s, &cx);
-    numeric_helpers(&mut s, &cx);
-    law(&mut s, &cx, false);
-    law(&mut s, &cx, true);
-    next(&mut s, &cx);
-    advance(&mut s, &cx);
-    entry_points(&mut s, &cx);
-    accessors(&mut s, &cx);
+    constants(&mut s, &cx, &body);
+    s.push_str(&body);
     s
+}
+
+/// Whether `code` uses the identifier `name` (not only as the start of a longer one).
+fn uses(code: &str, name: &str) -> bool {
+    code.match_indices(name).any(|(i, _)| {
+        let after = code[i + name.len()..].chars().next();
+        let before = code[..i].chars().next_back();
+        let ident = |c: Option<char>| c.is_some_and(|c| c.is_ascii_alphanumeric() || c == '_');
+        !ident(after) && !ident(before)
+    })
 }
 
 fn preamble(s: &mut String, cx: &Cx<'_>) {
@@ -81,8 +93,9 @@ fn preamble(s: &mut String, cx: &Cx<'_>) {
     );
 }
 
-/// The converted design values, exactly (hex literal, shortest decimal in a comment).
-fn constants(s: &mut String, cx: &Cx<'_>) {
+/// The converted design values that `body` uses, exactly (hex literal, shortest decimal in a
+/// comment).
+fn constants(s: &mut String, cx: &Cx<'_>, body: &str) {
     let (t, k) = (cx.t, cx.k);
     let list = |v: &[f64]| {
         v.iter()
@@ -127,13 +140,13 @@ fn constants(s: &mut String, cx: &Cx<'_>) {
         );
     }
     for (name, v) in &k.scalars {
-        if !v.is_finite() {
-            continue; // an absent limit: its comparisons are not emitted
+        let ident = format!("K_{}", name.to_ascii_uppercase());
+        if !uses(body, &ident) {
+            continue; // e.g. an absent limit, whose comparison is not emitted
         }
         let _ = writeln!(
             s,
-            "static const {t} K_{} = {}; /* {} */",
-            name.to_ascii_uppercase(),
+            "static const {t} {ident} = {}; /* {} */",
             cx.lit(*v),
             decimal(*v, cx.float)
         );
@@ -444,10 +457,7 @@ static void skip({pre}_t *c, {t} h, int fixed) {{
 }}
 
 static void commit({pre}_t *c, const {t} xh[{n}], {t} u, {t} h, int fixed) {{
-    int i;
-    for (i = 0; i < {n}; i++) {{
-        c->xh[i] = xh[i];
-    }}
+{copy_in}
     c->u_last = u;
     advance_by(c, h, fixed);
 }}
@@ -479,6 +489,7 @@ static {t} period({t} dt) {{
         grow("q_c", "comp_c", "K_EM1_C", t),
         grow("q_o", "comp_o", "em1", t),
         grow("q_c", "comp_c", "em1", t),
+        copy_in = unrolled(n, |i| format!("c->xh[{i}] = xh[{i}];")),
     );
 }
 
@@ -593,17 +604,25 @@ fn try_step(s: &mut String, cx: &Cx<'_>, r: Ref, measured: bool) {
     );
 }
 
+/// `n` statements, one per line, indented (the generated code has no loops over the state:
+/// as the Rust, unrolled for `p`, and no compiler turns them into `memcpy`/`memset` calls).
+fn unrolled(n: usize, line: impl Fn(usize) -> String) -> String {
+    (0..n)
+        .map(|i| format!("    {}", line(i)))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
 /// `init`, `reset_to` and the read accessors.
 fn accessors(s: &mut String, cx: &Cx<'_>) {
     let (t, pre, n) = (cx.t, cx.pre, cx.n);
     let (half, zero) = (cx.num("0.5"), cx.num("0.0"));
+    let zero_xh = unrolled(n, |i| format!("c->xh[{i}] = {zero};"));
+    let copy_out = unrolled(n, |i| format!("xh[{i}] = c->xh[{i}];"));
     let _ = writeln!(
         s,
         "void {pre}_init({pre}_t *c) {{
-    int i;
-    for (i = 0; i < {n}; i++) {{
-        c->xh[i] = {zero};
-    }}
+{zero_xh}
     c->q_o = {half};
     c->comp_o = {zero};
     c->q_c = {half};
@@ -624,10 +643,7 @@ void {pre}_reset_to({pre}_t *c, {t} y) {{
 }}
 
 void {pre}_estimates(const {pre}_t *c, {t} xh[{n}]) {{
-    int i;
-    for (i = 0; i < {n}; i++) {{
-        xh[i] = c->xh[i];
-    }}
+{copy_out}
 }}
 
 {t} {pre}_last_u(const {pre}_t *c) {{

@@ -198,6 +198,14 @@ macro_rules! references {
                         for v in c.estimates() {
                             v.put(&mut out);
                         }
+                        // The rest of the state (the generated members, private to this
+                        // module), in the C struct's order.
+                        for v in [c.__q_o, c.__comp_o, c.__q_c, c.__comp_c, c.__t_off] {
+                            v.put(&mut out);
+                        }
+                        for v in [c.__k, c.__n_o, c.__n_c] {
+                            out.extend_from_slice(&v.to_ne_bytes());
+                        }
                     }
                     out.extend_from_slice(&c.samples().to_ne_bytes());
                     out.extend_from_slice(&c.nonfinite_count().to_ne_bytes());
@@ -207,7 +215,7 @@ macro_rules! references {
             }
         )*
 
-        fn $run(design: &Design, input: &[Sample]) -> Vec<u8> {
+        pub(super) fn $run(design: &Design, input: &[Sample]) -> Vec<u8> {
             match design.p() {
                 $($p => $name::run(design, input),)*
                 p => panic!("p = {p}"),
@@ -309,11 +317,17 @@ fn run_c(bin: &Path, input: &[u8]) -> Vec<u8> {
 /// The first record where the two outputs differ, for the failure message.
 fn first_difference(c: &[u8], rust: &[u8], record: usize) -> String {
     let at = c.iter().zip(rust).position(|(a, b)| a != b).unwrap_or(c.len().min(rust.len()));
+    let k = at / record;
+    let show = |b: &[u8]| {
+        let r = &b[(k * record).min(b.len())..((k + 1) * record).min(b.len())];
+        r.iter().map(|x| format!("{x:02x}")).collect::<String>()
+    };
     format!(
-        "lengths {} / {}, first differing byte {at} (sample {})",
+        "lengths {} / {}, first differing byte {at} (sample {k}): C {} Rust {}",
         c.len(),
         rust.len(),
-        at / record
+        show(c),
+        show(rust)
     )
 }
 
@@ -333,18 +347,24 @@ fn check(p: usize, float: CFloat, tmp: &Path) -> bool {
             CFloat::F64 => (wire_input::<f64>(&input, n), double::run(&design, &input), 8),
         };
         let c = run_c(&bin, &wire);
+        let record = 4 + size * (n + 6) + 24;
         assert!(
             c == rust,
             "p = {p}, {}, config {config}: C and Rust differ: {}\n{text}",
             float.rust_name(),
-            first_difference(&c, &rust, 4 + size * (n + 1))
+            first_difference(&c, &rust, record)
         );
-        // The comparison is not vacuous: the run went through the schedule, skipped
-        // samples and refused some.
-        let tail = &rust[rust.len() - 16 - size..];
-        let k = u64::from_ne_bytes(tail[..8].try_into().unwrap());
-        let skipped = u64::from_ne_bytes(tail[8..16].try_into().unwrap());
-        assert!(k > 1000 && skipped > 10, "p = {p}: k = {k}, skipped = {skipped}");
+        // The comparison is not vacuous: inputs were refused with each code, and the
+        // estimates moved.
+        let codes: Vec<i32> = rust[..SAMPLES * record]
+            .chunks(record)
+            .map(|r| i32::from_ne_bytes(r[..4].try_into().unwrap()))
+            .collect();
+        for code in [-1, -2] {
+            assert!(codes.contains(&code), "p = {p}, config {config}: no rc {code}");
+        }
+        let mid = &rust[SAMPLES / 2 * record + 4 + size..][..size * n];
+        assert!(mid.iter().any(|b| *b != 0), "p = {p}: estimates stayed zero");
     }
     any_valid
 }

@@ -188,6 +188,9 @@ pub(super) fn advance(cx: &Ctx) -> TokenStream {
         /// exactly `e^{h/T}`, and the sample counts that end the transients are moved so
         /// that a later sample `j` is in the transient iff its time `j dt + offset` is
         /// before `T` (docs/MATH.md section 13). `h == dt` is [`Self::__advance`].
+        /// `e^x - 1` is the runtime's `Float::exp_m1`, named explicitly: with `std` in the
+        /// graph the method call `x.exp_m1()` resolves to the inherent `f64::exp_m1` (libm),
+        /// and a host build would round differently from the `no_std` firmware and the C.
         #[inline]
         fn __advance_var(&mut self, h: #f) {
             use #private::Float as _;
@@ -197,12 +200,12 @@ pub(super) fn advance(cx: &Ctx) -> TokenStream {
             }
             self.__t_off += h - self.__dt;
             if self.__k < self.__n_o {
-                let em1 = (h * self.__inv_to).exp_m1();
+                let em1 = <#f as #private::Float>::exp_m1(h * self.__inv_to);
                 #grow_o_var
                 self.__n_o = ((self.__t_o - self.__t_off) / self.__dt).ceil_count();
             }
             if self.__k < self.__n_c {
-                let em1 = (h * self.__inv_tc).exp_m1();
+                let em1 = <#f as #private::Float>::exp_m1(h * self.__inv_tc);
                 #grow_c_var
                 self.__n_c = ((self.__t_c - self.__t_off) / self.__dt).ceil_count();
             }

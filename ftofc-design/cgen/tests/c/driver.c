@@ -3,7 +3,8 @@
  * layout the Rust side writes for the generated controller on the same samples.
  *
  * stdin:  uint32 count, then per sample: uint8 op, real y, real r[ctl_N], real dt
- * stdout: per sample: int32 rc, real u, real xh[ctl_N]; at the end uint64 samples,
+ * stdout: per sample: int32 rc, real u, real xh[ctl_N], then the rest of the state: real
+ *         q_o, comp_o, q_c, comp_c, t_off, uint64 k, n_o, n_c; at the end uint64 samples,
  *         uint64 nonfinite, real last_u
  * op: 0..5 step, step_tracking, step_trajectory and their _with_period; 6..11 the try_
  * forms in the same order; 12 reset_to(y). */
@@ -52,6 +53,14 @@ int main(void) {
         put(&rc, sizeof rc);
         put(&u, sizeof u);
         put(xh, sizeof xh);
+        put(&c.q_o, sizeof c.q_o);
+        put(&c.comp_o, sizeof c.comp_o);
+        put(&c.q_c, sizeof c.q_c);
+        put(&c.comp_c, sizeof c.comp_c);
+        put(&c.t_off, sizeof c.t_off);
+        put(&c.k, sizeof c.k);
+        put(&c.n_o, sizeof c.n_o);
+        put(&c.n_c, sizeof c.n_c);
     }
     {
         uint64_t k = ctl_samples(&c), skipped = ctl_nonfinite_count(&c);
