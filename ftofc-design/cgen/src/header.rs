@@ -74,7 +74,10 @@ pub(crate) fn header(k: &Constants, prov: &Provenance, float: CFloat, prefix: &s
         w,
         "#define {prefix}_ERR_OVERFLOW (-3)  /* the observer update would overflow */\n"
     );
-    let _ = writeln!(w, "/** The float type of the controller. */\ntypedef {t} {prefix}_real;\n");
+    let _ = writeln!(
+        w,
+        "/** The float type of the controller. */\ntypedef {t} {prefix}_real;\n"
+    );
     let _ = writeln!(
         w,
         "/** The state (the design is compiled into {prefix}.c as constants). */

@@ -88,10 +88,12 @@ impl Provenance {
             serde_digest(&report.to_json()).unwrap_or_else(|| "(none)".to_string())
         });
         let sampled = report.certificates.as_ref().map(|c| &c.sampled);
-        let roundoff = sampled.and_then(|s| s.roundoff.as_ref()).map(|r| match float {
-            CFloat::F32 => r.single,
-            CFloat::F64 => r.double,
-        });
+        let roundoff = sampled
+            .and_then(|s| s.roundoff.as_ref())
+            .map(|r| match float {
+                CFloat::F32 => r.single,
+                CFloat::F64 => r.double,
+            });
         Provenance {
             name: report.name.clone(),
             digest,
@@ -112,7 +114,9 @@ impl Provenance {
 /// The top-level `digest` of a JSON document (what `DesignReport::to_json` wrote).
 fn serde_digest(json: &str) -> Option<String> {
     let v: serde_json::Value = serde_json::from_str(json).ok()?;
-    v.get(ftofc_document::DIGEST_KEY)?.as_str().map(str::to_string)
+    v.get(ftofc_document::DIGEST_KEY)?
+        .as_str()
+        .map(str::to_string)
 }
 
 /// Why nothing was exported.
@@ -187,8 +191,8 @@ impl std::error::Error for ExportError {}
 const KEYWORDS: &[&str] = &[
     "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else",
     "enum", "extern", "float", "for", "goto", "if", "inline", "int", "long", "register",
-    "restrict", "return", "short", "signed", "sizeof", "static", "struct", "switch",
-    "typedef", "union", "unsigned", "void", "volatile", "while", "main",
+    "restrict", "return", "short", "signed", "sizeof", "static", "struct", "switch", "typedef",
+    "union", "unsigned", "void", "volatile", "while", "main",
 ];
 
 /// The longest prefix accepted (the exported names stay within C99's 63 significant
@@ -309,9 +313,21 @@ fn fits(design: &Design, k: &constants::Constants, float: CFloat) -> Result<(), 
     let positive = [
         ("dt", "dt", design.dt()),
         ("dt_range", "dt_min", design.dt_range()[0]),
-        ("observer.T (as the growth e^(dt/T_o) - 1)", "em1_o", design.growth_o()),
-        ("controller.T (as the growth e^(dt/T_c) - 1)", "em1_c", design.growth_c()),
-        ("controller.du_max", "du_max", design.du_max().unwrap_or(1.0)),
+        (
+            "observer.T (as the growth e^(dt/T_o) - 1)",
+            "em1_o",
+            design.growth_o(),
+        ),
+        (
+            "controller.T (as the growth e^(dt/T_c) - 1)",
+            "em1_c",
+            design.growth_c(),
+        ),
+        (
+            "controller.du_max",
+            "du_max",
+            design.du_max().unwrap_or(1.0),
+        ),
     ];
     for (field, member, value) in positive {
         if k.get(member) == 0.0 && value != 0.0 && (member != "du_max" || k.slew) {

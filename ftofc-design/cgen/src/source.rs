@@ -97,12 +97,7 @@ fn preamble(s: &mut String, cx: &Cx<'_>) {
 /// comment).
 fn constants(s: &mut String, cx: &Cx<'_>, body: &str) {
     let (t, k) = (cx.t, cx.k);
-    let list = |v: &[f64]| {
-        v.iter()
-            .map(|x| cx.lit(*x))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
+    let list = |v: &[f64]| v.iter().map(|x| cx.lit(*x)).collect::<Vec<_>>().join(", ");
     let dec = |v: &[f64]| {
         v.iter()
             .map(|x| decimal(*x, cx.float))
@@ -254,7 +249,10 @@ fn law(s: &mut String, cx: &Cx<'_>, traj: bool) {
     let (t, pre, k) = (cx.t, cx.pre, cx.k);
     let (one, half, zero) = (cx.num("1.0"), cx.num("0.5"), cx.num("0.0"));
     let sig = if traj {
-        format!("static {t} law_traj(const {pre}_t *c, {t} y, const {t} r[{}], {t} h)", cx.n)
+        format!(
+            "static {t} law_traj(const {pre}_t *c, {t} y, const {t} r[{}], {t} h)",
+            cx.n
+        )
     } else {
         format!("static {t} law(const {pre}_t *c, {t} y, {t} h)")
     };
@@ -325,7 +323,10 @@ fn law(s: &mut String, cx: &Cx<'_>, traj: bool) {
         for (member, op) in [("u_min", "<"), ("u_max", ">")] {
             if k.get(member).is_finite() {
                 let name = member.to_ascii_uppercase();
-                let _ = writeln!(s, "    if (u {op} K_{name}) {{\n        u = K_{name};\n    }}");
+                let _ = writeln!(
+                    s,
+                    "    if (u {op} K_{name}) {{\n        u = K_{name};\n    }}"
+                );
             }
         }
     }
@@ -367,7 +368,10 @@ fn next(s: &mut String, cx: &Cx<'_>) {
     for i in 1..=n {
         let _ = writeln!(s, "        g{i} = K_L[{}];", i - 1);
     }
-    let _ = writeln!(s, "    }}\n    {{\n        const {t} vb = {vb};\n        const {t} dt = h;");
+    let _ = writeln!(
+        s,
+        "    }}\n    {{\n        const {t} vb = {vb};\n        const {t} dt = h;"
+    );
     for i in 0..n {
         let (x, g) = (i + 1, i + 1);
         let rhs = if i + 1 < p {
@@ -389,7 +393,10 @@ fn next(s: &mut String, cx: &Cx<'_>) {
     for i in 0..n {
         let _ = writeln!(s, "            out[{i}] = n{};", i + 1);
     }
-    let _ = writeln!(s, "            return 1;\n        }}\n    }}\n    return 0;\n}}\n");
+    let _ = writeln!(
+        s,
+        "            return 1;\n        }}\n    }}\n    return 0;\n}}\n"
+    );
 }
 
 /// `q <- q (1 + em1)` with compensated summation (`grow` of `observer.rs`).
@@ -577,7 +584,10 @@ fn try_step(s: &mut String, cx: &Cx<'_>, r: Ref, measured: bool) {
         cx.n
     );
     if !r_check.is_empty() {
-        let _ = writeln!(s, "    if ({r_check}) {{\n        return {pre}_ERR_NONFINITE;\n    }}");
+        let _ = writeln!(
+            s,
+            "    if ({r_check}) {{\n        return {pre}_ERR_NONFINITE;\n    }}"
+        );
     }
     if measured {
         let _ = writeln!(

@@ -7,7 +7,7 @@
 //! is compared bit for bit with the `#[ftofc]` type on the same inputs. The object file
 //! references no symbol at all (no malloc, free or libm).
 
-use ftofc_cgen::{emit, export, CFloat, CFiles, Provenance};
+use ftofc_cgen::{emit, export, CFiles, CFloat, Provenance};
 use ftofc_design_core::design_str;
 use ftofc_runtime::{ftofc, Design, StepError};
 use std::io::Write;
@@ -290,7 +290,11 @@ fn build(files: &CFiles, dir: &Path) -> PathBuf {
         );
     };
     cc(&["-c", "ctl.c", "-o", "ctl.o"]);
-    let nm = Command::new("nm").args(["-u", "ctl.o"]).current_dir(dir).output().unwrap();
+    let nm = Command::new("nm")
+        .args(["-u", "ctl.o"])
+        .current_dir(dir)
+        .output()
+        .unwrap();
     assert!(nm.status.success());
     let undefined = String::from_utf8_lossy(&nm.stdout).trim().to_string();
     assert!(undefined.is_empty(), "ctl.o needs symbols: {undefined}");
@@ -316,7 +320,11 @@ fn run_c(bin: &Path, input: &[u8]) -> Vec<u8> {
 
 /// The first record where the two outputs differ, for the failure message.
 fn first_difference(c: &[u8], rust: &[u8], record: usize) -> String {
-    let at = c.iter().zip(rust).position(|(a, b)| a != b).unwrap_or(c.len().min(rust.len()));
+    let at = c
+        .iter()
+        .zip(rust)
+        .position(|(a, b)| a != b)
+        .unwrap_or(c.len().min(rust.len()));
     let k = at / record;
     let show = |b: &[u8]| {
         let r = &b[(k * record).min(b.len())..((k + 1) * record).min(b.len())];
@@ -343,8 +351,16 @@ fn check(p: usize, float: CFloat, tmp: &Path) -> bool {
         let input = samples(design.dt(), design.dt_range(), (p * 10 + config) as u64);
         let n = p + 1;
         let (wire, rust, size) = match float {
-            CFloat::F32 => (wire_input::<f32>(&input, n), single::run(&design, &input), 4),
-            CFloat::F64 => (wire_input::<f64>(&input, n), double::run(&design, &input), 8),
+            CFloat::F32 => (
+                wire_input::<f32>(&input, n),
+                single::run(&design, &input),
+                4,
+            ),
+            CFloat::F64 => (
+                wire_input::<f64>(&input, n),
+                double::run(&design, &input),
+                8,
+            ),
         };
         let c = run_c(&bin, &wire);
         let record = 4 + size * (n + 6) + 24;
@@ -361,10 +377,16 @@ fn check(p: usize, float: CFloat, tmp: &Path) -> bool {
             .map(|r| i32::from_ne_bytes(r[..4].try_into().unwrap()))
             .collect();
         for code in [-1, -2] {
-            assert!(codes.contains(&code), "p = {p}, config {config}: no rc {code}");
+            assert!(
+                codes.contains(&code),
+                "p = {p}, config {config}: no rc {code}"
+            );
         }
         let mid = &rust[SAMPLES / 2 * record + 4 + size..][..size * n];
-        assert!(mid.iter().any(|b| *b != 0), "p = {p}: estimates stayed zero");
+        assert!(
+            mid.iter().any(|b| *b != 0),
+            "p = {p}: estimates stayed zero"
+        );
     }
     any_valid
 }
