@@ -1,6 +1,7 @@
 /* See io.h. Semihosting calls are `bkpt 0xab` with the operation in r0 and its argument in
- * r1 (Arm semihosting specification): SYS_WRITE0 (0x04) writes a NUL-terminated string,
- * SYS_EXIT (0x18) ends the QEMU run. */
+ * r1 (Arm semihosting specification): SYS_OPEN (0x01) of ":tt" for writing is the host's
+ * stdout (as cortex-m-semihosting's hstdout), SYS_WRITE (0x05) writes to it, SYS_EXIT
+ * (0x18) ends the QEMU run. */
 #include "io.h"
 
 static char buf[1024];
@@ -13,16 +14,25 @@ static uint32_t semihost(uint32_t op, const void *arg) {
     return r0;
 }
 
+static uint32_t out_handle;
+static int out_open;
+
 void io_flush(void) {
+    if (!out_open) {
+        static const char tt[] = ":tt";
+        const uint32_t args[3] = {(uint32_t)(uintptr_t)tt, 4u /* "w" */, 3u};
+        out_handle = semihost(0x01u, args);
+        out_open = 1;
+    }
     if (len > 0u) {
-        buf[len] = '\0';
-        (void)semihost(0x04u, buf);
+        const uint32_t args[3] = {out_handle, (uint32_t)(uintptr_t)buf, len};
+        (void)semihost(0x05u, args);
         len = 0u;
     }
 }
 
 static void put(char c) {
-    if (len + 1u >= sizeof buf) {
+    if (len >= sizeof buf) {
         io_flush();
     }
     buf[len++] = c;

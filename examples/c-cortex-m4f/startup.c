@@ -10,7 +10,8 @@ int main(void);
 void Reset_Handler(void);
 void Default_Handler(void);
 
-void Reset_Handler(void) {
+/* Not turned into memcpy/memset calls: there is no libc (-nostdlib). */
+__attribute__((optimize("no-tree-loop-distribute-patterns"))) void Reset_Handler(void) {
     uint32_t *src = &_sidata, *dst = &_sdata;
     while (dst < &_edata) {
         *dst++ = *src++;

@@ -70,14 +70,8 @@ pub(crate) fn cmd_export_c(w: &mut dyn Write, args: &ExportArgs<'_>) -> io::Resu
         }
     }
     let shown: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
-    writeln!(w, "wrote {} ({})", shown.join(", "), args.float_name())?;
+    writeln!(w, "wrote {} ({})", shown.join(", "), args.float.c_type())?;
     Ok(0)
-}
-
-impl ExportArgs<'_> {
-    fn float_name(&self) -> &'static str {
-        self.float.c_type()
-    }
 }
 
 /// The C of a verified design: `Err(code)` when it was refused (the reason printed).

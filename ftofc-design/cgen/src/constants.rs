@@ -37,10 +37,8 @@ pub struct Constants {
 }
 
 impl Constants {
-    /// The scalar member `name` (one of the generated `__name`s).
-    ///
-    /// # Panics
-    /// Never for the names this crate uses: every one is in [`Constants::scalars`].
+    /// The scalar member `name` (one of the generated `__name`s without the `__`; NaN for
+    /// another name).
     pub fn get(&self, name: &str) -> f64 {
         self.scalars
             .iter()

@@ -293,7 +293,7 @@ fn law(s: &mut String, cx: &Cx<'_>, traj: bool) {
     }}"
         );
     }
-    let mut v = format!("-(rho + K_K2) * s");
+    let mut v = String::from("-(rho + K_K2) * s");
     for i in 1..cx.p {
         let _ = write!(v, " - K_A[{}] * {}", i - 1, x_term(i, traj));
     }
