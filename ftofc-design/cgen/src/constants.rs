@@ -58,6 +58,11 @@ pub fn constants(design: &Design, float: CFloat) -> Result<Constants, DesignErro
     }
 }
 
+/// A converted member as `f64` (exact: an `f32` widens without rounding).
+fn widen<F: Into<f64>>(v: F) -> f64 {
+    v.into()
+}
+
 /// One generated type per `p` for the float `$f`, and the dispatch on `design.p()`.
 macro_rules! instances {
     ($f:ident; $($name:ident = $p:tt [$($g:ident),*]),* $(,)?) => {
@@ -68,7 +73,7 @@ macro_rules! instances {
             impl $name {
                 fn constants(design: &Design) -> Result<Constants, DesignError> {
                     let c = $name::from_design(design)?;
-                    let w = |v: $f| f64::from(v);
+                    let w = widen::<$f>;
                     Ok(Constants {
                         p: $p,
                         l: c.__l.iter().map(|v| w(*v)).collect(),
@@ -114,7 +119,7 @@ macro_rules! instances {
 }
 
 mod f32s {
-    use super::{ftofc, Constants, Design, DesignError};
+    use super::{ftofc, widen, Constants, Design, DesignError};
     instances!(f32;
         P1 = 1 [__g1, __g2],
         P2 = 2 [__g1, __g2, __g3],
@@ -128,7 +133,7 @@ mod f32s {
 }
 
 mod f64s {
-    use super::{ftofc, Constants, Design, DesignError};
+    use super::{ftofc, widen, Constants, Design, DesignError};
     instances!(f64;
         P1 = 1 [__g1, __g2],
         P2 = 2 [__g1, __g2, __g3],

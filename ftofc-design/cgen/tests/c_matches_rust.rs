@@ -167,14 +167,14 @@ macro_rules! references {
                     let cv = |v: f64| <$f as Wire>::from_f64(v);
                     for s in input {
                         let (y, dt) = (cv(s.y), cv(s.dt));
-                        let mut r = [0.0 as $f; N];
+                        let mut r = [<$f as Wire>::from_f64(0.0); N];
                         for (o, v) in r.iter_mut().zip(&s.r) {
                             *o = cv(*v);
                         }
-                        let checked = |res: Result<$f, StepError>| match res {
+                        let checked = |res: Result<$f, StepError>| -> (i32, $f) { match res {
                             Ok(u) => (0, u),
                             Err(e) => (code(e), 0.0),
-                        };
+                        } };
                         let (rc, u) = match s.op {
                             0 => (0, c.step(y)),
                             1 => (0, c.step_tracking(y, r[0])),
@@ -193,7 +193,7 @@ macro_rules! references {
                                 (0, 0.0)
                             }
                         };
-                        out.extend_from_slice(&(rc as i32).to_ne_bytes());
+                        out.extend_from_slice(&rc.to_ne_bytes());
                         u.put(&mut out);
                         for v in c.estimates() {
                             v.put(&mut out);
