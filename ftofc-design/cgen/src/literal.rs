@@ -103,7 +103,10 @@ mod tests {
             let l = exact(v, CFloat::F64).unwrap();
             assert_eq!(parse(&l).to_bits(), v.to_bits(), "{v}: {l}");
             let s = v as f32;
-            let l = exact(f64::from(s), CFloat::F32).unwrap();
+            let Some(l) = exact(f64::from(s), CFloat::F32) else {
+                assert!(s.is_infinite(), "{v}");
+                continue;
+            };
             assert!(l.ends_with('f'));
             assert_eq!((parse(&l) as f32).to_bits(), s.to_bits(), "{s}: {l}");
         }
