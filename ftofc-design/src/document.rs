@@ -11,7 +11,7 @@ use std::path::Path;
 
 /// The text of the document at `path`, at most [`MAX_DOCUMENT_BYTES`] + 1 bytes read (a longer
 /// file is refused by the reader without reading the rest).
-fn read_bounded(path: &Path, shown: &str) -> Result<String, Error> {
+pub(crate) fn read_bounded(path: &Path, shown: &str) -> Result<String, Error> {
     let parse = |message: String| Error::Parse {
         origin: shown.to_string(),
         message,

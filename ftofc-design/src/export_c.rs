@@ -77,24 +77,23 @@ pub(crate) fn cmd_export_c(w: &mut dyn Write, args: &ExportArgs<'_>) -> io::Resu
 /// The C of a verified design: `Err(code)` when it was refused (the reason printed).
 fn verified_export(args: &ExportArgs<'_>) -> Result<Result<CFiles, ExportError>, u8> {
     let origin = args.input.display().to_string();
-    if crate::document::is_document(args.input) {
-        let text = std::fs::read_to_string(args.input).map_err(|source| {
-            fail(&Error::Read {
-                path: args.input.to_path_buf(),
-                source,
-            })
-        })?;
+    if ftofc_design_core::is_document(args.input) {
+        let text = crate::document::read_bounded(args.input, &origin).map_err(|e| fail(&e))?;
         let r = recheck_document(&text, &origin).map_err(|e| fail(&e))?;
-        if let Some(dis) = &r.disagreement {
-            errln!(
-                "error: {origin}: not exported: the document disagrees with its re-derivation at {dis}"
-            );
-            return Err(EXIT_CHECK_FAILED);
-        }
-        if !r.derived.valid {
+        let derived = match (&r.disagreement, &r.derived) {
+            (None, Some(d)) => d,
+            (dis, _) => {
+                let at = dis.as_ref().map_or("digest".to_string(), |d| d.to_string());
+                errln!(
+                    "error: {origin}: not exported: the document disagrees with its re-derivation at {at}"
+                );
+                return Err(EXIT_CHECK_FAILED);
+            }
+        };
+        if !derived.valid {
             errln!(
                 "error: {origin}: not exported: the design fails {}",
-                failed_names(&r.derived)
+                failed_names(derived)
             );
             return Err(EXIT_CHECK_FAILED);
         }
