@@ -5,8 +5,9 @@
 //! recomputed for most mutations so that they reach the re-derivation. Every case must return
 //! (no panic) and keep the contract:
 //!
-//! - a mutated document that `recheck_document` accepts is one whose content did not change
-//!   (the mutation was a no-op);
+//! - a mutated document that `recheck_document` accepts is exactly the document `design`
+//!   writes for the spec it carries (a no-op, or an edit of a spec input that no derived field
+//!   depends on);
 //! - `Design::from_json` either refuses it or reads the document's own numbers, and never
 //!   accepts a text that `recheck_document` refuses for a duplicate key or its length.
 //!
@@ -191,6 +192,27 @@ fn mutate(rng: &mut Rng, doc: &Value, text: &str) -> String {
     serde_json::to_string_pretty(&v).unwrap()
 }
 
+/// The JSON pointer of the first place where `b` differs from `a`, with both values.
+fn first_change(a: &Value, b: &Value, at: String) -> Option<(String, String, String)> {
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            x.keys()
+                .chain(y.keys())
+                .find_map(|k| match (x.get(k), y.get(k)) {
+                    (Some(p), Some(q)) => first_change(p, q, format!("{at}/{k}")),
+                    (p, q) => Some((format!("{at}/{k}"), format!("{p:?}"), format!("{q:?}"))),
+                })
+        }
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => x
+            .iter()
+            .zip(y)
+            .enumerate()
+            .find_map(|(i, (p, q))| first_change(p, q, format!("{at}/{i}"))),
+        _ if a == b => None,
+        _ => Some((at, a.to_string(), b.to_string())),
+    }
+}
+
 #[test]
 fn mutated_documents_keep_both_readers_contracts() {
     let cases: usize = std::env::var("FTOFC_FUZZ_CASES")
@@ -204,14 +226,25 @@ fn mutated_documents_keep_both_readers_contracts() {
         assert!(report.valid, "{spec}");
         let text = report.to_json();
         let doc: Value = serde_json::from_str(&text).unwrap();
+        let unchanged = recheck_document(&text, "fuzz.json").unwrap();
+        assert!(unchanged.passed(), "{:?}", unchanged.disagreement);
         for _ in 0..cases {
             let mutated = mutate(&mut rng, &doc, &text);
             let checked = recheck_document(&mutated, "fuzz.json");
             let loaded = Design::from_json(&mutated);
             match &checked {
                 Ok(r) if r.passed() => {
+                    // A document that passes is exactly what `design` writes for the spec it
+                    // carries (an edit of an input no derived field depends on, such as
+                    // `reference.rate_bounds[0]`, is such a document).
                     let v: Value = serde_json::from_str(&mutated).unwrap();
-                    assert_eq!(v, doc, "a changed document passed the re-check:\n{mutated}");
+                    let again = design_str(v["spec"].as_str().unwrap(), "fuzz.toml").unwrap();
+                    let again: Value = serde_json::from_str(&again.to_json()).unwrap();
+                    assert!(
+                        v == again,
+                        "a document that is not the design of its spec passed the re-check at {:?}",
+                        first_change(&again, &v, String::new())
+                    );
                     assert!(loaded.is_ok(), "{loaded:?}");
                     passed += 1;
                 }
