@@ -43,6 +43,9 @@ fn resealed(json: &str, edit: impl FnOnce(&mut Value)) -> String {
     serde_json::to_string_pretty(&v).unwrap()
 }
 
+/// An edit of a document's JSON value.
+type Edit = Box<dyn Fn(&mut Value)>;
+
 /// The field of the first disagreement, indices left out (`certificates.sampled.P`).
 fn disagreement(text: &str) -> String {
     let r = recheck_document(text, "doc.json").unwrap();
@@ -101,7 +104,7 @@ fn every_edited_field_is_named_with_the_digest_recomputed() {
     let eye: Vec<Vec<f64>> = (0..n)
         .map(|i| (0..n).map(|j| f64::from(u8::from(i == j))).collect())
         .collect();
-    let cases: Vec<(&str, Box<dyn Fn(&mut Value)>)> = vec![
+    let cases: Vec<(&str, Edit)> = vec![
         (
             "controller.k2",
             Box::new(|v| v["controller"]["k2"] = json!(3.0)),
