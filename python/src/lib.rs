@@ -211,17 +211,20 @@ fn design_from_json(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Native
             source,
         })?;
         let r = ftofc_design_core::recheck::recheck_document(&text, &shown)?;
-        if let Some(dis) = &r.disagreement {
+        let name = &r.name;
+        let derived = match (&r.disagreement, &r.derived) {
+            (None, Some(d)) => d,
+            (dis, _) => {
+                let at = dis.as_ref().map_or("digest".to_string(), |d| d.to_string());
+                return Err(Failure::Design(format!(
+                    "{shown}: {name}: the document disagrees with its re-derivation at {at}"
+                )));
+            }
+        };
+        if !derived.valid {
             return Err(Failure::Design(format!(
-                "{shown}: {}: the document disagrees with its re-derivation at {dis}",
-                r.derived.name
-            )));
-        }
-        if !r.derived.valid {
-            return Err(Failure::Design(format!(
-                "{shown}: {}: failed {}",
-                r.derived.name,
-                failed_names(&r.derived)
+                "{shown}: {name}: failed {}",
+                failed_names(derived)
             )));
         }
         let report: DesignReport = serde_json::from_str(&text).map_err(|e| Error::Parse {

@@ -41,11 +41,12 @@ fn check_document(path: &Path) -> Value {
         Ok(r) => r,
         Err(e) => return error_entry(path, "document", &e),
     };
-    let d = &r.derived;
+    let d = r.derived.as_ref();
     let status = if r.passed() { "ok" } else { "INVALID" };
-    json!({"path": path, "kind": "document", "status": status, "name": d.name,
-           "checks": d.checks.len(), "failed": failed_checks(d),
-           "failed_names": failed_names(d),
+    json!({"path": path, "kind": "document", "status": status, "name": r.name,
+           "checks": d.map_or(0, |d| d.checks.len()),
+           "failed": d.map_or(Value::Array(Vec::new()), failed_checks),
+           "failed_names": d.map(failed_names).unwrap_or_default(),
            "disagreement": r.disagreement.as_ref().map(|x| json!({
                "field": x.field, "document": x.document, "derived": x.derived,
                "message": x.to_string()}))})
