@@ -3,7 +3,8 @@
 # --float f32` built with arm-none-eabi-gcc into examples/c-cortex-m4f (closed loop with the
 # spec's plant, 100000 samples), run under QEMU (mps2-an386: Cortex-M4 with FPU,
 # semihosting) and compared with the Rust firmware's host run of the same loop
-# (examples/cortex-m4f, `generated` lines). Prints exactly three lines:
+# (examples/cortex-m4f, `generated` lines). Prints scripts/firmware-m4f.sh's three lines (the
+# Rust firmware), then three of its own:
 #   bit-identical to Rust: yes|no          every line of the C firmware's output vs the Rust
 #   step instructions: G (Rust: R)         Thumb-2 instructions executed per step call
 #   flash: N bytes (.text), ram: M bytes   of the C firmware (.data + .bss)
@@ -41,6 +42,8 @@ trap 'rm -rf "$WORK"' EXIT
 # --- the Rust reference: its firmware count and its host run of the same loop -------------
 log "running scripts/firmware-m4f.sh (the Rust firmware: reference output and count)"
 rust_lines=$(scripts/firmware-m4f.sh)
+# The Rust firmware's own three lines first, so one run of this script reports both.
+printf '%s\n' "$rust_lines"
 R=$(sed -n 's/^step instructions: \([0-9.]*\) .*/\1/p' <<<"$rust_lines")
 [ -n "$R" ] || { log "no Rust step count from scripts/firmware-m4f.sh"; exit 1; }
 HOST=$(rustc -vV | sed -n 's/^host: //p')
