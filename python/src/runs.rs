@@ -166,6 +166,7 @@ pub(crate) fn simulate<'py>(
         gate(&sc.report, &origin, allow_invalid)?;
         sc.config.tol = tol;
         sc.config.record_every = every;
+        sc.config.surface = ftofc_sim::band::Surface::new(&sc.report.controller.a);
         if float32 {
             sc.config.shadow_f32 = Some(sc.report.controller.b0);
         }

@@ -13,7 +13,10 @@ TUNE = SPECS / "tune" / "noisy-p2.toml"
 
 
 def _read_csv(path):
+    """The CSV's rows, after its identity line (`# ftofc-sweep ...`, docs/SWEEPS.md)."""
     with open(path) as f:
+        first = f.readline()
+        assert first.startswith("# ftofc-sweep "), first
         rows = list(csv.DictReader(f))
     return rows
 
