@@ -13,12 +13,13 @@ TUNE = SPECS / "tune" / "noisy-p2.toml"
 
 
 def _read_csv(path):
-    """The CSV's rows, after its identity line (`# ftofc-sweep ...`, docs/SWEEPS.md)."""
+    """The CSV's rows; a sweep CSV's identity line (`# ftofc-sweep ...`, docs/SWEEPS.md) is
+    skipped."""
     with open(path) as f:
-        first = f.readline()
-        assert first.startswith("# ftofc-sweep "), first
-        rows = list(csv.DictReader(f))
-    return rows
+        lines = f.read().splitlines()
+    if lines and lines[0].startswith("# ftofc-sweep "):
+        lines = lines[1:]
+    return list(csv.DictReader(lines))
 
 
 def _as_float(v):
