@@ -419,8 +419,7 @@ where
     // coordinates: the band subtracts the reference's derivatives (error coordinates, as the
     // law reads them); otherwise both are the error's already.
     let band_shift = config.reference.is_some() && plant_coords;
-    // Samples until the next look at the watch, and the samples done at the last look.
-    let (mut until_watch, mut looked, mut interrupted) = (WATCH_EVERY, 0usize, false);
+    let (mut poll, mut interrupted) = (Poll::default(), false);
     let mut until_record = 0usize;
     let bound = divergence_bound(x0);
     let bound_sq = bound * bound;
@@ -459,17 +458,8 @@ where
                 )
             }
         };
-        if !u.is_finite() {
-            return Err(SimError::NonFinite {
-                what: "control u",
-                t,
-            });
-        }
-        let u_plant = match inv_b0 {
-            Some(1.0) => u,
-            Some(r) => u * r,
-            None => u / b0,
-        };
+        let u = finite(u, "control u", t)?;
+        let u_plant = normalised(u, inv_b0, b0);
         plant.extended_state(t, &x[..nx], u_plant, d, &mut xi[..n]);
         if config.reference.is_some() && !plant_coords {
             // The controller's estimates are of the tracking error: xi - (y_r, ..., y_r^(p)).
@@ -477,21 +467,12 @@ where
                 *v -= r;
             }
         }
-        // One pass over e: the error, its finiteness (`v * 0` is 0 for finite `v`, NaN
-        // otherwise; NaN != 0), e^T e and the convergence test.
-        let (mut ee, mut nan, mut within) = (0.0, 0.0, true);
-        for ((ei, xii), xhi) in e[..n].iter_mut().zip(&xi[..n]).zip(&xh[..n]) {
-            *ei = xii - xhi;
-            ee += *ei * *ei;
-            nan += *ei * 0.0;
-            within &= acc.within(*ei);
-        }
-        if nan != 0.0 {
+        let Some((ee, within)) = estimation_error(&mut e[..n], &xi[..n], &xh[..n], &acc) else {
             return Err(SimError::NonFinite {
                 what: "estimates",
                 t,
             });
-        }
+        };
         if K::VARIABLE {
             acc.push_weighted(t, h, xx, u, ee, within);
         } else {
@@ -505,10 +486,7 @@ where
         // A countdown instead of `k % every`: a 64-bit division per step is measurable.
         if until_record == 0 {
             until_record = every;
-            traj.data.extend_from_slice(&[t, y, u]);
-            traj.data.extend_from_slice(&x[..nx]);
-            traj.data.extend_from_slice(&xh[..n]);
-            traj.data.extend_from_slice(&e[..n]);
+            traj.push_row(&[t, y, u], &x[..nx], &xh[..n], &e[..n]);
         }
         until_record -= 1;
         config
@@ -521,14 +499,9 @@ where
             return Err(diverged_state(&x[..nx], bound, t + h));
         }
         xx = sq;
-        until_watch -= 1;
-        if until_watch == 0 {
-            until_watch = WATCH_EVERY;
-            looked += WATCH_EVERY;
-            if config.watch.is_some_and(|w| w.look(looked)) {
-                interrupted = true;
-                break;
-            }
+        if poll.stopped(config.watch.as_ref()) {
+            interrupted = true;
+            break;
         }
     }
     let metrics = acc.finish();
@@ -545,6 +518,77 @@ where
         band: band.and_then(|b| b.finish()),
         interrupted,
     })
+}
+
+/// `v` itself when finite, else the error naming `what` at time `t`.
+#[inline(always)]
+fn finite(v: f64, what: &'static str, t: f64) -> Result<f64, SimError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(SimError::NonFinite { what, t })
+    }
+}
+
+/// `u / b0` as the plant receives it: by the exact reciprocal `inv_b0` when there is one (the
+/// same bits, without the division on the loop's critical path), nothing for `b0 = 1`.
+#[inline(always)]
+fn normalised(u: f64, inv_b0: Option<f64>, b0: f64) -> f64 {
+    match inv_b0 {
+        Some(1.0) => u,
+        Some(r) => u * r,
+        None => u / b0,
+    }
+}
+
+/// The harness's look at its [`Watch`](crate::watch::Watch) every [`WATCH_EVERY`] samples: a
+/// countdown (no division per step) and the samples done at the last look.
+struct Poll {
+    until: usize,
+    looked: usize,
+}
+
+impl Default for Poll {
+    fn default() -> Self {
+        Poll {
+            until: WATCH_EVERY,
+            looked: 0,
+        }
+    }
+}
+
+impl Poll {
+    /// Counts one sample; true when the watch says stop at this look.
+    #[inline(always)]
+    fn stopped(&mut self, watch: Option<&Watch>) -> bool {
+        self.until -= 1;
+        if self.until != 0 {
+            return false;
+        }
+        self.until = WATCH_EVERY;
+        self.looked += WATCH_EVERY;
+        watch.is_some_and(|w| w.look(self.looked))
+    }
+}
+
+/// One pass over the estimation error `e = xi - xh` (written into `e`): `e^T e` and whether
+/// every `|e_i| <= tol`; `None` when an entry is not finite (`v * 0` is 0 for finite `v`, NaN
+/// otherwise, so their sum tells in the same pass). Inlined into the harness loop.
+#[inline(always)]
+fn estimation_error(
+    e: &mut [f64],
+    xi: &[f64],
+    xh: &[f64],
+    acc: &MetricsAccumulator,
+) -> Option<(f64, bool)> {
+    let (mut ee, mut nan, mut within) = (0.0, 0.0, true);
+    for ((ei, xii), xhi) in e.iter_mut().zip(xi).zip(xh) {
+        *ei = xii - xhi;
+        ee += *ei * *ei;
+        nan += *ei * 0.0;
+        within &= acc.within(*ei);
+    }
+    (nan == 0.0).then_some((ee, within))
 }
 
 /// The divergence bound of a run from `x0`: a run whose plant state reaches

@@ -15,6 +15,16 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
+    /// Appends one row: `[t, y, u]`, then the plant state, the estimates and the errors (the
+    /// column order of [`Trajectory::header`]).
+    #[inline]
+    pub(crate) fn push_row(&mut self, head: &[f64; 3], x: &[f64], xh: &[f64], e: &[f64]) {
+        self.data.extend_from_slice(head);
+        self.data.extend_from_slice(x);
+        self.data.extend_from_slice(xh);
+        self.data.extend_from_slice(e);
+    }
+
     /// Values per row for plant dimension `state_dim` and observer order `order`.
     pub(crate) fn width(state_dim: usize, order: usize) -> usize {
         3 + state_dim + 2 * order
