@@ -169,15 +169,19 @@ fn is_link(path: &Path) -> bool {
 /// bare "File exists").
 pub fn check_output_dir(dir: &Path) -> Result<(), Error> {
     let mut p = dir.to_path_buf();
+    // The ancestor that stops the walk, named when it is not `dir` itself.
+    let at = |p: &Path| {
+        if p == dir {
+            String::new()
+        } else {
+            format!("{}: ", p.display())
+        }
+    };
     loop {
         match std::fs::metadata(&p) {
             Ok(m) if m.is_dir() => return Ok(()),
             Ok(m) => {
-                let what = if p == dir {
-                    String::new()
-                } else {
-                    format!("{}: ", p.display())
-                };
+                let what = at(&p);
                 return Err(write_err(
                     dir,
                     format!(
@@ -189,11 +193,7 @@ pub fn check_output_dir(dir: &Path) -> Result<(), Error> {
             Err(e) if missing(&e) && is_link(&p) => {
                 let to =
                     std::fs::read_link(&p).map_or_else(|_| "?".into(), |t| t.display().to_string());
-                let what = if p == dir {
-                    String::new()
-                } else {
-                    format!("{}: ", p.display())
-                };
+                let what = at(&p);
                 return Err(write_err(
                     dir,
                     format!(
